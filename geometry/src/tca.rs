@@ -47,6 +47,17 @@ use crate::spur::ToothSide;
 /// parameter u_s (m), shaper roll θ_s (rad), face-gear angle φ2 (rad).
 pub type TcaUnknowns = [f64; 5];
 
+/// A solved [`FaceGearDrive::gap_root`]: the gap and the face-gear flank point it lands on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GapRoot {
+    /// The gap g along the pinion normal [m], positive apart.
+    pub gap_m: f64,
+    /// Shaper parameter u_s of the face-gear point [m].
+    pub u_s_m: f64,
+    /// Shaper roll θ_s of the face-gear point [rad].
+    pub theta_s_rad: f64,
+}
+
 /// One solved contact on `side` of tooth pair `pair`: face-gear tooth k = `pair` with the
 /// pinion tooth −k from face tooth 0's mate (see [`FaceGearDrive::pinion_point_f`]). The
 /// surface coordinates are those of the pair's own teeth (as for pair 0).
@@ -543,11 +554,50 @@ impl FaceGearDrive {
         pinion_axial_m: f64,
         pinion_roll_rad: f64,
     ) -> Result<Option<f64>> {
+        Ok(self
+            .gap_root(
+                side,
+                pinion_tooth,
+                face_tooth,
+                phi1_rad,
+                phi2_rad,
+                pinion_axial_m,
+                pinion_roll_rad,
+                None,
+            )?
+            .map(|root| root.gap_m))
+    }
+
+    /// [`FaceGearDrive::gap_m`] with the face-gear flank point it reached. With `near` (the root
+    /// of a nearby query: the same pinion point at a slightly different φ₁, or a neighbouring
+    /// point) Newton starts there and skips the search for a start, which is most of the cost;
+    /// if that Newton fails it falls back to the cold start, so the root is the same either way
+    /// (to Newton's 1e-15 m).
+    ///
+    /// # Errors
+    /// None in practice; solver failures return `Ok(None)`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn gap_root(
+        &self,
+        side: ToothSide,
+        pinion_tooth: i32,
+        face_tooth: i32,
+        phi1_rad: f64,
+        phi2_rad: f64,
+        pinion_axial_m: f64,
+        pinion_roll_rad: f64,
+        near: Option<GapRoot>,
+    ) -> Result<Option<GapRoot>> {
         let n1 = f64::from(self.pinion.teeth);
         let n2 = f64::from(self.face_gear.teeth);
         let phi1 = phi1_rad - 2.0 * PI * f64::from(pinion_tooth) / n1;
         let phi2 = phi2_rad + 2.0 * PI * f64::from(face_tooth) / n2;
         let (p1, nrm) = self.pinion_point_f(side, phi1, pinion_axial_m, pinion_roll_rad);
+        if let Some(near) = near {
+            if let Some(root) = self.gap_newton(side, p1, nrm, phi2, near.u_s_m, near.theta_s_rad) {
+                return Ok(Some(root));
+            }
+        }
         // Start: the face point at the pinion point's radius and height in S_2.
         let q = rot_z(-phi2, p1);
         let r = q.xy().norm();
@@ -557,30 +607,57 @@ impl FaceGearDrive {
         let (Ok(z_lo), Ok(z_hi)) = (z_at(lo), z_at(hi)) else {
             return Ok(None);
         };
-        let mut theta = if q.z >= z_lo {
+        // The start θ_s where the flank's height at radius r is q_z: z_2(θ_s) falls
+        // monotonically, so the Illinois variant of regula falsi brackets it and converges
+        // superlinearly (about 6 evaluations to 1e-10 m, where bisection took 60); Newton
+        // below finishes to 1e-15 m.
+        let theta = if q.z >= z_lo {
             0.0
         } else if q.z <= z_hi {
             tas
         } else {
+            let (mut f_lo, mut f_hi) = (z_lo - q.z, z_hi - q.z);
+            let mut t = 0.5 * (lo + hi);
             for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                match z_at(mid) {
-                    Ok(z) if z > q.z => lo = mid,
-                    Ok(_) => hi = mid,
-                    Err(_) => return Ok(None),
+                t = hi - f_hi * (hi - lo) / (f_hi - f_lo);
+                let Ok(z) = z_at(t) else {
+                    return Ok(None);
+                };
+                let f = z - q.z;
+                if f.abs() <= 1e-10 || (hi - lo).abs() <= 1e-14 * tas {
+                    break;
                 }
+                if f * f_hi < 0.0 {
+                    (lo, f_lo) = (hi, f_hi);
+                } else {
+                    f_lo *= 0.5;
+                }
+                (hi, f_hi) = (t, f);
             }
-            0.5 * (lo + hi)
+            t
         };
         let Ok(start) = self.flank_point_at_radius(side, r, theta) else {
             return Ok(None);
         };
-        let mut u = start.u_s_m;
-        let mut g = (rot_z(phi2, start.point_m) - p1).dot(&nrm);
+        Ok(self.gap_newton(side, p1, nrm, phi2, start.u_s_m, theta))
+    }
+
+    /// Newton's method on P_1 + g·n_1 = R_z(φ₂)·r_2(u_s, θ_s) from (u_s, θ_s), g from the start's
+    /// projection on n_1; `None` if it leaves the flank or does not reach 1e-12 m.
+    fn gap_newton(
+        &self,
+        side: ToothSide,
+        p1: Vector3<f64>,
+        nrm: Vector3<f64>,
+        phi2: f64,
+        u_s_m: f64,
+        theta_s_rad: f64,
+    ) -> Option<GapRoot> {
+        let tas = self.shaper.tip_roll_rad();
+        let (mut u, mut theta) = (u_s_m, theta_s_rad);
+        let mut g = (rot_z(phi2, self.flank_point(side, u, theta)?.point_m) - p1).dot(&nrm);
         for _ in 0..50 {
-            let Some(fp) = self.flank_point(side, u, theta) else {
-                return Ok(None);
-            };
+            let fp = self.flank_point(side, u, theta)?;
             let p2 = rot_z(phi2, fp.point_m);
             let f = p1 + g * nrm - p2;
             if f.amax() < 1e-15 {
@@ -589,21 +666,21 @@ impl FaceGearDrive {
             let ta = rot_z(phi2, fp.d_u);
             let tb = rot_z(phi2, fp.d_theta_m);
             let j = Matrix3::from_columns(&[-ta, -tb, nrm]);
-            let Some(step) = j.lu().solve(&(-f)) else {
-                return Ok(None);
-            };
+            let step = j.lu().solve(&(-f))?;
             u += step.x;
             theta += step.y;
             g += step.z;
         }
-        let Some(fp) = self.flank_point(side, u, theta) else {
-            return Ok(None);
-        };
+        let fp = self.flank_point(side, u, theta)?;
         let f = p1 + g * nrm - rot_z(phi2, fp.point_m);
         if f.amax() > 1e-12 || !(0.0..=tas).contains(&theta) {
-            return Ok(None);
+            return None;
         }
-        Ok(Some(g))
+        Some(GapRoot {
+            gap_m: g,
+            u_s_m: u,
+            theta_s_rad: theta,
+        })
     }
 
     /// The separation field around a contact point: [`FaceGearDrive::gap_m`] at the pinion

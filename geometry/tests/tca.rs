@@ -300,3 +300,50 @@ fn gap_is_zero_at_contact_positive_around_it_and_on_idle_pairs() {
         }
     }
 }
+
+#[test]
+fn warm_started_gap_equals_the_cold_one() {
+    // gap_root started from a neighbouring query's root must land on the same root as the cold
+    // start: both are Newton solutions to 1e-15 m of one equation, so they agree to 1e-13 m.
+    // The neighbours are those the FE position loop uses: the next point of a profile scan
+    // (Δt = 0.03 rad), a neighbouring strip (Δz = 0.5 mm) and the same point at φ₁ ± 1e-6.
+    let d = drive(&[]);
+    let side = ToothSide::Right;
+    let r = d.tca(side, 6, 1, 4).unwrap();
+    let mut warm_used = 0;
+    for c in &r.points {
+        let at = |phi1: f64, z: f64, t: f64, near| {
+            d.gap_root(side, -c.pair, c.pair, phi1, c.phi2_rad, z, t, near)
+                .unwrap()
+        };
+        let (z0, t0) = (c.pinion_axial_m, c.pinion_roll_rad);
+        let start = at(c.phi1_rad, z0, t0, None).unwrap();
+        for (dphi, dz, dt) in [
+            (0.0, 0.0, 0.03),
+            (0.0, 0.0, -0.03),
+            (0.0, 5e-4, 0.0),
+            (0.0, -5e-4, 0.01),
+            (1e-6, 0.0, 0.0),
+            (-1e-6, 0.0, 0.0),
+        ] {
+            let (phi1, z, t) = (c.phi1_rad + dphi, z0 + dz, t0 + dt);
+            let cold = at(phi1, z, t, None);
+            let warm = at(phi1, z, t, Some(start));
+            match (cold, warm) {
+                (Some(a), Some(b)) => {
+                    assert!((a.gap_m - b.gap_m).abs() < 1e-13, "{a:?} vs {b:?}");
+                    assert!((a.theta_s_rad - b.theta_s_rad).abs() < 1e-9);
+                    warm_used += 1;
+                }
+                (None, None) => {}
+                other => panic!("cold and warm starts disagree on existence: {other:?}"),
+            }
+            assert_eq!(
+                d.gap_m(side, -c.pair, c.pair, phi1, c.phi2_rad, z, t)
+                    .unwrap(),
+                cold.map(|r| r.gap_m)
+            );
+        }
+    }
+    assert!(warm_used >= 12, "only {warm_used} comparisons had a root");
+}
