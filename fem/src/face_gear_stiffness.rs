@@ -40,11 +40,14 @@ use rayon::prelude::*;
 use std::f64::consts::PI;
 
 use crate::contact::half_space::love_rectangle_displacement;
-use crate::contact::{solve_contact, ContactProblem, ContactSettings, FlankCompliance};
+use crate::contact::{
+    candidate_compliance, solve_contact, BodyGridCompliance, CandidateOnGrids, ContactProblem,
+    ContactSettings, FlankCompliance,
+};
 use crate::error::FemError;
 use crate::solve::{FactorizedBody, LoadPoint};
 use crate::stiffness_table::{ContactPointResult, FeRunStats, PositionResult, StiffnessTable};
-use geometry::{FaceGearDrive, ToothSide};
+use geometry::{FaceGearDrive, GapRoot, ToothSide};
 
 /// The compliance of the face-gear sector at its flank facets, computed once.
 ///
@@ -115,6 +118,17 @@ impl FaceFlankCompliance {
             }
         }
         Some(out)
+    }
+
+    /// This body's share of [`candidate_compliance`], with `coarse_half_space` from
+    /// [`FaceFlankCompliance::coarse_half_space`].
+    pub fn on_grid<'a>(&'a self, coarse_half_space: &'a DMatrix<f64>) -> BodyGridCompliance<'a> {
+        BodyGridCompliance {
+            compliance_m_per_n: &self.compliance_m_per_n,
+            coarse_half_space_m_per_n: coarse_half_space,
+            points_per_tooth: self.per_tooth(),
+            half_space_factor_per_pa: self.half_space_factor_per_pa,
+        }
     }
 
     /// The coarse half-space matrix of one tooth's patches, L(x_a − x_b; Δ_b)·f.
@@ -363,11 +377,7 @@ pub struct FacePositionResult {
 struct Cand {
     gap_m: f64,
     approach: f64,
-    pin_w: Vec<(usize, f64)>,
-    face_w: Vec<(usize, f64)>,
-    group: usize,
-    local_m: [f64; 2],
-    patch_m: [f64; 2],
+    grid: CandidateOnGrids,
     point_m: Point3<f64>,
     face_radius_m: f64,
     pair: i32,
@@ -408,7 +418,13 @@ pub fn face_gear_mesh_cycle(
         .collect()
 }
 
-/// Golden-section minimum of f on [lo, hi] after a 16-point scan: (x, f(x)).
+/// Minimum of f on [lo₀, hi₀]: a 16-point scan brackets the smallest sample, then Brent's
+/// method (golden section with parabolic interpolation; R. P. Brent, *Algorithms for
+/// Minimization without Derivatives*, 1973, ch. 5) refines it to 1e-8·(hi₀ − lo₀), about √ε:
+/// a smooth minimum is not located more finely from its values. That takes 5 evaluations inside
+/// the range and 16 at an end (measured in the test), where golden section alone took 40.
+/// Returns (x, f(x)); when every sample is infinite (no gap anywhere) it returns the scan's
+/// first point.
 fn minimise(f: &dyn Fn(f64) -> f64, lo0: f64, hi0: f64) -> (f64, f64) {
     let n = 16;
     let step = (hi0 - lo0) / n as f64;
@@ -419,27 +435,79 @@ fn minimise(f: &dyn Fn(f64) -> f64, lo0: f64, hi0: f64) -> (f64, f64) {
             (ib, fb) = (i, v);
         }
     }
-    let (mut lo, mut hi) = (
+    let x0 = lo0 + step * ib as f64;
+    if !fb.is_finite() {
+        return (x0, fb);
+    }
+    let (mut a, mut b) = (
         lo0 + step * (ib as f64 - 1.0).max(0.0),
         lo0 + step * (ib as f64 + 1.0).min(n as f64),
     );
-    let gr = 0.5 * (5f64.sqrt() - 1.0);
-    for _ in 0..40 {
-        let x1 = hi - gr * (hi - lo);
-        let x2 = lo + gr * (hi - lo);
-        if f(x1) < f(x2) {
-            hi = x2;
+    let c_gold = 0.5 * (3.0 - 5f64.sqrt());
+    let tol = 1e-8 * (hi0 - lo0);
+    let (mut x, mut w, mut v) = (x0, x0, x0);
+    let (mut fx, mut fw, mut fv) = (fb, fb, fb);
+    let (mut d, mut e): (f64, f64) = (0.0, 0.0);
+    for _ in 0..100 {
+        let xm = 0.5 * (a + b);
+        if (x - xm).abs() <= 2.0 * tol - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol {
+            // The parabola through (x, fx), (w, fw), (v, fv); NaN from an infinite sample
+            // fails the tests below and falls back to a golden step.
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            let e_prev = e;
+            e = d;
+            if p.abs() < (0.5 * q * e_prev).abs() && p > q * (a - x) && p < q * (b - x) {
+                d = p / q;
+                let u = x + d;
+                if u - a < 2.0 * tol || b - u < 2.0 * tol {
+                    d = tol.copysign(xm - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = c_gold * e;
+        }
+        let u = if d.abs() >= tol {
+            x + d
         } else {
-            lo = x1;
+            x + tol.copysign(d)
+        };
+        let fu = f(u);
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
         }
     }
-    let x = 0.5 * (lo + hi);
-    let v = f(x);
-    if v <= fb {
-        (x, v)
-    } else {
-        (lo0 + step * ib as f64, fb)
-    }
+    (x, fx)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -519,12 +587,19 @@ fn solve_position(
     let w = settings.window_half_widths * hertz_b;
     let du = 2.0 * w / (settings.profile_points - 1) as f64;
     let eps = 1e-6;
+    // Each query starts Newton from the root of the one before (the previous scan point, or the
+    // same point at φ₁ ∓ ε), which skips the search for a start; the root does not depend on it.
+    let last = std::cell::Cell::new(None::<GapRoot>);
     let gap = |k: i32, ph1: f64, z: f64, t: f64| -> Option<f64> {
-        drive
-            .gap_m(side, -k, k, ph1, phi2, z, t)
+        let root = drive
+            .gap_root(side, -k, k, ph1, phi2, z, t, last.get())
             .ok()
             .flatten()
-            .filter(|g| g.is_finite())
+            .filter(|r| r.gap_m.is_finite());
+        if root.is_some() {
+            last.set(root);
+        }
+        root.map(|r| r.gap_m)
     };
     // Face-gear point (R, z₂) mating with pinion point (z, t) of pair k, gap g.
     let face_point = |k: i32, z: f64, t: f64, g: f64| -> (Point3<f64>, f64, f64) {
@@ -583,11 +658,13 @@ fn solve_position(
                 cands.push(Cand {
                     gap_m: h,
                     approach: (hm - hp) / (2.0 * eps),
-                    pin_w,
-                    face_w,
-                    group,
-                    local_m: [s, z],
-                    patch_m: [du, dz],
+                    grid: CandidateOnGrids {
+                        pinion_weights: pin_w,
+                        gear_weights: face_w,
+                        group,
+                        local_m: [s, z],
+                        patch_m: [du, dz],
+                    },
                     point_m: point,
                     face_radius_m: r2,
                     pair: k,
@@ -637,7 +714,7 @@ fn solve_position(
             e.1 += f;
         }
         if f > 0.0 {
-            let p = f / (c.patch_m[0] * c.patch_m[1]);
+            let p = f / (c.grid.patch_m[0] * c.grid.patch_m[1]);
             max_p = max_p.max(p);
             loaded.insert(c.pair);
             fsum += f;
@@ -676,9 +753,7 @@ fn solve_position(
     })
 }
 
-/// The contact problem: interpolated coarse compliances of both bodies plus the near field
-/// (the split of [`crate::contact::FlankCompliance`]: fine Love rectangles minus the coarse
-/// half-space as each body's grid resolves it, within a pair).
+/// The contact problem of the candidates: [`candidate_compliance`] on both bodies' grids.
 fn assemble(
     cands: &[Cand],
     pinion: &FlankCompliance,
@@ -688,45 +763,8 @@ fn assemble(
     torque_n_m: f64,
 ) -> ContactProblem {
     let n = cands.len();
-    let per_p = pinion.n_roll() * pinion.n_z();
-    let per_g = face.per_tooth();
-    let bil =
-        |c: &DMatrix<f64>, wi: &[(usize, f64)], wj: &[(usize, f64)], modulo: Option<usize>| {
-            let mut s = 0.0;
-            for &(a, x) in wi {
-                for &(b, y) in wj {
-                    let (a, b) = match modulo {
-                        Some(mm) => (a % mm, b % mm),
-                        None => (a, b),
-                    };
-                    s += x * y * c[(a, b)];
-                }
-            }
-            s
-        };
-    let fsum = pinion.half_space_factor_per_pa + face.half_space_factor_per_pa;
-    let mut c = DMatrix::zeros(n, n);
-    for i in 0..n {
-        for j in 0..n {
-            let (ci, cj) = (&cands[i], &cands[j]);
-            let mut v = bil(&pinion.compliance_m_per_n, &ci.pin_w, &cj.pin_w, None)
-                + bil(&face.compliance_m_per_n, &ci.face_w, &cj.face_w, None);
-            if ci.group == cj.group {
-                let fine = love_rectangle_displacement(
-                    ci.local_m[0] - cj.local_m[0],
-                    ci.local_m[1] - cj.local_m[1],
-                    0.5 * cj.patch_m[0],
-                    0.5 * cj.patch_m[1],
-                    fsum,
-                );
-                v += fine
-                    - bil(lc_p, &ci.pin_w, &cj.pin_w, Some(per_p))
-                    - bil(lc_g, &ci.face_w, &cj.face_w, Some(per_g));
-            }
-            c[(i, j)] = v;
-        }
-    }
-    let c = (&c + c.transpose()) * 0.5;
+    let grids: Vec<CandidateOnGrids> = cands.iter().map(|c| c.grid.clone()).collect();
+    let c = candidate_compliance(&grids, pinion.on_grid(lc_p), face.on_grid(lc_g), true);
     ContactProblem {
         compliance_m_per_n: c,
         initial_gap_m: DVector::from_iterator(n, cands.iter().map(|c| c.gap_m)),
@@ -772,6 +810,46 @@ mod tests {
             }
             other => panic!("seed-helicopter.toml is not a face-gear drive: {other:?}"),
         }
+    }
+
+    #[test]
+    fn brent_finds_smooth_minima_in_few_evaluations() {
+        // Smooth functions on [0, 1] with the minimum between scan points, at a scan point and
+        // at an end, and one that is infinite (no gap) over part of the range: Brent must
+        // reach the minimum to its 1e-8 tolerance (so 1e-6 here) in at most 17 + 20 calls.
+        let cases: [(&dyn Fn(f64) -> f64, f64); 4] = [
+            (&|x: f64| (x - 0.3141).powi(2) + 2.0, 0.3141),
+            (&|x: f64| (x - 0.5).powi(4) + 0.1 * (x - 0.5).powi(2), 0.5),
+            (&|x: f64| (1.5 - x).powi(2), 1.0),
+            (
+                &|x: f64| {
+                    if x < 0.6 {
+                        f64::INFINITY
+                    } else {
+                        (x - 0.7234).powi(2)
+                    }
+                },
+                0.7234,
+            ),
+        ];
+        for (f, x_min) in cases {
+            let calls = std::cell::Cell::new(0);
+            let counted = |x: f64| {
+                calls.set(calls.get() + 1);
+                f(x)
+            };
+            let (x, v) = minimise(&counted, 0.0, 1.0);
+            assert!((x - x_min).abs() < 1e-6, "minimum at {x}, expected {x_min}");
+            assert!(
+                v <= f(x_min) + 1e-12,
+                "f(x) = {v} above the minimum {}",
+                f(x_min)
+            );
+            assert!(calls.get() <= 17 + 20, "{} evaluations", calls.get());
+        }
+        // All infinite: the scan's first point, infinite (the caller then drops the strip).
+        let (_, v) = minimise(&|_| f64::INFINITY, 0.0, 1.0);
+        assert!(v.is_infinite());
     }
 
     /// The seed drive with the FE compliance of both bodies (computed once, reused for both

@@ -35,9 +35,9 @@
 use nalgebra::{DVector, Isometry3, Point3, Vector2};
 use rayon::prelude::*;
 
-use crate::contact::half_space::love_rectangle_displacement;
 use crate::contact::{
-    solve_contact, ContactProblem, ContactResiduals, ContactSettings, FlankCompliance,
+    candidate_compliance, solve_contact, CandidateOnGrids, ContactProblem, ContactResiduals,
+    ContactSettings, FlankCompliance,
 };
 use crate::error::FemError;
 use geometry::spur::{SpurGearDesign, SpurPair, ToothSide};
@@ -242,11 +242,7 @@ impl<'a> Spur<'a> {
 struct Candidate {
     gap_m: f64,
     approach_m_per_rad: f64,
-    pinion_w: Vec<(usize, f64)>,
-    gear_w: Vec<(usize, f64)>,
-    group: usize,
-    local_m: [f64; 2],
-    patch_m: [f64; 2],
+    grid: CandidateOnGrids,
     point_m: Point3<f64>,
     pinion_tooth: i32,
 }
@@ -487,11 +483,13 @@ fn solve_position(
                         cands.push(Candidate {
                             gap_m: h,
                             approach_m_per_rad: a,
-                            pinion_w: weights(pinion, k, t, z, "pinion")?,
-                            gear_w: weights(gear, j, t2, z, "gear")?,
-                            group,
-                            local_m: [s, z],
-                            patch_m: [du, dz],
+                            grid: CandidateOnGrids {
+                                pinion_weights: weights(pinion, k, t, z, "pinion")?,
+                                gear_weights: weights(gear, j, t2, z, "gear")?,
+                                group,
+                                local_m: [s, z],
+                                patch_m: [du, dz],
+                            },
                             point_m: Point3::new(x.x, x.y, z),
                             pinion_tooth: k,
                         });
@@ -522,11 +520,13 @@ fn solve_position(
                 cands.push(Candidate {
                     gap_m: h,
                     approach_m_per_rad: a,
-                    pinion_w: weights(pinion, k, t1, z, "pinion")?,
-                    gear_w: weights(gear, j, ta2, z, "gear")?,
-                    group,
-                    local_m: [0.5 * rb1 * t1 * t1, z],
-                    patch_m: [du, dz],
+                    grid: CandidateOnGrids {
+                        pinion_weights: weights(pinion, k, t1, z, "pinion")?,
+                        gear_weights: weights(gear, j, ta2, z, "gear")?,
+                        group,
+                        local_m: [0.5 * rb1 * t1 * t1, z],
+                        patch_m: [du, dz],
+                    },
                     point_m: Point3::new(x.x, x.y, z),
                     pinion_tooth: k,
                 });
@@ -573,7 +573,7 @@ fn solve_position(
             None => tooth_force.push((c.pinion_tooth, f)),
         }
         if f > 0.0 {
-            let p = f / (c.patch_m[0] * c.patch_m[1]);
+            let p = f / (c.grid.patch_m[0] * c.grid.patch_m[1]);
             max_p = max_p.max(p);
             groups_loaded.insert(c.pinion_tooth);
             points.push(ContactPointResult {
@@ -602,7 +602,8 @@ fn solve_position(
     })
 }
 
-/// The contact problem of a position: interpolated coarse compliances plus the near field.
+/// The contact problem of the candidates: [`candidate_compliance`] on both bodies' grids, with
+/// the near field when `near_field` is set.
 fn assemble(
     cands: &[Candidate],
     pinion: &FlankCompliance,
@@ -613,47 +614,8 @@ fn assemble(
     near_field: bool,
 ) -> ContactProblem {
     let n = cands.len();
-    let per_tooth_p = pinion.n_roll() * pinion.n_z();
-    let per_tooth_g = gear.n_roll() * gear.n_z();
-    let bil = |c: &nalgebra::DMatrix<f64>,
-               wi: &[(usize, f64)],
-               wj: &[(usize, f64)],
-               modulo: Option<usize>| {
-        let mut s = 0.0;
-        for &(a, x) in wi {
-            for &(b, y) in wj {
-                let (a, b) = match modulo {
-                    Some(mm) => (a % mm, b % mm),
-                    None => (a, b),
-                };
-                s += x * y * c[(a, b)];
-            }
-        }
-        s
-    };
-    let fsum = pinion.half_space_factor_per_pa + gear.half_space_factor_per_pa;
-    let mut c = nalgebra::DMatrix::zeros(n, n);
-    for i in 0..n {
-        for j in 0..n {
-            let (ci, cj) = (&cands[i], &cands[j]);
-            let mut v = bil(&pinion.compliance_m_per_n, &ci.pinion_w, &cj.pinion_w, None)
-                + bil(&gear.compliance_m_per_n, &ci.gear_w, &cj.gear_w, None);
-            if near_field && ci.group == cj.group {
-                let fine = love_rectangle_displacement(
-                    ci.local_m[0] - cj.local_m[0],
-                    ci.local_m[1] - cj.local_m[1],
-                    0.5 * cj.patch_m[0],
-                    0.5 * cj.patch_m[1],
-                    fsum,
-                );
-                v += fine
-                    - bil(lc_p, &ci.pinion_w, &cj.pinion_w, Some(per_tooth_p))
-                    - bil(lc_g, &ci.gear_w, &cj.gear_w, Some(per_tooth_g));
-            }
-            c[(i, j)] = v;
-        }
-    }
-    let c = (&c + c.transpose()) * 0.5;
+    let grids: Vec<CandidateOnGrids> = cands.iter().map(|c| c.grid.clone()).collect();
+    let c = candidate_compliance(&grids, pinion.on_grid(lc_p), gear.on_grid(lc_g), near_field);
     ContactProblem {
         compliance_m_per_n: c,
         initial_gap_m: DVector::from_iterator(n, cands.iter().map(|c| c.gap_m)),

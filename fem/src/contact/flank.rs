@@ -25,6 +25,7 @@
 
 use nalgebra::DMatrix;
 
+use super::candidate_compliance::BodyGridCompliance;
 use super::half_space::love_rectangle_displacement;
 
 /// A body's compliance on the coarse flank grid of some of its teeth.
@@ -133,6 +134,17 @@ impl FlankCompliance {
             }
         }
         Some(out)
+    }
+
+    /// This body's share of [`super::candidate_compliance`], with `coarse_half_space` from
+    /// [`FlankCompliance::coarse_half_space`].
+    pub fn on_grid<'a>(&'a self, coarse_half_space: &'a DMatrix<f64>) -> BodyGridCompliance<'a> {
+        BodyGridCompliance {
+            compliance_m_per_n: &self.compliance_m_per_n,
+            coarse_half_space_m_per_n: coarse_half_space,
+            points_per_tooth: self.n_roll() * self.n_z(),
+            half_space_factor_per_pa: self.half_space_factor_per_pa,
+        }
     }
 
     /// The coarse half-space matrix of one tooth's grid: L(x_a − x_b; Δs_b, Δz_b) · f.

@@ -61,29 +61,44 @@ pub fn plane_strain_strip_compliance(
     })
 }
 
-/// ln((s + √(s² + t²)) / (q + √(q² + t²))) evaluated without cancellation for negative s, q.
-fn ln_ratio(s: f64, q: f64, t: f64) -> f64 {
-    // asinh(s/|t|) − asinh(q/|t|) = ln((s+√(s²+t²))/(q+√(q²+t²))); finite for t ≠ 0.
-    let ta = t.abs();
-    if ta == 0.0 {
-        // Limit t → 0 with s, q > 0: ln(s/q); one factor that multiplies this is then 0.
-        return 0.0;
+/// s + √(s² + t²) given r = √(s² + t²), without cancellation for s < 0 (there it equals
+/// t² / (r − s)).
+fn s_plus_r(s: f64, t: f64, r: f64) -> f64 {
+    if s >= 0.0 {
+        s + r
+    } else {
+        t * t / (r - s)
     }
-    (s / ta).asinh() - (q / ta).asinh()
 }
 
 /// Normal surface displacement [m] at (x, y) of a half-space under unit total force spread
 /// uniformly over the rectangle |x'| ≤ a, |y'| ≤ b (Love 1929), with `compliance_factor` =
 /// (1−ν²)/E of the body [1/Pa] (sum both bodies' factors for the approach).
+///
+/// The four corners share their distances r_±± = √((x±a)² + (y±b)²), so each evaluation takes
+/// four square roots and four logarithms; each log's argument is a ratio of the cancellation-free
+/// s + r (a term whose factor x±a or y±b is zero is zero).
 pub fn love_rectangle_displacement(x: f64, y: f64, a: f64, b: f64, compliance_factor: f64) -> f64 {
     let xp = x + a;
     let xm = x - a;
     let yp = y + b;
     let ym = y - b;
-    let bracket = xp * ln_ratio(yp, ym, xp)
-        + yp * ln_ratio(xp, xm, yp)
-        + xm * ln_ratio(ym, yp, xm)
-        + ym * ln_ratio(xm, xp, ym);
+    let r_pp = (xp * xp + yp * yp).sqrt();
+    let r_pm = (xp * xp + ym * ym).sqrt();
+    let r_mp = (xm * xm + yp * yp).sqrt();
+    let r_mm = (xm * xm + ym * ym).sqrt();
+    // f · ln((s₁ + r₁) / (s₂ + r₂)), the pair sharing the transverse coordinate t.
+    let term = |f: f64, s1: f64, r1: f64, s2: f64, r2: f64, t: f64| -> f64 {
+        if f == 0.0 {
+            0.0
+        } else {
+            f * (s_plus_r(s1, t, r1) / s_plus_r(s2, t, r2)).ln()
+        }
+    };
+    let bracket = term(xp, yp, r_pp, ym, r_pm, xp)
+        + term(yp, xp, r_pp, xm, r_mp, yp)
+        + term(xm, ym, r_mm, yp, r_mp, xm)
+        + term(ym, xm, r_mm, xp, r_pm, ym);
     let pressure = 1.0 / (4.0 * a * b);
     compliance_factor / std::f64::consts::PI * pressure * bracket
 }
@@ -105,6 +120,40 @@ pub fn boussinesq_depth_displacement(
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    /// Love's bracket with each logarithm as a difference of asinh (the textbook evaluation).
+    fn love_by_asinh(x: f64, y: f64, a: f64, b: f64, f: f64) -> f64 {
+        let ln_ratio = |s: f64, q: f64, t: f64| {
+            let ta = t.abs();
+            if ta == 0.0 {
+                0.0
+            } else {
+                (s / ta).asinh() - (q / ta).asinh()
+            }
+        };
+        let (xp, xm, yp, ym) = (x + a, x - a, y + b, y - b);
+        let bracket = xp * ln_ratio(yp, ym, xp)
+            + yp * ln_ratio(xp, xm, yp)
+            + xm * ln_ratio(ym, yp, xm)
+            + ym * ln_ratio(xm, xp, ym);
+        f / std::f64::consts::PI / (4.0 * a * b) * bracket
+    }
+
+    #[test]
+    fn love_shared_roots_equal_asinh_form() {
+        // The same closed form evaluated two ways, inside, on the edges and corners of the patch,
+        // and far away in every quadrant: they agree to round-off (1e-12 relative; the bracket
+        // has no cancellation larger than a factor of ~10 at these points).
+        let (a, b, f) = (0.2e-3, 0.5e-3, 4.4e-12);
+        for &x in &[0.0, 0.1e-3, 0.2e-3, -0.2e-3, 0.35e-3, -1.7e-3, 5e-3, -40e-3] {
+            for &y in &[0.0, 0.5e-3, -0.5e-3, 0.3e-3, -2.2e-3, 9e-3, -30e-3] {
+                let got = love_rectangle_displacement(x, y, a, b, f);
+                let want = love_by_asinh(x, y, a, b, f);
+                assert!(got.is_finite() && got > 0.0, "L({x}, {y}) = {got}");
+                assert_relative_eq!(got, want, max_relative = 1e-12);
+            }
+        }
+    }
 
     #[test]
     fn love_square_centre_matches_johnson() {

@@ -9,11 +9,13 @@
 //! | [`half_space`] | analytic near-field influence coefficients (plane-strain strips, Love rectangles, Boussinesq) |
 //! | [`HertzLineContact`] | the Hertz reference for two cylinders |
 //! | [`FlankCompliance`] | a body's compliance on a coarse flank grid, interpolated with the near-field correction |
+//! | [`candidate_compliance`] | the compliance of a position's candidates from both bodies' grids, with the near field |
 //!
 //! Conventions: forces in N along the contact normal, positive in compression; gaps in m,
 //! positive open; the approach δ moves the bodies together (δ > 0 closes every gap with a > 0).
 
 mod active_set;
+mod candidate_compliance;
 pub mod cylinders;
 mod flank;
 pub mod flank_fe;
@@ -22,6 +24,7 @@ mod hertz;
 mod problem;
 
 pub use active_set::{solve_contact, ContactSettings};
+pub use candidate_compliance::{candidate_compliance, BodyGridCompliance, CandidateOnGrids};
 pub use flank::FlankCompliance;
 pub use hertz::HertzLineContact;
 pub use problem::{ContactProblem, ContactResiduals, ContactSolution};

@@ -1,0 +1,285 @@
+//! The compliance matrix of a mesh position's contact candidates, assembled from the two bodies'
+//! coarse flank compliances with the near-field correction (the split of
+//! [`super::FlankCompliance`], Vijayakar 1991):
+//!
+//! ```text
+//! C_ij = W_i·C_p·W_jᵀ + W_i·C_g·W_jᵀ                                  (every pair i, j)
+//!      + L(x_i − x_j; Δ_j)·(f_p + f_g) − W_i·Λ_p·W_jᵀ − W_i·Λ_g·W_jᵀ   (i, j in one group)
+//! C ← ½ (C + Cᵀ)
+//! ```
+//!
+//! W_i the interpolation weights of candidate i on a body's coarse grid, C_p, C_g the coarse
+//! compliances [m/N], Λ the coarse half-space of one tooth (indices taken modulo the points per
+//! tooth), L the Love rectangle ([`super::half_space::love_rectangle_displacement`]) over the
+//! candidate's patch Δ_j, f = (1−ν²)/E. A group is one tooth pair: the near field acts within a
+//! flank and not across teeth. The symmetrization removes the solver's round-off in C and the
+//! asymmetry of Λ between patches of different size.
+//!
+//! Each product W·C·Wᵀ runs on the grid points the candidates touch (at most four per
+//! candidate): C is gathered onto them once, then T = C·Wᵀ and W·T, so a product costs
+//! O(n·|U| + n²) for n candidates on |U| grid points rather than 16 n² scattered reads of C.
+
+use nalgebra::DMatrix;
+
+use super::half_space::love_rectangle_displacement;
+
+/// Where one contact candidate sits on the two bodies' coarse grids.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CandidateOnGrids {
+    /// Bilinear weights (grid index, weight) on the pinion's coarse grid.
+    pub pinion_weights: Vec<(usize, f64)>,
+    /// Bilinear weights on the gear's (or face gear's) coarse grid.
+    pub gear_weights: Vec<(usize, f64)>,
+    /// Tooth pair of the candidate: the near field acts within one group.
+    pub group: usize,
+    /// Flattened flank coordinates (arc length s, axial z) [m].
+    pub local_m: [f64; 2],
+    /// Sides of the candidate's patch (Δs, Δz) [m].
+    pub patch_m: [f64; 2],
+}
+
+/// One body's share of the candidate compliance.
+#[derive(Debug, Clone, Copy)]
+pub struct BodyGridCompliance<'a> {
+    /// The coarse compliance C [m/N] of every grid point.
+    pub compliance_m_per_n: &'a DMatrix<f64>,
+    /// The coarse half-space Λ [m/N] of one tooth's grid (`points_per_tooth` square).
+    pub coarse_half_space_m_per_n: &'a DMatrix<f64>,
+    /// Grid points per tooth: a grid index modulo this is the index in Λ.
+    pub points_per_tooth: usize,
+    /// (1−ν²)/E of the body [1/Pa].
+    pub half_space_factor_per_pa: f64,
+}
+
+/// W·C·Wᵀ for the candidates `rows`, with the grid index mapped by `map` before it reads C.
+fn sandwich(
+    c: &DMatrix<f64>,
+    weights: &[&[(usize, f64)]],
+    map: impl Fn(usize) -> usize,
+) -> DMatrix<f64> {
+    let n = weights.len();
+    let mut used: Vec<usize> = weights
+        .iter()
+        .flat_map(|w| w.iter().map(|&(a, _)| map(a)))
+        .collect();
+    used.sort_unstable();
+    used.dedup();
+    let at = |a: usize| used.partition_point(|&u| u < a);
+    let compressed: Vec<Vec<(usize, f64)>> = weights
+        .iter()
+        .map(|w| w.iter().map(|&(a, x)| (at(map(a)), x)).collect())
+        .collect();
+    let m = used.len();
+    let c_used = DMatrix::from_fn(m, m, |a, b| c[(used[a], used[b])]);
+    // T = C_UU·Wᵀ, column j = Σ_b w_jb C_UU[:, b].
+    let mut t = DMatrix::zeros(m, n);
+    for (j, w) in compressed.iter().enumerate() {
+        let mut col = t.column_mut(j);
+        for &(b, y) in w {
+            col.axpy(y, &c_used.column(b), 1.0);
+        }
+    }
+    DMatrix::from_fn(n, n, |i, j| {
+        compressed[i]
+            .iter()
+            .map(|&(a, x)| x * t[(a, j)])
+            .sum::<f64>()
+    })
+}
+
+/// The symmetric compliance C [m/N] of the candidates (the equation of the module), with the
+/// near field within each group when `near_field` is set.
+pub fn candidate_compliance(
+    candidates: &[CandidateOnGrids],
+    pinion: BodyGridCompliance<'_>,
+    gear: BodyGridCompliance<'_>,
+    near_field: bool,
+) -> DMatrix<f64> {
+    let n = candidates.len();
+    let wp: Vec<&[(usize, f64)]> = candidates
+        .iter()
+        .map(|c| c.pinion_weights.as_slice())
+        .collect();
+    let wg: Vec<&[(usize, f64)]> = candidates
+        .iter()
+        .map(|c| c.gear_weights.as_slice())
+        .collect();
+    let mut c = sandwich(pinion.compliance_m_per_n, &wp, |a| a)
+        + sandwich(gear.compliance_m_per_n, &wg, |a| a);
+    if near_field {
+        let f = pinion.half_space_factor_per_pa + gear.half_space_factor_per_pa;
+        let mut groups: Vec<usize> = candidates.iter().map(|c| c.group).collect();
+        groups.sort_unstable();
+        groups.dedup();
+        for g in groups {
+            let members: Vec<usize> = (0..n).filter(|&i| candidates[i].group == g).collect();
+            let mp: Vec<&[(usize, f64)]> = members.iter().map(|&i| wp[i]).collect();
+            let mg: Vec<&[(usize, f64)]> = members.iter().map(|&i| wg[i]).collect();
+            let (pp, pg) = (pinion.points_per_tooth, gear.points_per_tooth);
+            let coarse = sandwich(pinion.coarse_half_space_m_per_n, &mp, |a| a % pp)
+                + sandwich(gear.coarse_half_space_m_per_n, &mg, |a| a % pg);
+            for (ii, &i) in members.iter().enumerate() {
+                for (jj, &j) in members.iter().enumerate().skip(ii) {
+                    let (ci, cj) = (&candidates[i], &candidates[j]);
+                    let d = [ci.local_m[0] - cj.local_m[0], ci.local_m[1] - cj.local_m[1]];
+                    // L is even in (x, y): L(x_j − x_i; Δ_i) = L(x_i − x_j; Δ_i).
+                    let fine_ij = love_rectangle_displacement(
+                        d[0],
+                        d[1],
+                        0.5 * cj.patch_m[0],
+                        0.5 * cj.patch_m[1],
+                        f,
+                    );
+                    let fine_ji = if ci.patch_m == cj.patch_m {
+                        fine_ij
+                    } else {
+                        love_rectangle_displacement(
+                            d[0],
+                            d[1],
+                            0.5 * ci.patch_m[0],
+                            0.5 * ci.patch_m[1],
+                            f,
+                        )
+                    };
+                    c[(i, j)] += fine_ij - coarse[(ii, jj)];
+                    if i != j {
+                        c[(j, i)] += fine_ji - coarse[(jj, ii)];
+                    }
+                }
+            }
+        }
+    }
+    (&c + c.transpose()) * 0.5
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// The assembly written out entry by entry, as the equation of the module reads.
+    fn reference(
+        cands: &[CandidateOnGrids],
+        p: BodyGridCompliance<'_>,
+        g: BodyGridCompliance<'_>,
+    ) -> DMatrix<f64> {
+        let bil = |c: &DMatrix<f64>, wi: &[(usize, f64)], wj: &[(usize, f64)], m: usize| {
+            let mut s = 0.0;
+            for &(a, x) in wi {
+                for &(b, y) in wj {
+                    s += x * y * c[(a % m, b % m)];
+                }
+            }
+            s
+        };
+        let f = p.half_space_factor_per_pa + g.half_space_factor_per_pa;
+        let n = cands.len();
+        let big = usize::MAX;
+        let c = DMatrix::from_fn(n, n, |i, j| {
+            let (ci, cj) = (&cands[i], &cands[j]);
+            let mut v = bil(
+                p.compliance_m_per_n,
+                &ci.pinion_weights,
+                &cj.pinion_weights,
+                big,
+            ) + bil(
+                g.compliance_m_per_n,
+                &ci.gear_weights,
+                &cj.gear_weights,
+                big,
+            );
+            if ci.group == cj.group {
+                v += love_rectangle_displacement(
+                    ci.local_m[0] - cj.local_m[0],
+                    ci.local_m[1] - cj.local_m[1],
+                    0.5 * cj.patch_m[0],
+                    0.5 * cj.patch_m[1],
+                    f,
+                ) - bil(
+                    p.coarse_half_space_m_per_n,
+                    &ci.pinion_weights,
+                    &cj.pinion_weights,
+                    p.points_per_tooth,
+                ) - bil(
+                    g.coarse_half_space_m_per_n,
+                    &ci.gear_weights,
+                    &cj.gear_weights,
+                    g.points_per_tooth,
+                );
+            }
+            v
+        });
+        (&c + c.transpose()) * 0.5
+    }
+
+    fn body<'a>(c: &'a DMatrix<f64>, l: &'a DMatrix<f64>) -> BodyGridCompliance<'a> {
+        BodyGridCompliance {
+            compliance_m_per_n: c,
+            coarse_half_space_m_per_n: l,
+            points_per_tooth: 6,
+            half_space_factor_per_pa: 4.4e-12,
+        }
+    }
+
+    #[test]
+    fn gathered_products_equal_the_entrywise_sum() {
+        // Two teeth of 6 grid points each on both bodies, asymmetric C and Λ, candidates in two
+        // groups with patches of two sizes: the gathered assembly must equal the entry-by-entry
+        // sum to round-off (1e-13 relative: a few additions in another order).
+        let m = 12;
+        let cp = DMatrix::from_fn(m, m, |a, b| {
+            1e-9 / (1.0 + (a as f64 - b as f64).abs()) + 1e-12 * a as f64
+        });
+        let cg = DMatrix::from_fn(m, m, |a, b| {
+            2e-9 / (1.0 + (a as f64 - 0.5 * b as f64).abs())
+        });
+        let lp = DMatrix::from_fn(6, 6, |a, b| {
+            3e-10 / (1.0 + (a as f64 - b as f64).powi(2)) + 1e-13 * b as f64
+        });
+        let lg = DMatrix::from_fn(6, 6, |a, b| 4e-10 / (1.0 + (a as f64 - b as f64).powi(2)));
+        let cand =
+            |tooth: usize, k: usize, x: f64, group: usize, patch: [f64; 2]| CandidateOnGrids {
+                pinion_weights: vec![(tooth * 6 + k, 1.0 - x), (tooth * 6 + k + 1, x)],
+                gear_weights: vec![
+                    (tooth * 6 + 5 - k, 0.3),
+                    (tooth * 6 + 4 - k, 0.7 * x),
+                    (tooth * 6 + 2, 0.7 * (1.0 - x)),
+                ],
+                group,
+                local_m: [1e-3 * (k as f64 + x), 2e-3 * tooth as f64 + 1e-4 * k as f64],
+                patch_m: patch,
+            };
+        let cands = vec![
+            cand(0, 0, 0.2, 0, [2e-4, 1e-3]),
+            cand(0, 1, 0.7, 0, [2e-4, 1e-3]),
+            cand(0, 3, 0.1, 0, [3e-4, 1e-3]),
+            cand(1, 0, 0.5, 1, [2e-4, 1e-3]),
+            cand(1, 2, 0.9, 1, [2e-4, 1e-3]),
+        ];
+        let (bp, bg) = (body(&cp, &lp), body(&cg, &lg));
+        let got = candidate_compliance(&cands, bp, bg, true);
+        let want = reference(&cands, bp, bg);
+        for i in 0..cands.len() {
+            for j in 0..cands.len() {
+                assert_relative_eq!(got[(i, j)], want[(i, j)], max_relative = 1e-13);
+            }
+        }
+        assert_eq!(got, got.transpose());
+        // Without the near field only the interpolated coarse compliances remain.
+        let coarse = candidate_compliance(&cands, bp, bg, false);
+        let bil_only = |i: usize, j: usize| {
+            let s = |c: &DMatrix<f64>, wi: &[(usize, f64)], wj: &[(usize, f64)]| {
+                wi.iter()
+                    .flat_map(|&(a, x)| {
+                        wj.iter()
+                            .map(move |&(b, y)| x * y * (c[(a, b)] + c[(b, a)]) * 0.5)
+                    })
+                    .sum::<f64>()
+            };
+            s(&cp, &cands[i].pinion_weights, &cands[j].pinion_weights)
+                + s(&cg, &cands[i].gear_weights, &cands[j].gear_weights)
+        };
+        assert_relative_eq!(coarse[(0, 4)], bil_only(0, 4), max_relative = 1e-13);
+        assert_relative_eq!(coarse[(2, 1)], bil_only(2, 1), max_relative = 1e-13);
+    }
+}
