@@ -724,6 +724,7 @@ fn solve_position(
                 force_n: f,
                 pressure_pa: p,
                 pinion_tooth: c.pair,
+                grid: c.grid.clone(),
             });
         }
     }

@@ -85,7 +85,7 @@ impl Default for MeshCycleSettings {
 }
 
 /// One loaded contact point of a solved position (for export).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct ContactPointResult {
     /// Position in the pair's frame [m].
     pub point_m: Point3<f64>,
@@ -95,6 +95,9 @@ pub struct ContactPointResult {
     pub pressure_pa: f64,
     /// Pinion tooth index.
     pub pinion_tooth: i32,
+    /// Where the point sits on both bodies' coarse flank grids (its force on grid point a of a
+    /// body is force_n · w_a): what maps the contact back onto the FE bodies.
+    pub grid: CandidateOnGrids,
 }
 
 /// The solution at one mesh position.
@@ -581,6 +584,7 @@ fn solve_position(
                 force_n: f,
                 pressure_pa: p,
                 pinion_tooth: c.pinion_tooth,
+                grid: c.grid.clone(),
             });
         }
     }
