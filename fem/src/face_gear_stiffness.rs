@@ -163,6 +163,21 @@ pub fn face_flank_compliance(
     side: ToothSide,
     teeth: &[i32],
 ) -> Result<FaceFlankCompliance, FemError> {
+    face_flank_compliance_with_loads(drive, body, sector, side, teeth).map(|(c, _)| c)
+}
+
+/// [`face_flank_compliance`] and its patch loads: entry a is the unit normal traction (pressing
+/// into the body) on flank facet a, the load whose response C reads.
+///
+/// # Errors
+/// As [`face_flank_compliance`].
+pub fn face_flank_compliance_with_loads(
+    drive: &FaceGearDrive,
+    body: &FactorizedBody,
+    sector: &crate::mesh::face_gear::FaceGearSectorMesh,
+    side: ToothSide,
+    teeth: &[i32],
+) -> Result<(FaceFlankCompliance, Vec<LoadPoint>), FemError> {
     let n = drive.face_gear.teeth as i32;
     let sname = match side {
         ToothSide::Left => "left",
@@ -227,7 +242,7 @@ pub fn face_flank_compliance(
     }
     let compliance = body.compliance(&points)?;
     let mat = body.material;
-    Ok(FaceFlankCompliance {
+    let fc = FaceFlankCompliance {
         teeth: teeth.to_vec(),
         tooth_count: drive.face_gear.teeth,
         column_radius_m,
@@ -235,7 +250,8 @@ pub fn face_flank_compliance(
         patches,
         compliance_m_per_n: compliance,
         half_space_factor_per_pa: (1.0 - mat.poisson_ratio.powi(2)) / mat.youngs_modulus_pa,
-    })
+    };
+    Ok((fc, points))
 }
 
 /// The loaded flank (the analytic method's default: the pinion drives with its right flank).
@@ -255,70 +271,8 @@ pub fn face_gear_fe_compliance(
     mesh: &crate::mesh::settings::MeshSettings,
     centre: i32,
 ) -> Result<(FlankCompliance, FaceFlankCompliance, FeRunStats), FemError> {
-    use crate::boundary::Constraints;
-    use crate::element::Formulation;
-    use crate::material::Material;
-    let t0 = std::time::Instant::now();
-    let material = Material::new(
-        drive.material.youngs_modulus_pa,
-        drive.material.poisson_ratio,
-    )?;
-    let pin = || -> Result<(FlankCompliance, crate::solve::FactorStats), FemError> {
-        let g = &drive.pinion;
-        let info =
-            crate::mesh::spur::spur_body(g, mesh, centre.rem_euclid(g.teeth as i32) as usize)?;
-        let mut cons = Constraints::free(info.mesh.n_nodes());
-        cons.hold_set(&info.mesh, "hub")?;
-        let fb = FactorizedBody::new(
-            info.mesh.clone(),
-            material,
-            Formulation::Incompatible,
-            &cons,
-            faer::Par::Seq,
-        )?;
-        let half = (mesh.fine_teeth as i32 - 1) / 2;
-        let teeth: Vec<i32> = (centre - half..=centre + half).collect();
-        let fc = crate::contact::flank_fe::spur_flank_compliance(
-            g,
-            &fb,
-            &info,
-            LOADED_SIDE,
-            &teeth,
-            [1, 1],
-        )?;
-        Ok((fc, fb.stats))
-    };
-    let face = || -> Result<(FaceFlankCompliance, crate::solve::FactorStats), FemError> {
-        let n2 = drive.face_gear.teeth as i32;
-        let sec =
-            crate::mesh::face_gear::face_gear_sector(drive, mesh, centre.rem_euclid(n2) as usize)?;
-        let mut cons = Constraints::free(sec.mesh.n_nodes());
-        cons.hold_set(&sec.mesh, "base")?;
-        let fb = FactorizedBody::new(
-            sec.mesh.clone(),
-            material,
-            Formulation::Incompatible,
-            &cons,
-            faer::Par::Seq,
-        )?;
-        let half = (mesh.face_sector_teeth as i32 - 1) / 2;
-        let teeth: Vec<i32> = (centre - half..=centre + half).collect();
-        let fc = face_flank_compliance(drive, &fb, &sec, LOADED_SIDE, &teeth)?;
-        Ok((fc, fb.stats))
-    };
-    let (p, g) = rayon::join(pin, face);
-    let ((pc, ps), (gc, gs)) = (p?, g?);
-    let patches = [pc.compliance_m_per_n.nrows(), gc.compliance_m_per_n.nrows()];
-    Ok((
-        pc,
-        gc,
-        FeRunStats {
-            pinion: ps,
-            gear: gs,
-            patches,
-            compliance_s: t0.elapsed().as_secs_f64(),
-        },
-    ))
+    crate::fe_bodies::face_gear_fe_bodies(drive, mesh, centre)
+        .map(|b| (b.pinion_flank, b.face_flank, b.stats))
 }
 
 /// Settings of the face-gear position loop.
@@ -535,6 +489,7 @@ fn solve_position(
         drive.face_gear.inner_radius_m,
         drive.face_gear.outer_radius_m,
     );
+    let z_top = drive.top_land_z_m();
     let bad = |reason: String| FemError::InvalidContactProblem {
         position: m,
         reason,
@@ -640,7 +595,10 @@ fn solve_position(
                     continue;
                 };
                 let (point, r2, z2) = face_point(k, z, t, h);
-                if r2 < r_in || r2 > r_out {
+                // The shaper's involute generates a surface above the top land too (θ_s below
+                // θ_top(R)); only the flank below it is material, the edge itself is a candidate
+                // of its own below.
+                if r2 < r_in || r2 > r_out || z2 > z_top + 1e-9 {
                     continue;
                 }
                 let pin_w = pinion.weights(k, t, z).ok_or_else(|| {
@@ -672,6 +630,63 @@ fn solve_position(
             }
         }
         group += 1;
+        // The face gear's top edge against this pinion tooth (loaded teeth touch outside the
+        // theoretical path: the face gear's tip on the pinion's lower flank), at radii every
+        // ≈ Δz across the annulus (the pinion axis runs along the face-gear radius), kept
+        // within the gap window and on the pinion's active flank; its own near-field group.
+        let edge = |ph1: f64, radius: f64| {
+            drive
+                .face_top_edge_gap(side, -k, k, ph1, phi2, radius)
+                .ok()
+                .flatten()
+                .filter(|e| e.gap_m.is_finite())
+        };
+        let n_r = ((r_out - r_in) / dz).ceil().max(1.0) as usize;
+        let dr = (r_out - r_in) / n_r as f64;
+        let mut edge_points = 0;
+        for ir in 0..=(if std::env::var("FG_NOEDGE").is_ok() { 0 } else { n_r }) {
+            let radius = r_in + dr * ir as f64;
+            let Some(e) = edge(phi1, radius) else {
+                continue;
+            };
+            let (t1, z1) = (e.pinion_roll_rad, e.pinion_axial_m);
+            if e.gap_m >= settings.gap_window_m || t1 < tf || t1 > ta || z1.abs() > 0.5 * face_b {
+                continue;
+            }
+            let (Some(hp), Some(hm)) = (edge(phi1 + eps, radius), edge(phi1 - eps, radius)) else {
+                continue;
+            };
+            let pin_w = pinion.weights(k, t1, z1).ok_or_else(|| {
+                bad(format!(
+                    "pinion tooth {k} is not in the compliance grid {:?}",
+                    pinion.teeth
+                ))
+            })?;
+            let face_w = face.weights(k, radius, e.edge_point_m.z).ok_or_else(|| {
+                bad(format!(
+                    "face tooth {k} is not in the compliance grid {:?}",
+                    face.teeth
+                ))
+            })?;
+            cands.push(Cand {
+                gap_m: e.gap_m,
+                approach: (hm.gap_m - hp.gap_m) / (2.0 * eps),
+                grid: CandidateOnGrids {
+                    pinion_weights: pin_w,
+                    gear_weights: face_w,
+                    group,
+                    local_m: [0.5 * rb1 * t1 * t1, z1],
+                    patch_m: [du, dr],
+                },
+                point_m: Point3::from(e.edge_point_m),
+                face_radius_m: radius,
+                pair: k,
+            });
+            edge_points += 1;
+        }
+        if edge_points > 0 {
+            group += 1;
+        }
     }
     if cands.is_empty() {
         return Err(bad(format!(

@@ -70,6 +70,7 @@ pub mod element;
 pub mod error;
 pub mod export;
 pub mod face_gear_stiffness;
+pub mod fe_bodies;
 pub mod iso6336;
 pub mod material;
 pub mod mesh;

@@ -40,6 +40,23 @@ pub fn spur_flank_compliance(
     teeth: &[i32],
     group: [usize; 2],
 ) -> Result<FlankCompliance, FemError> {
+    spur_flank_compliance_with_loads(gear, body, info, side, teeth, group).map(|(c, _)| c)
+}
+
+/// [`spur_flank_compliance`] and its patch loads: entry a is the unit normal traction (pressing
+/// into the body) of grid point a, the load whose response C reads, so that a contact's grid
+/// forces g put the load Σ_a g_a·load_a on the body.
+///
+/// # Errors
+/// As [`spur_flank_compliance`].
+pub fn spur_flank_compliance_with_loads(
+    gear: &SpurGearDesign,
+    body: &FactorizedBody,
+    info: &SpurBodyMesh,
+    side: ToothSide,
+    teeth: &[i32],
+    group: [usize; 2],
+) -> Result<(FlankCompliance, Vec<LoadPoint>), FemError> {
     let n = gear.teeth as i32;
     let rb = gear.base_radius_m();
     let side_name = match side {
@@ -107,7 +124,7 @@ pub fn spur_flank_compliance(
     let compliance = body.compliance(&points)?;
     let mat = body.material;
     let (roll_nodes_rad, z_nodes_m) = FlankCompliance::nodes_from_edges(rb, &roll_edges, &z_edges);
-    Ok(FlankCompliance {
+    let fc = FlankCompliance {
         base_radius_m: rb,
         teeth: teeth.to_vec(),
         tooth_count: gear.teeth,
@@ -117,5 +134,6 @@ pub fn spur_flank_compliance(
         z_edges_m: z_edges,
         compliance_m_per_n: compliance,
         half_space_factor_per_pa: (1.0 - mat.poisson_ratio.powi(2)) / mat.youngs_modulus_pa,
-    })
+    };
+    Ok((fc, points))
 }

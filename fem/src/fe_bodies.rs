@@ -1,0 +1,260 @@
+//! The two FE bodies of a mesh-stiffness run kept alive after their compliance: each body's mesh
+//! and Cholesky factor ([`FactorizedBody`]), the patch loads of its coarse flank grid and its
+//! loaded flank facets, so that a solved position's contact forces can be put back on the bodies
+//! ([`crate::position_fields`]).
+//!
+//! [`spur_fe_bodies`] and [`face_gear_fe_bodies`] mesh, hold and factorize both bodies (in
+//! parallel, `rayon::join`) and compute their flank compliances;
+//! [`crate::stiffness_table::spur_fe_compliance`] and
+//! [`crate::face_gear_stiffness::face_gear_fe_compliance`] are the same work with the bodies
+//! dropped. Keeping them holds both factorizations in memory (the nnz of L in
+//! [`FeRunStats`]), so the CLI does it only for `--vtk`.
+//!
+//! Grid index a of a body is the index into [`FeBody::grid_loads`] and into the rows of its
+//! flank compliance C: load a is the unit normal traction on grid patch a pressing into the body
+//! (direction −n, n the patch's outward mean normal), and C[(b, a)] is the displacement along
+//! load b's direction under load a.
+
+use crate::boundary::Constraints;
+use crate::contact::flank_fe::spur_flank_compliance_with_loads;
+use crate::contact::FlankCompliance;
+use crate::element::Formulation;
+use crate::error::FemError;
+use crate::face_gear_stiffness::{
+    face_flank_compliance_with_loads, FaceFlankCompliance, LOADED_SIDE,
+};
+use crate::material::Material;
+use crate::mesh::settings::MeshSettings;
+use crate::mesh::Facet;
+use crate::solve::{FactorizedBody, LoadPoint};
+use crate::stiffness_table::FeRunStats;
+use geometry::{FaceGearDrive, SpurGearDesign, SpurPair, ToothSide};
+
+/// One factorized body with its coarse flank grid's loads.
+#[derive(Debug, Clone)]
+pub struct FeBody {
+    /// Mesh (in the body's own `geometry` frame), constraints and Cholesky factor.
+    pub body: FactorizedBody,
+    /// Grid point a's unit patch load (normal traction into the body, total 1 N).
+    pub grid_loads: Vec<LoadPoint>,
+    /// The loaded flank facets of the grid's teeth (where contact pressure can act).
+    pub flank_facets: Vec<Facet>,
+    /// The tooth index (the body's own numbering, 0..N) of each element.
+    pub element_tooth: Vec<usize>,
+}
+
+/// Both bodies of a spur pair and their flank compliances.
+#[derive(Debug, Clone)]
+pub struct SpurFeBodies {
+    /// The pinion body (hub held; grid on the left flanks).
+    pub pinion: FeBody,
+    /// The gear body (hub held; grid on the [`GEAR_LOADED_FLANK`] flanks).
+    pub gear: FeBody,
+    /// The pinion's coarse flank compliance (grid index = index into `pinion.grid_loads`).
+    pub pinion_flank: FlankCompliance,
+    /// The gear's coarse flank compliance.
+    pub gear_flank: FlankCompliance,
+    /// Sizes and timings.
+    pub stats: FeRunStats,
+}
+
+/// Both bodies of a face-gear drive and their flank compliances.
+#[derive(Debug, Clone)]
+pub struct FaceGearFeBodies {
+    /// The pinion body (hub held; grid on the [`LOADED_SIDE`] flanks).
+    pub pinion: FeBody,
+    /// The face-gear sector (base held; facet grid on the [`LOADED_SIDE`] flanks).
+    pub face_gear: FeBody,
+    /// The pinion's coarse flank compliance.
+    pub pinion_flank: FlankCompliance,
+    /// The face-gear sector's flank compliance.
+    pub face_flank: FaceFlankCompliance,
+    /// Sizes and timings.
+    pub stats: FeRunStats,
+}
+
+/// The gear flank that the pinion's left flank drives, in the gear's own frame: the left one
+/// (the value of `stiffness_table`'s private `GEAR_LOADED_FLANK`, which its test
+/// `mating_flank_touches_at_the_pitch_point` checks on the geometry's poses; the test
+/// `spur_bodies_reproduce_spur_fe_compliance` here checks that both give the same compliance).
+pub const GEAR_LOADED_FLANK: ToothSide = ToothSide::Left;
+
+fn side_name(side: ToothSide) -> &'static str {
+    match side {
+        ToothSide::Left => "left",
+        ToothSide::Right => "right",
+    }
+}
+
+fn flank_facets(
+    body: &FactorizedBody,
+    side: ToothSide,
+    teeth: &[i32],
+    n: u32,
+) -> Result<Vec<Facet>, FemError> {
+    let mut out = Vec::new();
+    for &k in teeth {
+        let km = k.rem_euclid(n as i32);
+        out.extend_from_slice(
+            body.mesh
+                .facet_set(&format!("tooth{km}_{}_flank", side_name(side)))?,
+        );
+    }
+    Ok(out)
+}
+
+/// The tooth of each element from its centroid's polar angle: tooth k centred on the direction
+/// `axis0_rad` + 2πk/N (the face gear's S_2 has tooth 0 on x_2, angle 0).
+fn element_tooth_by_angle(body: &FactorizedBody, n: u32, axis0_rad: f64) -> Vec<usize> {
+    let pitch = 2.0 * std::f64::consts::PI / f64::from(n);
+    let mesh = &body.mesh;
+    mesh.elements
+        .iter()
+        .map(|e| {
+            let c = e
+                .iter()
+                .map(|&i| mesh.nodes_m[i])
+                .sum::<nalgebra::Vector3<f64>>()
+                / 8.0;
+            let a = c.y.atan2(c.x) - axis0_rad;
+            ((a / pitch).round() as i64).rem_euclid(i64::from(n)) as usize
+        })
+        .collect()
+}
+
+/// A spur body centred on tooth `centre` (hub held), factorized, with the flank compliance of
+/// the `side` flanks of the fine teeth centre ± (fine_teeth − 1)/2 at `group`-facet patches.
+fn spur_body_with_grid(
+    g: &SpurGearDesign,
+    mesh: &MeshSettings,
+    material: Material,
+    centre: i32,
+    side: ToothSide,
+    group: [usize; 2],
+) -> Result<(FeBody, FlankCompliance), FemError> {
+    let info = crate::mesh::spur::spur_body(g, mesh, centre.rem_euclid(g.teeth as i32) as usize)?;
+    let mut cons = Constraints::free(info.mesh.n_nodes());
+    cons.hold_set(&info.mesh, "hub")?;
+    let fb = FactorizedBody::new(
+        info.mesh.clone(),
+        material,
+        Formulation::Incompatible,
+        &cons,
+        faer::Par::Seq,
+    )?;
+    let half = (mesh.fine_teeth as i32 - 1) / 2;
+    let teeth: Vec<i32> = (centre - half..=centre + half).collect();
+    let (fc, grid_loads) = spur_flank_compliance_with_loads(g, &fb, &info, side, &teeth, group)?;
+    let flank_facets = flank_facets(&fb, side, &teeth, g.teeth)?;
+    let element_tooth = info.element_tooth.clone();
+    Ok((
+        FeBody {
+            body: fb,
+            grid_loads,
+            flank_facets,
+            element_tooth,
+        },
+        fc,
+    ))
+}
+
+/// Both spur bodies, computed once: mesh ([`crate::mesh::spur::spur_body`]: pinion centred on
+/// tooth 0, gear on tooth N₂ − 1, the tooth that meets pinion tooth 0), hub held, factorized,
+/// flank compliance at `group`-facet patches of the fine teeth's loaded flanks (pinion left,
+/// gear [`GEAR_LOADED_FLANK`]).
+///
+/// # Errors
+/// Meshing, factorization and solve errors.
+pub fn spur_fe_bodies(
+    pair: &SpurPair,
+    mesh: &MeshSettings,
+    group: [usize; 2],
+) -> Result<SpurFeBodies, FemError> {
+    let t0 = std::time::Instant::now();
+    let material = Material::new(pair.material.youngs_modulus_pa, pair.material.poisson_ratio)?;
+    let n2 = pair.gear.teeth as i32;
+    let (p, g) = rayon::join(
+        || spur_body_with_grid(&pair.pinion, mesh, material, 0, ToothSide::Left, group),
+        || spur_body_with_grid(&pair.gear, mesh, material, n2 - 1, GEAR_LOADED_FLANK, group),
+    );
+    let ((pinion, pc), (gear, gc)) = (p?, g?);
+    let stats = FeRunStats {
+        pinion: pinion.body.stats,
+        gear: gear.body.stats,
+        patches: [pc.compliance_m_per_n.nrows(), gc.compliance_m_per_n.nrows()],
+        compliance_s: t0.elapsed().as_secs_f64(),
+    };
+    Ok(SpurFeBodies {
+        pinion,
+        gear,
+        pinion_flank: pc,
+        gear_flank: gc,
+        stats,
+    })
+}
+
+/// Both bodies of a face-gear drive, computed once: the pinion as a spur body centred on tooth
+/// `centre` (hub held, grid on the [`LOADED_SIDE`] flanks of the fine teeth, one facet per
+/// patch) and the face-gear sector ([`crate::mesh::face_gear::face_gear_sector`], centred on
+/// tooth `centre`, base held, its flank facets on the [`LOADED_SIDE`] of the sector's teeth).
+///
+/// # Errors
+/// Meshing, factorization and solve errors.
+pub fn face_gear_fe_bodies(
+    drive: &FaceGearDrive,
+    mesh: &MeshSettings,
+    centre: i32,
+) -> Result<FaceGearFeBodies, FemError> {
+    let t0 = std::time::Instant::now();
+    let material = Material::new(
+        drive.material.youngs_modulus_pa,
+        drive.material.poisson_ratio,
+    )?;
+    let face = || -> Result<(FeBody, FaceFlankCompliance), FemError> {
+        let n2 = drive.face_gear.teeth as i32;
+        let sec =
+            crate::mesh::face_gear::face_gear_sector(drive, mesh, centre.rem_euclid(n2) as usize)?;
+        let mut cons = Constraints::free(sec.mesh.n_nodes());
+        cons.hold_set(&sec.mesh, "base")?;
+        let fb = FactorizedBody::new(
+            sec.mesh.clone(),
+            material,
+            Formulation::Incompatible,
+            &cons,
+            faer::Par::Seq,
+        )?;
+        let half = (mesh.face_sector_teeth as i32 - 1) / 2;
+        let teeth: Vec<i32> = (centre - half..=centre + half).collect();
+        let (fc, grid_loads) =
+            face_flank_compliance_with_loads(drive, &fb, &sec, LOADED_SIDE, &teeth)?;
+        let flank_facets = flank_facets(&fb, LOADED_SIDE, &teeth, drive.face_gear.teeth)?;
+        let element_tooth = element_tooth_by_angle(&fb, drive.face_gear.teeth, 0.0);
+        Ok((
+            FeBody {
+                body: fb,
+                grid_loads,
+                flank_facets,
+                element_tooth,
+            },
+            fc,
+        ))
+    };
+    let (p, g) = rayon::join(
+        || spur_body_with_grid(&drive.pinion, mesh, material, centre, LOADED_SIDE, [1, 1]),
+        face,
+    );
+    let ((pinion, pc), (face_gear, fc)) = (p?, g?);
+    let stats = FeRunStats {
+        pinion: pinion.body.stats,
+        gear: face_gear.body.stats,
+        patches: [pc.compliance_m_per_n.nrows(), fc.compliance_m_per_n.nrows()],
+        compliance_s: t0.elapsed().as_secs_f64(),
+    };
+    Ok(FaceGearFeBodies {
+        pinion,
+        face_gear,
+        pinion_flank: pc,
+        face_flank: fc,
+        stats,
+    })
+}
