@@ -489,7 +489,6 @@ fn solve_position(
         drive.face_gear.inner_radius_m,
         drive.face_gear.outer_radius_m,
     );
-    let z_top = drive.top_land_z_m();
     let bad = |reason: String| FemError::InvalidContactProblem {
         position: m,
         reason,
@@ -595,10 +594,7 @@ fn solve_position(
                     continue;
                 };
                 let (point, r2, z2) = face_point(k, z, t, h);
-                // The shaper's involute generates a surface above the top land too (θ_s below
-                // θ_top(R)); only the flank below it is material, the edge itself is a candidate
-                // of its own below.
-                if r2 < r_in || r2 > r_out || z2 > z_top + 1e-9 {
+                if r2 < r_in || r2 > r_out {
                     continue;
                 }
                 let pin_w = pinion.weights(k, t, z).ok_or_else(|| {
@@ -630,63 +626,6 @@ fn solve_position(
             }
         }
         group += 1;
-        // The face gear's top edge against this pinion tooth (loaded teeth touch outside the
-        // theoretical path: the face gear's tip on the pinion's lower flank), at radii every
-        // ≈ Δz across the annulus (the pinion axis runs along the face-gear radius), kept
-        // within the gap window and on the pinion's active flank; its own near-field group.
-        let edge = |ph1: f64, radius: f64| {
-            drive
-                .face_top_edge_gap(side, -k, k, ph1, phi2, radius)
-                .ok()
-                .flatten()
-                .filter(|e| e.gap_m.is_finite())
-        };
-        let n_r = ((r_out - r_in) / dz).ceil().max(1.0) as usize;
-        let dr = (r_out - r_in) / n_r as f64;
-        let mut edge_points = 0;
-        for ir in 0..=(if std::env::var("FG_NOEDGE").is_ok() { 0 } else { n_r }) {
-            let radius = r_in + dr * ir as f64;
-            let Some(e) = edge(phi1, radius) else {
-                continue;
-            };
-            let (t1, z1) = (e.pinion_roll_rad, e.pinion_axial_m);
-            if e.gap_m >= settings.gap_window_m || t1 < tf || t1 > ta || z1.abs() > 0.5 * face_b {
-                continue;
-            }
-            let (Some(hp), Some(hm)) = (edge(phi1 + eps, radius), edge(phi1 - eps, radius)) else {
-                continue;
-            };
-            let pin_w = pinion.weights(k, t1, z1).ok_or_else(|| {
-                bad(format!(
-                    "pinion tooth {k} is not in the compliance grid {:?}",
-                    pinion.teeth
-                ))
-            })?;
-            let face_w = face.weights(k, radius, e.edge_point_m.z).ok_or_else(|| {
-                bad(format!(
-                    "face tooth {k} is not in the compliance grid {:?}",
-                    face.teeth
-                ))
-            })?;
-            cands.push(Cand {
-                gap_m: e.gap_m,
-                approach: (hm.gap_m - hp.gap_m) / (2.0 * eps),
-                grid: CandidateOnGrids {
-                    pinion_weights: pin_w,
-                    gear_weights: face_w,
-                    group,
-                    local_m: [0.5 * rb1 * t1 * t1, z1],
-                    patch_m: [du, dr],
-                },
-                point_m: Point3::from(e.edge_point_m),
-                face_radius_m: radius,
-                pair: k,
-            });
-            edge_points += 1;
-        }
-        if edge_points > 0 {
-            group += 1;
-        }
     }
     if cands.is_empty() {
         return Err(bad(format!(
