@@ -626,6 +626,63 @@ fn solve_position(
             }
         }
         group += 1;
+        // The face gear's top edge against this pinion tooth (loaded teeth touch outside the
+        // theoretical path: the face gear's tip on the pinion's lower flank), at radii every
+        // ≈ Δz across the annulus (the pinion axis runs along the face-gear radius), kept
+        // within the gap window and on the pinion's active flank; its own near-field group.
+        let edge = |ph1: f64, radius: f64| {
+            drive
+                .face_top_edge_gap(side, -k, k, ph1, phi2, radius)
+                .ok()
+                .flatten()
+                .filter(|e| e.gap_m.is_finite())
+        };
+        let n_r = ((r_out - r_in) / dz).ceil().max(1.0) as usize;
+        let dr = (r_out - r_in) / n_r as f64;
+        let mut edge_points = 0;
+        for ir in 0..=n_r {
+            let radius = r_in + dr * ir as f64;
+            let Some(e) = edge(phi1, radius) else {
+                continue;
+            };
+            let (t1, z1) = (e.pinion_roll_rad, e.pinion_axial_m);
+            if e.gap_m >= settings.gap_window_m || t1 < tf || t1 > ta || z1.abs() > 0.5 * face_b {
+                continue;
+            }
+            let (Some(hp), Some(hm)) = (edge(phi1 + eps, radius), edge(phi1 - eps, radius)) else {
+                continue;
+            };
+            let pin_w = pinion.weights(k, t1, z1).ok_or_else(|| {
+                bad(format!(
+                    "pinion tooth {k} is not in the compliance grid {:?}",
+                    pinion.teeth
+                ))
+            })?;
+            let face_w = face.weights(k, radius, e.edge_point_m.z).ok_or_else(|| {
+                bad(format!(
+                    "face tooth {k} is not in the compliance grid {:?}",
+                    face.teeth
+                ))
+            })?;
+            cands.push(Cand {
+                gap_m: e.gap_m,
+                approach: (hm.gap_m - hp.gap_m) / (2.0 * eps),
+                grid: CandidateOnGrids {
+                    pinion_weights: pin_w,
+                    gear_weights: face_w,
+                    group,
+                    local_m: [0.5 * rb1 * t1 * t1, z1],
+                    patch_m: [du, dr],
+                },
+                point_m: Point3::from(e.edge_point_m),
+                face_radius_m: radius,
+                pair: k,
+            });
+            edge_points += 1;
+        }
+        if edge_points > 0 {
+            group += 1;
+        }
     }
     if cands.is_empty() {
         return Err(bad(format!(
@@ -888,5 +945,40 @@ mod tests {
         approx::assert_relative_eq!(tca1, 0.2053, max_relative = 2e-3);
         // The float moves the loaded centre outward by at least half the TCA's shift.
         assert!(lc1 - lc0 > 0.5 * (tca1 - tca0), "{lc0} -> {lc1}");
+        // Edge contact (issue item 7): over the 32 positions at 400 N·m the leaving pair ends
+        // on the face gear's top edge, so some loaded points are edge points (at the top-land
+        // height, 1e-9 m), all of them at two-pair positions (the single pair runs on the
+        // flanks), and they carry a few per cent of the load there, not all of it.
+        let settings = FaceCycleSettings {
+            pinion_torque_n_m: 400.0,
+            ..FaceCycleSettings::default()
+        };
+        let d = drive(0.0);
+        let res = match face_gear_mesh_cycle(&d, &pc, &fc, &settings, &|| {}) {
+            Ok(r) => r,
+            Err(e) => panic!("{e}"),
+        };
+        let z_top = d.top_land_z_m();
+        let mut edge_positions = 0;
+        for r in &res {
+            let b = &r.base;
+            let total: f64 = b.points.iter().map(|p| p.force_n).sum();
+            let on_edge: f64 = b
+                .points
+                .iter()
+                .filter(|p| (p.point_m.z - z_top).abs() < 1e-9)
+                .map(|p| p.force_n)
+                .sum();
+            if on_edge > 0.0 {
+                edge_positions += 1;
+                assert_eq!(b.pairs_in_contact, 2, "edge load at phase {}", b.mesh_phase);
+                assert!(on_edge < 0.5 * total, "edge {on_edge} N of {total} N");
+            }
+        }
+        eprintln!("edge contact at {edge_positions} of 32 positions");
+        assert!(
+            edge_positions >= 2,
+            "edge contact at {edge_positions} positions"
+        );
     }
 }

@@ -131,28 +131,6 @@ pub struct PositionResult {
     pub points: Vec<ContactPointResult>,
 }
 
-/// Signed distance of a point q (tooth frame, tooth on +y) to the involute of `side` along the
-/// involute's normal (> 0 outside), and the foot's roll; `None` inside the base circle.
-fn involute_distance(
-    gear: &SpurGearDesign,
-    side: ToothSide,
-    q: Vector2<f64>,
-) -> Option<(f64, f64)> {
-    let rb = gear.base_radius_m();
-    let r = q.norm();
-    if r <= rb {
-        return None;
-    }
-    let x = match side {
-        ToothSide::Right => q.x,
-        ToothSide::Left => -q.x,
-    };
-    let theta_q = x.atan2(q.y);
-    let roll = gear.half_thickness_angle_base_rad() - theta_q + (rb / r).acos();
-    let d = (r * r - rb * rb).sqrt() - rb * roll;
-    Some((d, roll))
-}
-
 /// The gear flank that the pinion's left flank drives, in the gear's own frame. The gear's pose
 /// turns its frame by π + π/N₂, so the flank that faces the pinion's left flank is the gear's
 /// left flank (x < 0 in its frame); the test `mating_flank_touches_at_the_pitch_point` checks it
@@ -209,14 +187,18 @@ impl<'a> Spur<'a> {
     fn to_gear_flank(&self, f: &PairFrames, j: i32, x: &Point3<f64>) -> Option<(f64, f64)> {
         let q = f.gear_inv * x;
         let q = rotate(Vector2::new(q.x, q.y), -f64::from(j) * self.gear_pitch);
-        involute_distance(&self.pair.gear, GEAR_LOADED_FLANK, q)
+        self.pair
+            .gear
+            .involute_normal_distance(GEAR_LOADED_FLANK, q)
     }
 
     /// Distance of a pair-frame point to pinion tooth k's loaded (left) flank.
     fn to_pinion_flank(&self, f: &PairFrames, k: i32, x: &Point3<f64>) -> Option<(f64, f64)> {
         let q = f.pinion.inverse() * x;
         let q = rotate(Vector2::new(q.x, q.y), -f64::from(k) * self.pinion_pitch);
-        involute_distance(&self.pair.pinion, ToothSide::Left, q)
+        self.pair
+            .pinion
+            .involute_normal_distance(ToothSide::Left, q)
     }
 
     /// Gap of pinion point (k, t) against gear tooth j with the gear foot roll, at angle φ₁.
@@ -819,32 +801,6 @@ mod tests {
             206e9,
             0.3,
         )
-    }
-
-    #[test]
-    fn involute_distance_is_zero_on_the_flank_and_grows_outside() {
-        let pair = validation_pair();
-        let g = &pair.pinion;
-        for side in [ToothSide::Left, ToothSide::Right] {
-            for t in [0.2, 0.35, 0.5] {
-                let (p, n) = g.involute_point(side, t);
-                let Some((d, roll)) = involute_distance(g, side, p) else {
-                    panic!("outside base")
-                };
-                // On the curve: exact up to round-off of r ~ 0.05 m: 1e-15 m.
-                assert!(
-                    d.abs() < 1e-15 && (roll - t).abs() < 1e-12,
-                    "{side:?} t {t}: d {d}, roll {roll}"
-                );
-                // 10 µm along the outward normal: the distance is 10 µm (the normal line is the
-                // involute's normal, exact).
-                let (d2, roll2) = involute_distance(g, side, p + n * 1e-5).expect("outside base");
-                assert!(
-                    (d2 - 1e-5).abs() < 1e-15 && (roll2 - t).abs() < 1e-10,
-                    "{d2} {roll2}"
-                );
-            }
-        }
     }
 
     /// On the line of centres' symmetric position (φ₁ = φ₂ = 0) the pinion's loaded flank and the

@@ -80,4 +80,6 @@ pub use params::{Design, DesignFile, Material, Misalignment, PairKind};
 pub use shaper::ShaperDesign;
 pub use spur::{ProfilePoint, ProfileRegion, SpurGearDesign, SpurPair, ToothSide};
 pub use surface::{SurfaceRegion, ToothSurface};
-pub use tca::{ContactPathSummary, ContactPoint, GapRoot, GapSample, TcaResult, TcaUnknowns};
+pub use tca::{
+    ContactPathSummary, ContactPoint, GapRoot, GapSample, TcaResult, TcaUnknowns, TopEdgeGap,
+};

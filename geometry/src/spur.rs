@@ -311,6 +311,32 @@ impl SpurGearDesign {
         (q * q - 1.0).sqrt()
     }
 
+    /// Signed distance of a point q (gear frame, tooth on +y) to the involute of `side` along
+    /// the involute's normal through q (> 0 outside the tooth), and the roll t of its foot:
+    ///
+    /// ```text
+    /// t = θ_b − θ_q + acos(r_b/|q|),   d = √(|q|² − r_b²) − r_b·t
+    /// ```
+    ///
+    /// θ_b the half-thickness angle at the base circle, θ_q the polar angle of q from +y toward
+    /// the flank (every normal of an involute is tangent to the base circle, so the foot is
+    /// found in closed form). `None` inside the base circle.
+    pub fn involute_normal_distance(&self, side: ToothSide, q: Vector2<f64>) -> Option<(f64, f64)> {
+        let rb = self.base_radius_m();
+        let r = q.norm();
+        if r <= rb {
+            return None;
+        }
+        let x = match side {
+            ToothSide::Right => q.x,
+            ToothSide::Left => -q.x,
+        };
+        let theta_q = x.atan2(q.y);
+        let roll = self.half_thickness_angle_base_rad() - theta_q + (rb / r).acos();
+        let d = (r * r - rb * rb).sqrt() - rb * roll;
+        Some((d, roll))
+    }
+
     /// The involute point at roll angle `roll_rad` and its outward unit normal, gear frame.
     pub fn involute_point(&self, side: ToothSide, roll_rad: f64) -> (Vector2<f64>, Vector2<f64>) {
         let rb = self.base_radius_m();

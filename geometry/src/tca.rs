@@ -35,7 +35,7 @@
 //! constant and move the contact across the face instead. Aligned, ψ = α and u_s = L; a float δ
 //! alone gives cos ψ = (r_ps − r_p1)·cos α/(r_ps − r_p1 + δ), i.e. u_s = L·(1 + δ/(r_ps − r_p1)).
 
-use nalgebra::{Matrix3, Matrix5, Point3, Vector3, Vector5};
+use nalgebra::{Matrix3, Matrix5, Point3, Vector2, Vector3, Vector5};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -46,6 +46,19 @@ use crate::spur::ToothSide;
 /// The five TCA unknowns: pinion axial position z_1 (m), pinion roll t_1 (rad), shaper axial
 /// parameter u_s (m), shaper roll θ_s (rad), face-gear angle φ2 (rad).
 pub type TcaUnknowns = [f64; 5];
+
+/// The face-gear top edge against the pinion flank ([`FaceGearDrive::face_top_edge_gap`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TopEdgeGap {
+    /// Distance from the pinion flank to the edge along the pinion normal [m], positive apart.
+    pub gap_m: f64,
+    /// Pinion axial coordinate z_1 of the foot on the pinion flank [m].
+    pub pinion_axial_m: f64,
+    /// Pinion roll t_1 of the foot [rad].
+    pub pinion_roll_rad: f64,
+    /// The edge point in the fixed frame S_f [m].
+    pub edge_point_m: Vector3<f64>,
+}
 
 /// A solved [`FaceGearDrive::gap_root`]: the gap and the face-gear flank point it lands on.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -539,7 +552,8 @@ impl FaceGearDrive {
     /// pinion at `phi1_rad` and the face gear at `phi2_rad`: the distance g along the pinion's
     /// outward normal n_1 to the face-gear flank, P_1 + g·n_1 = M_f2·r_2(u_s, θ_s), solved by
     /// Newton's method in (u_s, θ_s, g) with the analytic tangents. Positive: apart.
-    /// `Ok(None)` if the normal line does not meet the generated flank (θ_s outside [0, θ_as]).
+    /// `Ok(None)` if the normal line does not meet the generated flank (θ_s outside [0, θ_as], or
+    /// the point above the top land, where the shaper's involute sweeps no material).
     ///
     /// # Errors
     /// None in practice; solver failures return `Ok(None)`.
@@ -673,7 +687,12 @@ impl FaceGearDrive {
         }
         let fp = self.flank_point(side, u, theta)?;
         let f = p1 + g * nrm - rot_z(phi2, fp.point_m);
-        if f.amax() > 1e-12 || !(0.0..=tas).contains(&theta) {
+        // The shaper's involute also sweeps a surface above the top land (θ_s < θ_top(R)); only
+        // the flank below it is material.
+        if f.amax() > 1e-12
+            || !(0.0..=tas).contains(&theta)
+            || fp.point_m.z > self.top_land_z_m() + 1e-12
+        {
             return None;
         }
         Some(GapRoot {
@@ -681,6 +700,62 @@ impl FaceGearDrive {
             u_s_m: u,
             theta_s_rad: theta,
         })
+    }
+
+    /// The face-gear tooth's top edge against the pinion flank: the edge point at face-gear
+    /// radius R (where the flank of `face_tooth` meets the top land, θ_s = θ_top(R) of
+    /// [`FaceGearDrive::top_roll_at_radius`]) with the face gear at `phi2_rad`, and its distance
+    /// along the pinion's involute normal to the flank of `pinion_tooth` at `phi1_rad` (teeth
+    /// counted as in [`FaceGearDrive::gap_m`]):
+    ///
+    /// ```text
+    /// E = R_z(φ₂ + 2πj/N₂)·r_2(u_s, θ_top(R)),   q = M_f1⁻¹·E,
+    /// E = P_1(q_z, t) + g·n_1(t)                 (t, g from the involute's normal through q)
+    /// ```
+    ///
+    /// Loaded teeth touch there outside the theoretical path (the face gear's tip against the
+    /// pinion's lower flank), as a spur gear's tip edge does. Positive g: apart. `Ok(None)`
+    /// where q lies inside the pinion's base cylinder.
+    ///
+    /// # Errors
+    /// From [`FaceGearDrive::top_roll_at_radius`] and [`FaceGearDrive::flank_point_at_radius`]
+    /// (a radius outside the generated flank).
+    pub fn face_top_edge_gap(
+        &self,
+        side: ToothSide,
+        pinion_tooth: i32,
+        face_tooth: i32,
+        phi1_rad: f64,
+        phi2_rad: f64,
+        radius_m: f64,
+    ) -> Result<Option<TopEdgeGap>> {
+        let n1 = f64::from(self.pinion.teeth);
+        let n2 = f64::from(self.face_gear.teeth);
+        let phi2 = phi2_rad + 2.0 * PI * f64::from(face_tooth) / n2;
+        let theta = self.top_roll_at_radius(radius_m)?;
+        let edge = rot_z(
+            phi2,
+            self.flank_point_at_radius(side, radius_m, theta)?.point_m,
+        );
+        let mate = match side {
+            ToothSide::Right => 0.0,
+            ToothSide::Left => 1.0,
+        };
+        let phi1 = phi1_rad - 2.0 * PI * f64::from(pinion_tooth) / n1;
+        let pose = self.pinion_pose(phi1 - 2.0 * PI * mate / n1);
+        let q = pose.inverse() * Point3::from(edge);
+        let Some((g, roll)) = self
+            .pinion
+            .involute_normal_distance(side, Vector2::new(q.x, q.y))
+        else {
+            return Ok(None);
+        };
+        Ok(Some(TopEdgeGap {
+            gap_m: g,
+            pinion_axial_m: q.z,
+            pinion_roll_rad: roll,
+            edge_point_m: edge,
+        }))
     }
 
     /// The separation field around a contact point: [`FaceGearDrive::gap_m`] at the pinion

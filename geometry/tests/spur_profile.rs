@@ -377,3 +377,31 @@ fn full_round_rack_tip_gives_no_root_segment() {
         max_relative = 1e-12
     );
 }
+
+#[test]
+fn involute_distance_is_zero_on_the_flank_and_grows_outside() {
+    let pair = spur_case();
+    let g = &pair.pinion;
+    for side in [ToothSide::Left, ToothSide::Right] {
+        for t in [0.2, 0.35, 0.5] {
+            let (p, n) = g.involute_point(side, t);
+            let Some((d, roll)) = g.involute_normal_distance(side, p) else {
+                panic!("outside base")
+            };
+            // On the curve: exact up to round-off of r ~ 0.05 m: 1e-15 m.
+            assert!(
+                d.abs() < 1e-15 && (roll - t).abs() < 1e-12,
+                "{side:?} t {t}: d {d}, roll {roll}"
+            );
+            // 10 µm along the outward normal: the distance is 10 µm (the normal line is the
+            // involute's normal, exact).
+            let (d2, roll2) = g
+                .involute_normal_distance(side, p + n * 1e-5)
+                .expect("outside base");
+            assert!(
+                (d2 - 1e-5).abs() < 1e-15 && (roll2 - t).abs() < 1e-10,
+                "{d2} {roll2}"
+            );
+        }
+    }
+}

@@ -347,3 +347,53 @@ fn warm_started_gap_equals_the_cold_one() {
     }
     assert!(warm_used >= 12, "only {warm_used} comparisons had a root");
 }
+
+#[test]
+fn face_top_edge_lies_on_the_pinion_normal_and_closes_at_the_contact_ends() {
+    // The edge point E and its foot on the pinion flank satisfy E = P₁ + g·n₁ exactly (the foot
+    // comes from the involute's closed-form normal, so 1e-12 m), with the edge on the top land
+    // (z₂ = top-land height to 1e-12 m). And at a contact of the TCA path the face gear's top
+    // edge stands apart from the pinion flank everywhere (no interpenetration of the unloaded
+    // drive): g > −1e-9 m over the whole face width, for every pair and position sampled.
+    let d = drive(&[]);
+    let side = ToothSide::Right;
+    let r = d.tca(side, 8, 1, 3).unwrap();
+    let (r_in, r_out) = (d.face_gear.inner_radius_m, d.face_gear.outer_radius_m);
+    let mut checked = 0;
+    let mut g_min = f64::INFINITY;
+    for c in &r.points {
+        for k in -2..=2 {
+            for i in 0..=10 {
+                let radius = r_in + (r_out - r_in) * f64::from(i) / 10.0;
+                let Some(e) = d
+                    .face_top_edge_gap(side, -k, k, c.phi1_rad, c.phi2_rad, radius)
+                    .unwrap()
+                else {
+                    continue;
+                };
+                let phi1 = c.phi1_rad + 2.0 * std::f64::consts::PI * f64::from(k) / 25.0;
+                let (p1, n1) = d.pinion_point_f(side, phi1, e.pinion_axial_m, e.pinion_roll_rad);
+                assert!(
+                    (p1 + n1 * e.gap_m - e.edge_point_m).norm() < 1e-12,
+                    "E ≠ P₁ + g·n₁ at R {radius}, pair {k}"
+                );
+                assert!((e.edge_point_m.z - d.top_land_z_m()).abs() < 1e-12);
+                assert_relative_eq!(e.edge_point_m.xy().norm(), radius, max_relative = 1e-12);
+                let on_flank = e.pinion_roll_rad >= d.pinion.form_roll_rad()
+                    && e.pinion_roll_rad <= d.pinion.tip_roll_rad()
+                    && e.pinion_axial_m.abs() <= 0.5 * d.pinion.face_width_m;
+                if on_flank {
+                    g_min = g_min.min(e.gap_m);
+                    assert!(
+                        e.gap_m > -1e-9,
+                        "edge penetrates the pinion by {} m",
+                        -e.gap_m
+                    );
+                }
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 100, "only {checked} edge points");
+    assert!(g_min.is_finite(), "no edge point faces the pinion flank");
+}
