@@ -40,7 +40,7 @@ use crate::contact::{
     ContactSettings, FlankCompliance,
 };
 use crate::error::FemError;
-use geometry::spur::{SpurGearDesign, SpurPair, ToothSide};
+use geometry::spur::{SpurPair, ToothSide};
 
 pub use dynamics::StiffnessTable;
 
@@ -635,50 +635,8 @@ pub fn spur_fe_compliance(
     mesh: &crate::mesh::settings::MeshSettings,
     group: [usize; 2],
 ) -> Result<(FlankCompliance, FlankCompliance, FeRunStats), FemError> {
-    use crate::boundary::Constraints;
-    use crate::element::Formulation;
-    use crate::material::Material;
-    use crate::mesh::spur::spur_body;
-    use crate::solve::FactorizedBody;
-    let t0 = std::time::Instant::now();
-    let material = Material::new(pair.material.youngs_modulus_pa, pair.material.poisson_ratio)?;
-    let half = (mesh.fine_teeth as i32 - 1) / 2;
-    let n2 = pair.gear.teeth as i32;
-    let body = |g: &SpurGearDesign,
-                centre: i32,
-                side: ToothSide|
-     -> Result<(FlankCompliance, crate::solve::FactorStats), FemError> {
-        let info = spur_body(g, mesh, centre.rem_euclid(g.teeth as i32) as usize)?;
-        let mut cons = Constraints::free(info.mesh.n_nodes());
-        cons.hold_set(&info.mesh, "hub")?;
-        let fb = FactorizedBody::new(
-            info.mesh.clone(),
-            material,
-            Formulation::Incompatible,
-            &cons,
-            faer::Par::Seq,
-        )?;
-        let teeth: Vec<i32> = (centre - half..=centre + half).collect();
-        let fc =
-            crate::contact::flank_fe::spur_flank_compliance(g, &fb, &info, side, &teeth, group)?;
-        Ok((fc, fb.stats))
-    };
-    let (p, g) = rayon::join(
-        || body(&pair.pinion, 0, ToothSide::Left),
-        || body(&pair.gear, n2 - 1, GEAR_LOADED_FLANK),
-    );
-    let ((pc, ps), (gc, gs)) = (p?, g?);
-    let patches = [pc.compliance_m_per_n.nrows(), gc.compliance_m_per_n.nrows()];
-    Ok((
-        pc,
-        gc,
-        FeRunStats {
-            pinion: ps,
-            gear: gs,
-            patches,
-            compliance_s: t0.elapsed().as_secs_f64(),
-        },
-    ))
+    crate::fe_bodies::spur_fe_bodies(pair, mesh, group)
+        .map(|b| (b.pinion_flank, b.gear_flank, b.stats))
 }
 
 /// The stiffness table of a solved cycle: `mesh_phase`, `k_mesh_n_per_m`, `static_te_m` (the
@@ -761,6 +719,7 @@ pub fn cycle_table(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use geometry::spur::SpurGearDesign;
     use geometry::Material;
 
     fn validation_pair() -> SpurPair {
