@@ -1,0 +1,530 @@
+//! The FE fields of a solved mesh position: each body's displacement under its contact forces
+//! and a nodal contact pressure on its loaded flank, written as VTK files (one per body per
+//! position, nodes placed in the assembled frame) with ParaView `.vtk.series` files that animate
+//! the mesh cycle.
+//!
+//! # From the contact solution to the body loads
+//!
+//! A loaded contact point i with force f_i [N] sits on a body's coarse flank grid with weights
+//! w_ia ([`crate::contact::CandidateOnGrids`]); grid point a's load is the unit normal traction
+//! on its patch pressing into the body ([`crate::fe_bodies::FeBody::grid_loads`]: node weights
+//! v_an, Σ_n v_an = 1, direction d_a = −n_a). The body load and its displacement are
+//!
+//! ```text
+//! g_a = Σ_i f_i · w_ia                         (grid force, N)
+//! F_n = Σ_a g_a · v_an · d_a                   (nodal force vector, N)
+//! u   = K_ff⁻¹ F                               (FactorizedBody::displacement, held dofs 0)
+//! ```
+//!
+//! so the normal displacements read at the grid loads, Σ_n v_an d_a·u_n, are C·g with C the
+//! flank compliance the contact was solved with (its coarse FE part: the analytic near-field
+//! correction of [`crate::contact::candidate_compliance`] is a local half-space term that has no
+//! FE field, so the displacement field shows the bodies' bending, shear and base rotation and
+//! the patch-scale flattening, not the Hertzian indentation below the patch scale).
+//!
+//! # Nodal contact pressure
+//!
+//! The normal contact force of node n is f_n = Σ_a g_a·v_an (Σ_n f_n = Σ_a g_a = Σ_i f_i, the
+//! position's total normal force, because Σ_a w_ia = 1 and Σ_n v_an = 1). Its tributary flank
+//! area is the consistent area of the loaded flank facets F (the flank sets of the grid's
+//! teeth), and the nodal pressure is their ratio:
+//!
+//! ```text
+//! A_n = Σ_{facets e ∈ F ∋ n} ∫_e N_n dA        (2×2 Gauss, exact on the bilinear facet)
+//! p_n = f_n / A_n   (A_n > 0),   p_n = 0 off the loaded flanks
+//! ```
+//!
+//! A uniform pressure p over the flank gives p_n = p exactly (its consistent nodal forces are
+//! p·A_n). The nodal pressure is the patch-averaged one of the coarse grid, so it is lower than
+//! the peak Hertz pressure `max_contact_pressure_pa` of the table, which the contact solution
+//! resolves on its fine candidate patches.
+//!
+//! # Frames of the written files
+//!
+//! Spur pair: the pair frame of `geometry::spur` (pinion centre at the origin, gear centre at
+//! (0, a, 0)), pinion nodes by `pinion_pose(φ₁)`, gear nodes by `gear_pose(φ₂)`, φ₂ = φ₁·N₁/N₂.
+//! Face-gear drive: S_f of `geometry`, pinion nodes by `FaceGearDrive::pinion_pose(φ₁)` (the
+//! float and every misalignment of the drive included), face-gear nodes (S_2) turned by φ₂
+//! about z (the face gear held where the position loop holds it, [`face_gear_held_angle_rad`]).
+//! Displacements are written in the same assembled frame (rotated with the body).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use rayon::prelude::*;
+
+use crate::error::FemError;
+use crate::export::{write_atomic, write_vtk, VtkFields};
+use crate::face_gear_stiffness::LOADED_SIDE;
+use crate::fe_bodies::{FaceGearFeBodies, FeBody, SpurFeBodies};
+use crate::mesh::HexMesh;
+use crate::solve::LoadPoint;
+use crate::stiffness_table::{ContactPointResult, PositionResult};
+use geometry::{FaceGearDrive, SpurPair, ToothSide};
+
+/// Which member's grid weights of a contact point to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Member {
+    /// The pinion ([`crate::contact::CandidateOnGrids::pinion_weights`]).
+    Pinion,
+    /// The gear or face gear ([`crate::contact::CandidateOnGrids::gear_weights`]).
+    Gear,
+}
+
+/// One body's fields at one position (in the body's own frame).
+#[derive(Debug, Clone)]
+pub struct BodyField {
+    /// g_a: the contact force on each grid point [N].
+    pub grid_force_n: Vec<f64>,
+    /// u_n: nodal displacement [m].
+    pub displacement_m: Vec<Vector3<f64>>,
+    /// f_n: nodal normal contact force [N].
+    pub nodal_force_n: Vec<f64>,
+    /// F_n: nodal contact force vector [N].
+    pub nodal_force_vector_n: Vec<Vector3<f64>>,
+    /// p_n = f_n / A_n: nodal contact pressure [Pa].
+    pub contact_pressure_pa: Vec<f64>,
+}
+
+/// g_a = Σ_i f_i·w_ia over the loaded points on `member`'s grid of `n_grid` points.
+///
+/// # Errors
+/// [`FemError::InvalidContactProblem`] if a weight names a grid point beyond `n_grid`;
+/// [`FemError::NonFinite`] for a non-finite force or weight.
+pub fn grid_forces(
+    points: &[ContactPointResult],
+    member: Member,
+    n_grid: usize,
+    position: usize,
+) -> Result<Vec<f64>, FemError> {
+    let mut g = vec![0.0; n_grid];
+    for p in points {
+        let w = match member {
+            Member::Pinion => &p.grid.pinion_weights,
+            Member::Gear => &p.grid.gear_weights,
+        };
+        for &(a, wa) in w {
+            let v = p.force_n * wa;
+            if !v.is_finite() {
+                return Err(FemError::NonFinite {
+                    what: "contact force on a grid point",
+                    value: v,
+                });
+            }
+            let slot = g
+                .get_mut(a)
+                .ok_or_else(|| FemError::InvalidContactProblem {
+                    position,
+                    reason: format!("grid point {a} beyond the body's {n_grid} grid loads"),
+                })?;
+            *slot += v;
+        }
+    }
+    Ok(g)
+}
+
+/// A_n: each node's consistent area on the body's loaded flank facets [m²] (0 off them).
+pub fn tributary_area_m2(body: &FeBody) -> Vec<f64> {
+    let mesh = &body.body.mesh;
+    let mut a = vec![0.0; mesh.n_nodes()];
+    for &f in &body.flank_facets {
+        let (nrm, area) = mesh.facet_normal_area(f);
+        for (n, w) in LoadPoint::facet_uniform(mesh, f, nrm).weights {
+            a[n] += w * area;
+        }
+    }
+    a
+}
+
+/// The normal displacement read at each grid load, Σ_n v_an·d_a·u_n [m] (as
+/// [`crate::solve::FactorizedBody::compliance`] reads it).
+pub fn grid_normal_displacement_m(body: &FeBody, displacement_m: &[Vector3<f64>]) -> Vec<f64> {
+    body.grid_loads
+        .iter()
+        .map(|p| {
+            p.weights
+                .iter()
+                .map(|&(n, w)| w * p.direction.dot(&displacement_m[n]))
+                .sum()
+        })
+        .collect()
+}
+
+/// The body's fields under grid forces `grid_force_n` (the module's equations), with the
+/// tributary areas of [`tributary_area_m2`].
+///
+/// # Errors
+/// [`FemError::InvalidContactProblem`] if the length of `grid_force_n` is not the body's grid
+/// size or a node carries force with no flank area (a broken grid); the displacement solve's
+/// errors.
+pub fn body_field(
+    body: &FeBody,
+    grid_force_n: &[f64],
+    tributary_m2: &[f64],
+    position: usize,
+) -> Result<BodyField, FemError> {
+    let bad = |reason: String| FemError::InvalidContactProblem { position, reason };
+    if grid_force_n.len() != body.grid_loads.len() {
+        return Err(bad(format!(
+            "{} grid forces for {} grid loads",
+            grid_force_n.len(),
+            body.grid_loads.len()
+        )));
+    }
+    let nn = body.body.mesh.n_nodes();
+    let mut f = vec![0.0; nn];
+    let mut fv = vec![Vector3::zeros(); nn];
+    let mut loads: Vec<(LoadPoint, f64)> = Vec::new();
+    for (p, &g) in body.grid_loads.iter().zip(grid_force_n) {
+        if g == 0.0 {
+            continue;
+        }
+        for &(n, w) in &p.weights {
+            f[n] += g * w;
+            fv[n] += p.direction * (g * w);
+        }
+        loads.push((p.clone(), g));
+    }
+    let displacement_m = if loads.is_empty() {
+        vec![Vector3::zeros(); nn]
+    } else {
+        body.body.displacement(&loads)?
+    };
+    let mut pressure = vec![0.0; nn];
+    for n in 0..nn {
+        if f[n] != 0.0 {
+            if tributary_m2[n] <= 0.0 {
+                return Err(bad(format!(
+                    "node {n} carries {} N of contact force but has no loaded-flank area",
+                    f[n]
+                )));
+            }
+            pressure[n] = f[n] / tributary_m2[n];
+        }
+    }
+    Ok(BodyField {
+        grid_force_n: grid_force_n.to_vec(),
+        displacement_m,
+        nodal_force_n: f,
+        nodal_force_vector_n: fv,
+        contact_pressure_pa: pressure,
+    })
+}
+
+/// The moment of the nodal contact forces about the body's own z axis, Σ_n (x_n × F_n)·ẑ [N·m].
+pub fn axial_moment_n_m(body: &FeBody, field: &BodyField) -> f64 {
+    body.body
+        .mesh
+        .nodes_m
+        .iter()
+        .zip(&field.nodal_force_vector_n)
+        .map(|(x, f)| x.x * f.y - x.y * f.x)
+        .sum()
+}
+
+/// Writes one body's fields as a VTK unstructured grid with its nodes (and displacements) moved
+/// by `pose` into the assembled frame: point data `displacement_m`, `contact_pressure_pa`,
+/// `contact_force_n` (f_n), cell data `tooth` (the body's tooth index of each element).
+///
+/// # Errors
+/// As [`crate::export::write_vtk`].
+pub fn write_body_vtk(
+    path: &Path,
+    body: &FeBody,
+    field: &BodyField,
+    pose: &Isometry3<f64>,
+    title: &str,
+) -> Result<(), FemError> {
+    let mesh = &body.body.mesh;
+    let placed = HexMesh {
+        nodes_m: mesh
+            .nodes_m
+            .iter()
+            .map(|x| (pose * Point3::from(*x)).coords)
+            .collect(),
+        elements: mesh.elements.clone(),
+        node_sets: Default::default(),
+        facet_sets: Default::default(),
+    };
+    let u: Vec<Vector3<f64>> = field
+        .displacement_m
+        .iter()
+        .map(|u| pose.rotation * u)
+        .collect();
+    let tooth: Vec<f64> = body.element_tooth.iter().map(|&t| t as f64).collect();
+    let fields = VtkFields {
+        point_vectors: vec![("displacement_m", &u)],
+        point_scalars: vec![
+            ("contact_pressure_pa", &field.contact_pressure_pa),
+            ("contact_force_n", &field.nodal_force_n),
+        ],
+        cell_scalars: vec![("tooth", &tooth)],
+    };
+    write_vtk(path, &placed, title, &fields)
+}
+
+/// A ParaView file series (`.vtk.series`, JSON): `files` = (file name relative to the series
+/// file, time); ParaView reads it as one time-dependent data set.
+///
+/// # Errors
+/// [`FemError::NonFinite`] for a non-finite time, [`FemError::Io`].
+pub fn write_vtk_series(path: &Path, files: &[(String, f64)]) -> Result<(), FemError> {
+    let mut s = String::from("{\n  \"file-series-version\" : \"1.0\",\n  \"files\" : [\n");
+    for (i, (name, t)) in files.iter().enumerate() {
+        if !t.is_finite() {
+            return Err(FemError::NonFinite {
+                what: "vtk series time",
+                value: *t,
+            });
+        }
+        let name: String = name.chars().filter(|c| *c != '"' && *c != '\\').collect();
+        let _ = write!(s, "    {{ \"name\" : \"{name}\", \"time\" : {t:.9} }}");
+        s.push_str(if i + 1 < files.len() { ",\n" } else { "\n" });
+    }
+    s.push_str("  ]\n}\n");
+    write_atomic(path, &s)
+}
+
+/// What one position's fields carry, for checks and the summary line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PositionFieldSummary {
+    /// Position index m.
+    pub position: usize,
+    /// Σ_i f_i of the contact solution [N].
+    pub total_normal_force_n: f64,
+    /// Σ_n f_n on the pinion and on the gear / face gear [N].
+    pub nodal_force_n: [f64; 2],
+    /// Moment of the pinion's nodal contact forces about its own axis [N·m].
+    pub pinion_moment_n_m: f64,
+    /// Largest nodal pressure on the pinion and on the gear / face gear [Pa].
+    pub max_nodal_pressure_pa: [f64; 2],
+    /// Largest displacement magnitude on the pinion and on the gear / face gear [m].
+    pub max_displacement_m: [f64; 2],
+}
+
+/// The file names written for a series of positions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WrittenFields {
+    /// The per-position summaries, in position order.
+    pub positions: Vec<PositionFieldSummary>,
+    /// Every file written (VTK files and series), in no particular order.
+    pub files: Vec<PathBuf>,
+}
+
+/// The two bodies' poses (own frame → assembled frame) at a solved position.
+type PosesAt<'a> = dyn Fn(&PositionResult) -> Result<[Isometry3<f64>; 2], FemError> + Sync + 'a;
+
+struct Member2<'a> {
+    name: &'static str,
+    body: &'a FeBody,
+    member: Member,
+    tributary_m2: Vec<f64>,
+}
+
+fn write_cycle(
+    dir: &Path,
+    members: [Member2<'_>; 2],
+    frame: &str,
+    results: &[PositionResult],
+    poses: &PosesAt<'_>,
+    progress: &(dyn Fn() + Sync),
+) -> Result<WrittenFields, FemError> {
+    std::fs::create_dir_all(dir).map_err(|source| FemError::Io {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    let n_pos = results.len();
+    let per: Vec<(PositionFieldSummary, Vec<PathBuf>)> = results
+        .par_iter()
+        .map(|r| {
+            let pose = poses(r)?;
+            let total: f64 = r.points.iter().map(|p| p.force_n).sum();
+            let mut s = PositionFieldSummary {
+                position: r.position,
+                total_normal_force_n: total,
+                nodal_force_n: [0.0; 2],
+                pinion_moment_n_m: 0.0,
+                max_nodal_pressure_pa: [0.0; 2],
+                max_displacement_m: [0.0; 2],
+            };
+            let mut files = Vec::new();
+            for (k, m) in members.iter().enumerate() {
+                let g = grid_forces(&r.points, m.member, m.body.grid_loads.len(), r.position)?;
+                let field = body_field(m.body, &g, &m.tributary_m2, r.position)?;
+                s.nodal_force_n[k] = field.nodal_force_n.iter().sum();
+                s.max_nodal_pressure_pa[k] = field
+                    .contact_pressure_pa
+                    .iter()
+                    .fold(0.0, |a: f64, &p| a.max(p));
+                s.max_displacement_m[k] = field
+                    .displacement_m
+                    .iter()
+                    .fold(0.0, |a: f64, u| a.max(u.norm()));
+                if m.member == Member::Pinion {
+                    s.pinion_moment_n_m = axial_moment_n_m(m.body, &field);
+                }
+                let title = format!(
+                    "facegear {} at position {} of {n_pos}, mesh phase {:.6}, pinion angle {:.9} rad; frame: {frame}; units: points and displacement_m in m, contact_pressure_pa in Pa, contact_force_n in N (nodal normal contact force), cell tooth = tooth index",
+                    m.name, r.position, r.mesh_phase, r.pinion_angle_rad
+                );
+                let path = dir.join(format!("{}_{:03}.vtk", m.name, r.position));
+                write_body_vtk(&path, m.body, &field, &pose[k], &title)?;
+                files.push(path);
+            }
+            progress();
+            Ok((s, files))
+        })
+        .collect::<Result<_, FemError>>()?;
+    let mut out = WrittenFields {
+        positions: Vec::with_capacity(n_pos),
+        files: Vec::new(),
+    };
+    for (s, f) in per {
+        out.positions.push(s);
+        out.files.extend(f);
+    }
+    for m in &members {
+        let list: Vec<(String, f64)> = results
+            .iter()
+            .map(|r| (format!("{}_{:03}.vtk", m.name, r.position), r.mesh_phase))
+            .collect();
+        let path = dir.join(format!("{}.vtk.series", m.name));
+        write_vtk_series(&path, &list)?;
+        out.files.push(path);
+    }
+    Ok(out)
+}
+
+/// Writes `pinion_NNN.vtk` and `gear_NNN.vtk` for every solved spur position into `dir` (in
+/// parallel over the positions, `progress` called after each) and `pinion.vtk.series`,
+/// `gear.vtk.series`; nodes in the pair frame (module doc).
+///
+/// # Errors
+/// [`FemError::Geometry`] for the gear's pose, the field and writing errors.
+pub fn write_spur_fields(
+    dir: &Path,
+    bodies: &SpurFeBodies,
+    pair: &SpurPair,
+    results: &[PositionResult],
+    progress: &(dyn Fn() + Sync),
+) -> Result<WrittenFields, FemError> {
+    let poses = |r: &PositionResult| -> Result<[Isometry3<f64>; 2], FemError> {
+        let phi1 = r.pinion_angle_rad;
+        let gear = pair
+            .gear_pose(phi1 / pair.ratio())
+            .map_err(|e| FemError::Geometry(e.to_string()))?;
+        Ok([pair.pinion_pose(phi1), gear])
+    };
+    write_cycle(
+        dir,
+        [
+            Member2 {
+                name: "pinion",
+                body: &bodies.pinion,
+                member: Member::Pinion,
+                tributary_m2: tributary_area_m2(&bodies.pinion),
+            },
+            Member2 {
+                name: "gear",
+                body: &bodies.gear,
+                member: Member::Gear,
+                tributary_m2: tributary_area_m2(&bodies.gear),
+            },
+        ],
+        "spur pair frame (pinion centre at the origin, gear centre at (0, a, 0), z the axes)",
+        results,
+        &poses,
+        progress,
+    )
+}
+
+/// The face-gear angle φ₂ [rad] at which the face-gear position loop holds the face gear at
+/// pinion angle `phi1_rad`: the TCA angle of the first pair to touch, min_k (φ₂,k − 2πk/N₂) over
+/// the pairs k ≥ 0 whose φ₁ + k·2π/N₁ lies in the engagement interval `(ea, eb)` of the
+/// [`LOADED_SIDE`] and whose contact is active (max for a left flank) — step 1 of
+/// [`crate::face_gear_stiffness`].
+///
+/// # Errors
+/// [`FemError::Geometry`] if no pair is in active contact.
+pub fn face_gear_held_angle_rad(
+    drive: &FaceGearDrive,
+    (ea, eb): (f64, f64),
+    phi1_rad: f64,
+) -> Result<f64, FemError> {
+    let side = LOADED_SIDE;
+    let pitch1 = 2.0 * std::f64::consts::PI / f64::from(drive.pinion.teeth);
+    let n2 = f64::from(drive.face_gear.teeth);
+    let kmax = ((eb - ea) / pitch1).ceil() as i32 + 1;
+    let mut best: Option<f64> = None;
+    for k in 0..=kmax {
+        let phi1k = phi1_rad + pitch1 * f64::from(k);
+        if phi1k < ea - 1e-12 || phi1k > eb + 1e-12 {
+            continue;
+        }
+        let Ok(c) = drive.solve_contact(side, phi1k, None, None) else {
+            continue;
+        };
+        if !c.active {
+            continue;
+        }
+        let v = c.phi2_rad - 2.0 * std::f64::consts::PI * f64::from(k) / n2;
+        best = Some(match (best, side) {
+            (None, _) => v,
+            (Some(b), ToothSide::Right) => b.min(v),
+            (Some(b), ToothSide::Left) => b.max(v),
+        });
+    }
+    best.ok_or_else(|| {
+        FemError::Geometry(format!(
+            "no tooth pair in active contact at φ₁ = {phi1_rad} rad"
+        ))
+    })
+}
+
+/// Writes `pinion_NNN.vtk` and `face_gear_NNN.vtk` for every solved face-gear position of
+/// `drive` (its float included) into `dir`, and their `.vtk.series`; nodes in S_f (module doc).
+///
+/// # Errors
+/// [`FemError::Geometry`] if the engagement interval or the held face-gear angle is not found,
+/// the field and writing errors.
+pub fn write_face_gear_fields(
+    dir: &Path,
+    bodies: &FaceGearFeBodies,
+    drive: &FaceGearDrive,
+    results: &[PositionResult],
+    progress: &(dyn Fn() + Sync),
+) -> Result<WrittenFields, FemError> {
+    let interval = drive
+        .engagement_interval(LOADED_SIDE)
+        .map_err(|e| FemError::Geometry(e.to_string()))?;
+    let poses = |r: &PositionResult| -> Result<[Isometry3<f64>; 2], FemError> {
+        let phi2 = face_gear_held_angle_rad(drive, interval, r.pinion_angle_rad)?;
+        let face = Isometry3::from_parts(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), phi2),
+        );
+        Ok([drive.pinion_pose(r.pinion_angle_rad), face])
+    };
+    write_cycle(
+        dir,
+        [
+            Member2 {
+                name: "pinion",
+                body: &bodies.pinion,
+                member: Member::Pinion,
+                tributary_m2: tributary_area_m2(&bodies.pinion),
+            },
+            Member2 {
+                name: "face_gear",
+                body: &bodies.face_gear,
+                member: Member::Gear,
+                tributary_m2: tributary_area_m2(&bodies.face_gear),
+            },
+        ],
+        "S_f of geometry (face gear turned by phi2 about z_f, pinion by pinion_pose with the float)",
+        results,
+        &poses,
+        progress,
+    )
+}
