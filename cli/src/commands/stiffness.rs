@@ -51,8 +51,11 @@ pub struct StiffnessArgs {
     /// Method.
     #[arg(long, value_enum, default_value = "fe")]
     pub method: StiffnessMethod,
-    /// Write the loaded contact points with force and pressure at each position (VTK polydata)
-    /// into this folder.
+    /// Write, for ParaView, into this folder: both FE meshes at every position (placed where
+    /// they mesh) with their displacement and nodal contact pressure (`pinion_NNN.vtk`,
+    /// `gear_NNN.vtk` or `face_gear_NNN.vtk`), the loaded contact points with force and
+    /// pressure (`contact_NNN.vtk`), and one `.vtk.series` per set (time = mesh phase).
+    /// Keeps both factorizations in memory during the position loop.
     #[arg(long)]
     pub vtk: Option<PathBuf>,
     /// Output stiffness table (CSV).
@@ -167,7 +170,46 @@ fn write_points_vtk(dir: &Path, results: &[PositionResult]) -> Result<()> {
             s.as_bytes(),
         )?;
     }
+    let series: Vec<(String, f64)> = results
+        .iter()
+        .map(|r| (format!("contact_{:03}.vtk", r.position), r.mesh_phase))
+        .collect();
+    fem::position_fields::write_vtk_series(&dir.join("contact.vtk.series"), &series)?;
     Ok(())
+}
+
+/// Prints what `--vtk` wrote: file count, total size, time, and the largest nodal pressure and
+/// displacement over the cycle.
+fn report_fields(dir: &Path, written: &fem::position_fields::WrittenFields, seconds: f64) {
+    let bytes: u64 = written
+        .files
+        .iter()
+        .filter_map(|f| std::fs::metadata(f).ok())
+        .map(|m| m.len())
+        .sum();
+    let max_p = written
+        .positions
+        .iter()
+        .flat_map(|p| p.max_nodal_pressure_pa)
+        .fold(0.0, f64::max);
+    let max_u = written
+        .positions
+        .iter()
+        .flat_map(|p| p.max_displacement_m)
+        .fold(0.0, f64::max);
+    let series = written
+        .files
+        .iter()
+        .filter(|f| f.to_string_lossy().ends_with(".vtk.series"))
+        .count();
+    println!(
+        "VTK: {} mesh files and {series} series, {:.1} MB, {seconds:.1} s → {} (largest nodal contact pressure {:.0} MPa, largest displacement {:.1} µm; open the .vtk.series files in ParaView)",
+        written.files.len() - series,
+        bytes as f64 / 1e6,
+        dir.display(),
+        max_p * 1e-6,
+        max_u * 1e6
+    );
 }
 
 /// Runs `facegear stiffness`.
@@ -213,8 +255,21 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
                 .with_context(|| format!("[fem] of {cfg_name}"))?;
             let t0 = std::time::Instant::now();
             eprintln!("FE compliance of both bodies (computed once)…");
-            let (pc, gc, stats) = spur_fe_compliance(pair, &mesh, [1, 1])
-                .with_context(|| format!("FE compliance of {cfg_name}"))?;
+            // --vtk keeps both factorized bodies for the fields; without it they are dropped.
+            let (kept, bare) = if args.vtk.is_some() {
+                let b = fem::fe_bodies::spur_fe_bodies(pair, &mesh, [1, 1])
+                    .with_context(|| format!("FE compliance of {cfg_name}"))?;
+                (Some(b), None)
+            } else {
+                let c = spur_fe_compliance(pair, &mesh, [1, 1])
+                    .with_context(|| format!("FE compliance of {cfg_name}"))?;
+                (None, Some(c))
+            };
+            let (pc, gc, stats) = match (&kept, &bare) {
+                (Some(b), _) => (&b.pinion_flank, &b.gear_flank, b.stats),
+                (None, Some(c)) => (&c.0, &c.1, c.2),
+                (None, None) => bail!("no FE compliance computed for {cfg_name}"),
+            };
             let settings = MeshCycleSettings {
                 positions,
                 pinion_torque_n_m: torque,
@@ -224,8 +279,8 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
             let tick = || bar.inc(1);
             let res = spur_mesh_cycle_with_progress(
                 pair,
-                &pc,
-                &gc,
+                pc,
+                gc,
                 pair.material.youngs_modulus_pa,
                 pair.material.poisson_ratio,
                 &settings,
@@ -259,8 +314,18 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
                 "spur pair, FE contact",
                 Some((iso.single_stiffness_n_per_m, iso.mesh_stiffness_n_per_m)),
             )?;
-            if let Some(dir) = &args.vtk {
+            if let (Some(dir), Some(bodies)) = (&args.vtk, &kept) {
                 write_points_vtk(dir, &res)?;
+                let tv = std::time::Instant::now();
+                let bar = crate::progress::bar(positions as u64, "VTK fields");
+                let tick = || bar.inc(1);
+                let written =
+                    fem::position_fields::write_spur_fields(dir, bodies, pair, &res, &tick)
+                        .with_context(|| {
+                            format!("writing the VTK fields into {}", dir.display())
+                        })?;
+                bar.finish_and_clear();
+                report_fields(dir, &written, tv.elapsed().as_secs_f64());
             }
             let single: Vec<f64> = res
                 .iter()
@@ -377,8 +442,21 @@ fn face_gear_fe(
     eprintln!(
         "FE compliance of the pinion and the face-gear sector (computed once for every float)…"
     );
-    let (pc, fc, stats) = face_gear_fe_compliance(drive, &mesh, 1)
-        .with_context(|| format!("FE compliance of {cfg_name}"))?;
+    // --vtk keeps both factorized bodies for the fields; without it they are dropped.
+    let (kept, bare) = if args.vtk.is_some() {
+        let b = fem::fe_bodies::face_gear_fe_bodies(drive, &mesh, 1)
+            .with_context(|| format!("FE compliance of {cfg_name}"))?;
+        (Some(b), None)
+    } else {
+        let c = face_gear_fe_compliance(drive, &mesh, 1)
+            .with_context(|| format!("FE compliance of {cfg_name}"))?;
+        (None, Some(c))
+    };
+    let (pc, fc, stats) = match (&kept, &bare) {
+        (Some(b), _) => (&b.pinion_flank, &b.face_flank, b.stats),
+        (None, Some(c)) => (&c.0, &c.1, c.2),
+        (None, None) => bail!("no FE compliance computed for {cfg_name}"),
+    };
     let settings = FaceCycleSettings {
         positions,
         pinion_torque_n_m: torque,
@@ -390,7 +468,7 @@ fn face_gear_fe(
         d.misalignment.float_offset_m = f_mm * 1e-3;
         let bar = crate::progress::bar(positions as u64, "positions");
         let tick = || bar.inc(1);
-        let res = face_gear_mesh_cycle(&d, &pc, &fc, &settings, &tick).with_context(|| {
+        let res = face_gear_mesh_cycle(&d, pc, fc, &settings, &tick).with_context(|| {
             format!("FE face-gear contact cycle of {cfg_name}, float {f_mm} mm")
         })?;
         bar.finish_and_clear();
@@ -419,6 +497,18 @@ fn face_gear_fe(
                 dir.clone()
             };
             write_points_vtk(&sub, &base)?;
+            if let Some(bodies) = &kept {
+                let tv = std::time::Instant::now();
+                let bar = crate::progress::bar(positions as u64, "VTK fields");
+                let tick = || bar.inc(1);
+                let written =
+                    fem::position_fields::write_face_gear_fields(&sub, bodies, &d, &base, &tick)
+                        .with_context(|| {
+                            format!("writing the VTK fields into {}", sub.display())
+                        })?;
+                bar.finish_and_clear();
+                report_fields(&sub, &written, tv.elapsed().as_secs_f64());
+            }
         }
         let lc = res.iter().map(|r| r.load_centre_radius_m).sum::<f64>() / res.len() as f64;
         println!("float {f_mm:.3} mm: mean k_m {:.4e} N/m, mean load centre radius {lc:.5} m ({:.1} s) → {}", table.mean_k_mesh_n_per_m(), t0.elapsed().as_secs_f64(), out.display());
