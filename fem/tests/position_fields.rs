@@ -168,6 +168,26 @@ fn flank_mesh_size_m(body: &FeBody) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Bound on a contact point's distance to the plane of the nearest flank facet [m] (see the
+/// placement checks).
+const SAG_BOUND_M: f64 = 1e-4;
+
+/// Distance [m] from x to the plane of the body's loaded-flank facet whose centre is nearest to
+/// x, with the facet's nodes at `placed` (the positions read back from the VTK file).
+fn distance_to_flank_m(placed: &[Vector3<f64>], body: &FeBody, x: &Vector3<f64>) -> f64 {
+    let mut best = (f64::INFINITY, f64::INFINITY);
+    for &f in &body.flank_facets {
+        let n = body.body.mesh.facet_nodes(f).map(|i| placed[i]);
+        let c = (n[0] + n[1] + n[2] + n[3]) * 0.25;
+        let d = (x - c).norm();
+        if d < best.0 {
+            let normal = (n[2] - n[0]).cross(&(n[3] - n[1])).normalize();
+            best = (d, normal.dot(&(x - c)).abs());
+        }
+    }
+    best.1
+}
+
 /// The checks every position of both drives must pass; returns the largest relative
 /// consistency error and the pinion moment of each position.
 fn check_position(
@@ -347,6 +367,12 @@ fn spur_fields_are_the_solved_contact_and_parse_back() {
                 d < h,
                 "nearest node {d} m from the contact, mesh size {h} m"
             );
+            // Sharper: the point lies on the body's faceted flank, off the plane of its
+            // nearest facet by the unloaded gap (µm) plus the facet's chord sag (h²/(8ρ), ρ ≳
+            // 5 mm: ≲ 0.1 mm for these facets); a wrong pose or tooth misses by millimetres.
+            let off = distance_to_flank_m(&v.points, b, &x);
+            eprintln!("position {}: {off:.2e} m off the flank", r.position);
+            assert!(off < SAG_BOUND_M, "{off} m off the flank");
         }
     }
     // The series lists every position with its mesh phase.
@@ -446,6 +472,12 @@ fn face_gear_fields_are_the_solved_contact_and_parse_back() {
                 d < h,
                 "nearest node {d} m from the contact, mesh size {h} m"
             );
+            // Sharper: the point lies on the body's faceted flank, off the plane of its
+            // nearest facet by the unloaded gap (µm) plus the facet's chord sag (h²/(8ρ), ρ ≳
+            // 5 mm: ≲ 0.1 mm for these facets); a wrong pose or tooth misses by millimetres.
+            let off = distance_to_flank_m(&v.points, b, &x);
+            eprintln!("position {}: {off:.2e} m off the flank", r.position);
+            assert!(off < SAG_BOUND_M, "{off} m off the flank");
         }
     }
     eprintln!("total {:.1} s", t0.elapsed().as_secs_f64());
