@@ -46,7 +46,9 @@
 //! Face-gear drive: S_f of `geometry`, pinion nodes by `FaceGearDrive::pinion_pose(φ₁)` (the
 //! float and every misalignment of the drive included), face-gear nodes (S_2) turned by φ₂
 //! about z (the face gear held where the position loop holds it, [`face_gear_held_angle_rad`]).
-//! Displacements are written in the same assembled frame (rotated with the body).
+//! Displacements are written in the same assembled frame (rotated with the body); they are
+//! relative to the held hub (pinion, spur gear) or base (face gear): the pinion's rigid loaded
+//! rotation θ − θ₀ is the contact problem's unknown, not an FE displacement.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
