@@ -482,3 +482,57 @@ fn face_gear_fields_are_the_solved_contact_and_parse_back() {
     }
     eprintln!("total {:.1} s", t0.elapsed().as_secs_f64());
 }
+
+/// The nodal pressure's definition on a closed form: a uniform pressure p over every grid
+/// patch (grid force g_a = p·A_a, A_a the patch's area) must read p_n = p at every node of the
+/// loaded flanks, because the patches tile exactly the flank facets whose consistent areas make
+/// the tributary areas (Σ_a A_a·v_an = A_n). Both drives' grids are one facet per patch here.
+#[test]
+fn uniform_patch_pressure_reads_back_exactly_at_the_nodes() {
+    let (pair, mesh) = spur_pair();
+    let spur = match spur_fe_bodies(&pair, &mesh, [1, 1]) {
+        Ok(b) => b,
+        Err(e) => panic!("{e}"),
+    };
+    let (drive, fmesh) = face_drive();
+    let face = match face_gear_fe_bodies(&drive, &fmesh, 1) {
+        Ok(b) => b,
+        Err(e) => panic!("{e}"),
+    };
+    let p = 1.0e8; // Pa
+    for body in [&spur.pinion, &spur.gear, &face.pinion, &face.face_gear] {
+        let m = &body.body.mesh;
+        // A_a: the area of the flank facet whose nodes the patch load spreads over.
+        let area_of = |lp: &fem::solve::LoadPoint| -> f64 {
+            let mut nodes: Vec<usize> = lp.weights.iter().map(|w| w.0).collect();
+            nodes.sort_unstable();
+            let f = body
+                .flank_facets
+                .iter()
+                .find(|&&f| {
+                    let mut n = m.facet_nodes(f).to_vec();
+                    n.sort_unstable();
+                    n == nodes
+                })
+                .expect("each patch is one flank facet");
+            m.facet_normal_area(*f).1
+        };
+        let g: Vec<f64> = body.grid_loads.iter().map(|lp| p * area_of(lp)).collect();
+        assert_eq!(g.len(), body.flank_facets.len());
+        let area = tributary_area_m2(body);
+        let field = match body_field(body, &g, &area, 0) {
+            Ok(f) => f,
+            Err(e) => panic!("{e}"),
+        };
+        let on_flank = area.iter().filter(|&&a| a > 0.0).count();
+        assert!(on_flank > 100, "{on_flank} flank nodes");
+        for (n, &a) in area.iter().enumerate() {
+            if a > 0.0 {
+                // Sums of ≤ 4 facet contributions in another order: round-off, 1e-12.
+                assert_relative_eq!(field.contact_pressure_pa[n], p, max_relative = 1e-12);
+            } else {
+                assert_eq!(field.contact_pressure_pa[n], 0.0);
+            }
+        }
+    }
+}
