@@ -856,20 +856,25 @@ mod tests {
         assert!((6..=8).contains(&two), "{two} positions with two pairs");
     }
 
-    /// The spur validation case with the FE compliance of the colleague's whole-body meshes at
-    /// the default density (8 positions to keep the test short; the compliance dominates):
-    /// equilibrium and complementarity to 1e-8 at every position, zero unloaded TE, and the mean
-    /// k_m within the 20 % of ISO 6336-1 Method B c_γα·b = 3.90e8 N/m (measured: −1.5 %
-    /// at 20 positions).
+    /// The spur validation case with the FE compliance of whole bodies at the mesh of
+    /// `examples/spur-validation.toml` (8 positions to keep the test short; the compliance
+    /// dominates): equilibrium and complementarity to 1e-8 at every position, zero unloaded TE,
+    /// and the mean k_m within the 20 % of ISO 6336-1 Method B c_γα·b = 3.90e8 N/m
+    /// (measured: −2.3 % at 20 positions).
     #[test]
     fn fe_spur_cycle_against_iso() {
         let pair = validation_pair();
-        let mesh = crate::mesh::settings::MeshSettings::default();
+        let text = include_str!("../../examples/spur-validation.toml");
+        let mesh = match crate::mesh::settings::MeshSettings::from_toml_str(text) {
+            Ok(m) => m,
+            Err(e) => panic!("{e}"),
+        };
         let (pc, gc, stats) = match spur_fe_compliance(&pair, &mesh, [1, 1]) {
             Ok(v) => v,
             Err(e) => panic!("{e}"),
         };
-        assert_eq!(stats.patches, [320, 320]);
+        // 5 fine teeth × (10 profile × 6 axial) flank facets on each body.
+        assert_eq!(stats.patches, [300, 300]);
         let settings = MeshCycleSettings {
             positions: 8,
             ..MeshCycleSettings::default()

@@ -20,22 +20,24 @@
 //! face_radial_elements = 10     # face gear: elements from the inner to the outer radius
 //! face_rim_depth_modules = 2.5  # face gear: rim depth below the root, in modules
 //! ```
-//! The defaults are sized on the spur validation case (m = 4 mm, z = 25/40, b = 20 mm, whole
-//! bodies): 68 445 + 100 035 dofs, 20 positions of `facegear stiffness` in 15 s wall on the
-//! 2 shared cores, 0.6 GB peak. Mean mesh stiffness against refinement (measured):
+//! The defaults are the coarsest mesh we use: on the spur validation case (m = 4 mm, z = 25/40,
+//! b = 20 mm, whole bodies) 68 445 + 100 035 dofs, mean mesh stiffness against refinement
+//! (measured, `examples/spur_stiffness.rs`):
 //!
 //! ```text
 //! counts × 0.5 (12k + 18k dofs)     4.0138e8 N/m   +4.5 %
 //! default       (68k + 100k dofs)   3.8415e8 N/m    0
-//! counts × 1.5  (233k + 343k dofs)  3.7900e8 N/m   −1.3 %  (149 s, 3.6 GB)
+//! counts × 1.5  (233k + 343k dofs)  3.7900e8 N/m   −1.3 %
+//! counts × 2    (490k + 713k dofs)  3.7602e8 N/m   −2.1 %
 //! face width × 2 only               3.8346e8 N/m   −0.2 %
 //! tooth counts × 2 only             3.8056e8 N/m   −0.9 %
 //! rim and root counts × 2 only      3.8077e8 N/m   −0.9 %
 //! ```
-//! The face width is the least sensitive direction. A finer setting for production runs:
-//! face_width 6, rim 8 (grading 1.3), lower fillet 3, root land 3, half width 5, flank 10,
-//! fillet 4: 102k + 153k dofs, 19 s, 3.8091e8 N/m, and −1.0 % more at its own × 1.5
-//! (322k + 474k dofs, 168 s, 5.2 GB).
+//! The face width is the least sensitive direction, the tooth and the rim the most, so
+//! `examples/spur-validation.toml` sets a finer mesh there and a coarser one across the face:
+//! face width 6, rim 8 (grading 1.3), lower fillet 3, root land 3, half width 5, flank 10,
+//! fillet 4 (102k + 153k dofs): 3.8091e8 N/m, −0.98 % at its own × 1.5 and −1.54 % at × 2
+//! (647k + 943k dofs). The observed order is about 0.6 in the element size for both meshes.
 //!
 //! Every key is optional; other `[fem]` keys (positions, contact settings) are read elsewhere and
 //! ignored here.
