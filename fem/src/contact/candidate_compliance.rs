@@ -51,7 +51,11 @@ pub struct BodyGridCompliance<'a> {
     pub half_space_factor_per_pa: f64,
 }
 
-/// W·C·Wᵀ for the candidates `rows`, with the grid index mapped by `map` before it reads C.
+/// Up to four (grid index, weight) pairs, padded with zero weights: bilinear interpolation
+/// touches at most four grid points, and a fixed length lets the inner loops unroll.
+type Weights4 = [(usize, f64); 4];
+
+/// W·C·Wᵀ for the candidates' `weights`, with the grid index mapped by `map` before it reads C.
 fn sandwich(
     c: &DMatrix<f64>,
     weights: &[&[(usize, f64)]],
@@ -69,22 +73,52 @@ fn sandwich(
         .iter()
         .map(|w| w.iter().map(|&(a, x)| (at(map(a)), x)).collect())
         .collect();
+    // Bilinear weights: at most four per candidate, padded for the unrolled loop below.
+    let four: Option<Vec<Weights4>> = compressed
+        .iter()
+        .map(|w| {
+            (w.len() <= 4).then(|| {
+                let mut out = [(0, 0.0); 4];
+                out[..w.len()].copy_from_slice(w);
+                out
+            })
+        })
+        .collect();
     let m = used.len();
     let c_used = DMatrix::from_fn(m, m, |a, b| c[(used[a], used[b])]);
-    // T = C_UU·Wᵀ, column j = Σ_b w_jb C_UU[:, b].
-    let mut t = DMatrix::zeros(m, n);
-    for (j, w) in compressed.iter().enumerate() {
-        let mut col = t.column_mut(j);
+    let cu = c_used.as_slice();
+    // T = C_UU·Wᵀ (column j = Σ_b w_jb C_UU[:, b]), stored column by column.
+    let mut t = vec![0.0; m * n];
+    for (col, w) in t.chunks_exact_mut(m).zip(&compressed) {
         for &(b, y) in w {
-            col.axpy(y, &c_used.column(b), 1.0);
+            if y != 0.0 {
+                for (tv, cv) in col.iter_mut().zip(&cu[b * m..(b + 1) * m]) {
+                    *tv += y * cv;
+                }
+            }
         }
     }
-    DMatrix::from_fn(n, n, |i, j| {
-        compressed[i]
-            .iter()
-            .map(|&(a, x)| x * t[(a, j)])
-            .sum::<f64>()
-    })
+    // (W·T)[i, j] = Σ_a w_ia T[a, j].
+    let mut out = DMatrix::zeros(n, n);
+    for (j, col) in out.as_mut_slice().chunks_exact_mut(n).enumerate() {
+        let tj = &t[j * m..(j + 1) * m];
+        match &four {
+            Some(four) => {
+                for (v, w) in col.iter_mut().zip(four) {
+                    *v = w[0].1 * tj[w[0].0]
+                        + w[1].1 * tj[w[1].0]
+                        + w[2].1 * tj[w[2].0]
+                        + w[3].1 * tj[w[3].0];
+                }
+            }
+            None => {
+                for (v, w) in col.iter_mut().zip(&compressed) {
+                    *v = w.iter().map(|&(a, x)| x * tj[a]).sum();
+                }
+            }
+        }
+    }
+    out
 }
 
 /// The symmetric compliance C [m/N] of the candidates (the equation of the module), with the
@@ -256,6 +290,12 @@ mod tests {
             cand(1, 0, 0.5, 1, [2e-4, 1e-3]),
             cand(1, 2, 0.9, 1, [2e-4, 1e-3]),
         ];
+        // One candidate with five weights takes the general (not bilinear) path.
+        let mut wide = cand(1, 1, 0.4, 1, [2e-4, 1e-3]);
+        wide.pinion_weights
+            .extend([(9, 0.1), (10, 0.05), (11, 0.05)]);
+        let mut cands = cands;
+        cands.push(wide);
         let (bp, bg) = (body(&cp, &lp), body(&cg, &lg));
         let got = candidate_compliance(&cands, bp, bg, true);
         let want = reference(&cands, bp, bg);
