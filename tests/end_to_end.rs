@@ -259,10 +259,10 @@ fn spur_fe_chain_on_a_coarse_mesh() {
         100.0 * rel
     );
     // The band: the 20 % between the FE and ISO's empirical Method B, which fem's
-    // `fe_spur_cycle_against_iso` meets at −1.5 % on the default mesh (20 positions). Halving the
-    // element counts (C3D8I bricks stay accurate in bending at two elements through the tooth's
-    // half thickness) and sampling 8 positions moves the mean by a few per cent; measured here:
-    // +4.8 % (4.088e8 against 3.899e8 N/m).
+    // `fe_spur_cycle_against_iso` meets at −2.3 % on the case's own mesh (20 positions). About
+    // half the library's default counts (C3D8I bricks stay accurate in bending at two elements
+    // through the tooth's half thickness) and sampling 8 positions moves the mean by a few per
+    // cent; measured here: +4.8 % (4.088e8 against 3.899e8 N/m).
     assert!(
         rel.abs() <= 0.20,
         "mean k_m {k_mean:.4e} vs ISO {:.4e}: {:+.1} %",
