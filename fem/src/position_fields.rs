@@ -5,7 +5,7 @@
 //!
 //! # From the contact solution to the body loads
 //!
-//! A loaded contact point i with force f_i [N] sits on a body's coarse flank grid with weights
+//! A loaded contact point i with force f_i (N) sits on a body's coarse flank grid with weights
 //! w_ia ([`crate::contact::CandidateOnGrids`]); grid point a's load is the unit normal traction
 //! on its patch pressing into the body ([`crate::fe_bodies::FeBody::grid_loads`]: node weights
 //! v_an, Σ_n v_an = 1, direction d_a = −n_a). The body load and its displacement are
@@ -77,15 +77,15 @@ pub enum Member {
 /// One body's fields at one position (in the body's own frame).
 #[derive(Debug, Clone)]
 pub struct BodyField {
-    /// g_a: the contact force on each grid point [N].
+    /// g_a: the contact force on each grid point (N).
     pub grid_force_n: Vec<f64>,
-    /// u_n: nodal displacement [m].
+    /// u_n: nodal displacement (m).
     pub displacement_m: Vec<Vector3<f64>>,
-    /// f_n: nodal normal contact force [N].
+    /// f_n: nodal normal contact force (N).
     pub nodal_force_n: Vec<f64>,
-    /// F_n: nodal contact force vector [N].
+    /// F_n: nodal contact force vector (N).
     pub nodal_force_vector_n: Vec<Vector3<f64>>,
-    /// p_n = f_n / A_n: nodal contact pressure [Pa].
+    /// p_n = f_n / A_n: nodal contact pressure (Pa).
     pub contact_pressure_pa: Vec<f64>,
 }
 
@@ -126,7 +126,7 @@ pub fn grid_forces(
     Ok(g)
 }
 
-/// A_n: each node's consistent area on the body's loaded flank facets [m²] (0 off them).
+/// A_n: each node's consistent area on the body's loaded flank facets (m²) (0 off them).
 pub fn tributary_area_m2(body: &FeBody) -> Vec<f64> {
     let mesh = &body.body.mesh;
     let mut a = vec![0.0; mesh.n_nodes()];
@@ -139,7 +139,7 @@ pub fn tributary_area_m2(body: &FeBody) -> Vec<f64> {
     a
 }
 
-/// The normal displacement read at each grid load, Σ_n v_an·d_a·u_n [m] (as
+/// The normal displacement read at each grid load, Σ_n v_an·d_a·u_n (m) (as
 /// [`crate::solve::FactorizedBody::compliance`] reads it).
 pub fn grid_normal_displacement_m(body: &FeBody, displacement_m: &[Vector3<f64>]) -> Vec<f64> {
     body.grid_loads
@@ -214,7 +214,7 @@ pub fn body_field(
     })
 }
 
-/// The moment of the nodal contact forces about the body's own z axis, Σ_n (x_n × F_n)·ẑ [N·m].
+/// The moment of the nodal contact forces about the body's own z axis, Σ_n (x_n × F_n)·ẑ (N·m).
 pub fn axial_moment_n_m(body: &FeBody, field: &BodyField) -> f64 {
     body.body
         .mesh
@@ -293,15 +293,15 @@ pub fn write_vtk_series(path: &Path, files: &[(String, f64)]) -> Result<(), FemE
 pub struct PositionFieldSummary {
     /// Position index m.
     pub position: usize,
-    /// Σ_i f_i of the contact solution [N].
+    /// Σ_i f_i of the contact solution (N).
     pub total_normal_force_n: f64,
-    /// Σ_n f_n on the pinion and on the gear / face gear [N].
+    /// Σ_n f_n on the pinion and on the gear / face gear (N).
     pub nodal_force_n: [f64; 2],
-    /// Moment of the pinion's nodal contact forces about its own axis [N·m].
+    /// Moment of the pinion's nodal contact forces about its own axis (N·m).
     pub pinion_moment_n_m: f64,
-    /// Largest nodal pressure on the pinion and on the gear / face gear [Pa].
+    /// Largest nodal pressure on the pinion and on the gear / face gear (Pa).
     pub max_nodal_pressure_pa: [f64; 2],
-    /// Largest displacement magnitude on the pinion and on the gear / face gear [m].
+    /// Largest displacement magnitude on the pinion and on the gear / face gear (m).
     pub max_displacement_m: [f64; 2],
 }
 
@@ -441,7 +441,7 @@ pub fn write_spur_fields(
     )
 }
 
-/// The face-gear angle φ₂ [rad] at which the face-gear position loop holds the face gear at
+/// The face-gear angle φ₂ (rad) at which the face-gear position loop holds the face gear at
 /// pinion angle `phi1_rad`: the TCA angle of the first pair to touch, min_k (φ₂,k − 2πk/N₂) over
 /// the pairs k ≥ 0 whose φ₁ + k·2π/N₁ lies in the engagement interval `(ea, eb)` of the
 /// [`LOADED_SIDE`] and whose contact is active (max for a left flank) — step 1 of
