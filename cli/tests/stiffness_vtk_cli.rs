@@ -154,3 +154,64 @@ fn stiffness_vtk_writes_both_meshes_with_fields_at_every_position() {
     }
     assert!(vtk.join("contact.vtk.series").exists());
 }
+
+/// The face-gear drive with two floats: one subfolder per float, each with the pinion's and
+/// the face-gear sector's meshes at every position and their series.
+#[test]
+fn stiffness_vtk_writes_one_folder_per_float_for_the_face_gear() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let text =
+        std::fs::read_to_string(root().join("examples/seed-helicopter.toml")).expect("example");
+    let mut value: toml::Value = toml::from_str(&text).expect("example parses");
+    let fem = value
+        .get_mut("fem")
+        .and_then(|v| v.as_table_mut())
+        .expect("[fem]");
+    // Half the default counts: the same code path in seconds.
+    for (k, v) in [
+        ("positions", 2),
+        ("face_width_elements", 4),
+        ("rim_elements", 3),
+        ("tooth_half_width_elements", 2),
+        ("flank_elements", 4),
+        ("face_radial_elements", 5),
+    ] {
+        fem.insert(k.to_string(), v.into());
+    }
+    let cfg = tmp.path().join("coarse-seed.toml");
+    std::fs::write(&cfg, toml::to_string(&value).expect("serializes")).expect("config");
+    let vtk = tmp.path().join("vtk");
+    let o = facegear(&[
+        "stiffness",
+        "--config",
+        s(&cfg),
+        "--float-mm",
+        "0,0.1",
+        "--vtk",
+        s(&vtk),
+        "--out",
+        s(&tmp.path().join("k.csv")),
+    ]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{}\n{stdout}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for sub in ["float0.00mm", "float0.10mm"] {
+        let d = vtk.join(sub);
+        for body in ["pinion", "face_gear"] {
+            assert!(
+                d.join(format!("{body}.vtk.series")).exists(),
+                "{sub} {body}"
+            );
+            for m in 0..2 {
+                let (np, nc, arrays) = parse_counts(&d.join(format!("{body}_{m:03}.vtk")));
+                assert!(np > 100 && nc > 50, "{np} points, {nc} cells");
+                assert_eq!(arrays[0], ("displacement_m".to_string(), np));
+                assert_eq!(arrays[1], ("contact_pressure_pa".to_string(), np));
+            }
+        }
+        assert!(d.join("contact_001.vtk").exists());
+    }
+}
