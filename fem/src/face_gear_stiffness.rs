@@ -561,6 +561,23 @@ fn solve_position(
         let q = p + nrm * g;
         (Point3::from(p), q.xy().norm(), q.z)
     };
+    // Pair k's weights on both bodies' grids: pinion point (roll t, axial z), face point (R, z₂).
+    type Weights = Vec<(usize, f64)>;
+    let grid_weights =
+        |k: i32, t: f64, z: f64, r2: f64, z2: f64| -> Result<(Weights, Weights), FemError> {
+            let missing = |body: &str, teeth: &[i32]| {
+                bad(format!(
+                    "{body} tooth {k} is not in the compliance grid {teeth:?}"
+                ))
+            };
+            let pin_w = pinion
+                .weights(k, t, z)
+                .ok_or_else(|| missing("pinion", &pinion.teeth))?;
+            let face_w = face
+                .weights(k, r2, z2)
+                .ok_or_else(|| missing("face", &face.teeth))?;
+            Ok((pin_w, face_w))
+        };
     let mut cands: Vec<Cand> = Vec::new();
     let mut group = 0usize;
     let mut pair_tca: Vec<(i32, f64)> = Vec::new();
@@ -597,18 +614,7 @@ fn solve_position(
                 if r2 < r_in || r2 > r_out {
                     continue;
                 }
-                let pin_w = pinion.weights(k, t, z).ok_or_else(|| {
-                    bad(format!(
-                        "pinion tooth {k} is not in the compliance grid {:?}",
-                        pinion.teeth
-                    ))
-                })?;
-                let face_w = face.weights(k, r2, z2).ok_or_else(|| {
-                    bad(format!(
-                        "face tooth {k} is not in the compliance grid {:?}",
-                        face.teeth
-                    ))
-                })?;
+                let (pin_w, face_w) = grid_weights(k, t, z, r2, z2)?;
                 cands.push(Cand {
                     gap_m: h,
                     approach: (hm - hp) / (2.0 * eps),
@@ -652,18 +658,7 @@ fn solve_position(
             let (Some(hp), Some(hm)) = (edge(phi1 + eps, radius), edge(phi1 - eps, radius)) else {
                 continue;
             };
-            let pin_w = pinion.weights(k, t1, z1).ok_or_else(|| {
-                bad(format!(
-                    "pinion tooth {k} is not in the compliance grid {:?}",
-                    pinion.teeth
-                ))
-            })?;
-            let face_w = face.weights(k, radius, e.edge_point_m.z).ok_or_else(|| {
-                bad(format!(
-                    "face tooth {k} is not in the compliance grid {:?}",
-                    face.teeth
-                ))
-            })?;
+            let (pin_w, face_w) = grid_weights(k, t1, z1, radius, e.edge_point_m.z)?;
             cands.push(Cand {
                 gap_m: e.gap_m,
                 approach: (hm.gap_m - hp.gap_m) / (2.0 * eps),
