@@ -326,6 +326,9 @@ pub struct FacePositionResult {
     pub tca_radius_m: f64,
     /// Axial strip spacing Δz [m].
     pub strip_spacing_m: f64,
+    /// The face-gear angle φ₂ at which the position holds the face gear [rad]: the TCA angle of
+    /// the first pair to touch (what places the face gear in S_f, e.g. for the VTK fields).
+    pub face_gear_angle_rad: f64,
 }
 
 struct Cand {
@@ -757,6 +760,7 @@ fn solve_position(
         load_centre_radius_m: frad / fsum,
         tca_radius_m: tca_radius_m.1 / tca_radius_m.0,
         strip_spacing_m: dz,
+        face_gear_angle_rad: phi2,
     })
 }
 

@@ -73,10 +73,10 @@ pub struct FaceGearFeBodies {
     pub stats: FeRunStats,
 }
 
-/// The gear flank that the pinion's left flank drives, in the gear's own frame: the left one
-/// (the value of `stiffness_table`'s private `GEAR_LOADED_FLANK`, which its test
-/// `mating_flank_touches_at_the_pitch_point` checks on the geometry's poses; the test
-/// `spur_bodies_reproduce_spur_fe_compliance` here checks that both give the same compliance).
+/// The gear flank that the pinion's left flank drives, in the gear's own frame. The gear's pose
+/// turns its frame by π + π/N₂, so the flank that faces the pinion's left flank is the gear's
+/// left flank (x < 0 in its frame); `stiffness_table`'s test
+/// `mating_flank_touches_at_the_pitch_point` checks it on the geometry's poses.
 pub const GEAR_LOADED_FLANK: ToothSide = ToothSide::Left;
 
 fn side_name(side: ToothSide) -> &'static str {

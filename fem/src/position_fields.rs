@@ -45,7 +45,8 @@
 //! (0, a, 0)), pinion nodes by `pinion_pose(φ₁)`, gear nodes by `gear_pose(φ₂)`, φ₂ = φ₁·N₁/N₂.
 //! Face-gear drive: S_f of `geometry`, pinion nodes by `FaceGearDrive::pinion_pose(φ₁)` (the
 //! float and every misalignment of the drive included), face-gear nodes (S_2) turned by φ₂
-//! about z (the face gear held where the position loop holds it, [`face_gear_held_angle_rad`]).
+//! about z (the face gear held where the position loop holds it,
+//! [`FacePositionResult::face_gear_angle_rad`]).
 //! Displacements are written in the same assembled frame (rotated with the body); they are
 //! relative to the held hub (pinion, spur gear) or base (face gear): the pinion's rigid loaded
 //! rotation θ − θ₀ is the contact problem's unknown, not an FE displacement.
@@ -58,12 +59,12 @@ use rayon::prelude::*;
 
 use crate::error::FemError;
 use crate::export::{write_atomic, write_vtk, VtkFields};
-use crate::face_gear_stiffness::LOADED_SIDE;
+use crate::face_gear_stiffness::FacePositionResult;
 use crate::fe_bodies::{FaceGearFeBodies, FeBody, SpurFeBodies};
 use crate::mesh::HexMesh;
 use crate::solve::LoadPoint;
 use crate::stiffness_table::{ContactPointResult, PositionResult};
-use geometry::{FaceGearDrive, SpurPair, ToothSide};
+use geometry::{FaceGearDrive, SpurPair};
 
 /// Which member's grid weights of a contact point to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -441,67 +442,32 @@ pub fn write_spur_fields(
     )
 }
 
-/// The face-gear angle φ₂ (rad) at which the face-gear position loop holds the face gear at
-/// pinion angle `phi1_rad`: the TCA angle of the first pair to touch, min_k (φ₂,k − 2πk/N₂) over
-/// the pairs k ≥ 0 whose φ₁ + k·2π/N₁ lies in the engagement interval `(ea, eb)` of the
-/// [`LOADED_SIDE`] and whose contact is active (max for a left flank) — step 1 of
-/// [`crate::face_gear_stiffness`].
-///
-/// # Errors
-/// [`FemError::Geometry`] if no pair is in active contact.
-pub fn face_gear_held_angle_rad(
-    drive: &FaceGearDrive,
-    (ea, eb): (f64, f64),
-    phi1_rad: f64,
-) -> Result<f64, FemError> {
-    let side = LOADED_SIDE;
-    let pitch1 = 2.0 * std::f64::consts::PI / f64::from(drive.pinion.teeth);
-    let n2 = f64::from(drive.face_gear.teeth);
-    let kmax = ((eb - ea) / pitch1).ceil() as i32 + 1;
-    let mut best: Option<f64> = None;
-    for k in 0..=kmax {
-        let phi1k = phi1_rad + pitch1 * f64::from(k);
-        if phi1k < ea - 1e-12 || phi1k > eb + 1e-12 {
-            continue;
-        }
-        let Ok(c) = drive.solve_contact(side, phi1k, None, None) else {
-            continue;
-        };
-        if !c.active {
-            continue;
-        }
-        let v = c.phi2_rad - 2.0 * std::f64::consts::PI * f64::from(k) / n2;
-        best = Some(match (best, side) {
-            (None, _) => v,
-            (Some(b), ToothSide::Right) => b.min(v),
-            (Some(b), ToothSide::Left) => b.max(v),
-        });
-    }
-    best.ok_or_else(|| {
-        FemError::Geometry(format!(
-            "no tooth pair in active contact at φ₁ = {phi1_rad} rad"
-        ))
-    })
-}
-
 /// Writes `pinion_NNN.vtk` and `face_gear_NNN.vtk` for every solved face-gear position of
 /// `drive` (its float included) into `dir`, and their `.vtk.series`; nodes in S_f (module doc).
 ///
+/// The face gear is placed at each position's own held angle
+/// ([`FacePositionResult::face_gear_angle_rad`]).
+///
 /// # Errors
-/// [`FemError::Geometry`] if the engagement interval or the held face-gear angle is not found,
-/// the field and writing errors.
+/// [`FemError::InvalidContactProblem`] for a position without its face-gear result, the field
+/// and writing errors.
 pub fn write_face_gear_fields(
     dir: &Path,
     bodies: &FaceGearFeBodies,
     drive: &FaceGearDrive,
-    results: &[PositionResult],
+    results: &[FacePositionResult],
     progress: &(dyn Fn() + Sync),
 ) -> Result<WrittenFields, FemError> {
-    let interval = drive
-        .engagement_interval(LOADED_SIDE)
-        .map_err(|e| FemError::Geometry(e.to_string()))?;
+    let base: Vec<PositionResult> = results.iter().map(|r| r.base.clone()).collect();
     let poses = |r: &PositionResult| -> Result<[Isometry3<f64>; 2], FemError> {
-        let phi2 = face_gear_held_angle_rad(drive, interval, r.pinion_angle_rad)?;
+        let phi2 = results
+            .iter()
+            .find(|f| f.base.position == r.position)
+            .map(|f| f.face_gear_angle_rad)
+            .ok_or_else(|| FemError::InvalidContactProblem {
+                position: r.position,
+                reason: "no face-gear result for this position".into(),
+            })?;
         let face = Isometry3::from_parts(
             Translation3::identity(),
             UnitQuaternion::from_axis_angle(&Vector3::z_axis(), phi2),
@@ -525,7 +491,7 @@ pub fn write_face_gear_fields(
             },
         ],
         "S_f of geometry (face gear turned by phi2 about z_f, pinion by pinion_pose with the float)",
-        results,
+        &base,
         &poses,
         progress,
     )

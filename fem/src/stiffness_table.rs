@@ -131,11 +131,7 @@ pub struct PositionResult {
     pub points: Vec<ContactPointResult>,
 }
 
-/// The gear flank that the pinion's left flank drives, in the gear's own frame. The gear's pose
-/// turns its frame by π + π/N₂, so the flank that faces the pinion's left flank is the gear's
-/// left flank (x < 0 in its frame); the test `mating_flank_touches_at_the_pitch_point` checks it
-/// on the geometry's poses.
-const GEAR_LOADED_FLANK: ToothSide = ToothSide::Left;
+use crate::fe_bodies::GEAR_LOADED_FLANK;
 
 fn rotate(v: Vector2<f64>, angle: f64) -> Vector2<f64> {
     let (s, c) = angle.sin_cos();

@@ -439,7 +439,7 @@ fn face_gear_fields_are_the_solved_contact_and_parse_back() {
         assert_relative_eq!(moment.abs(), torque, max_relative = 2e-3);
     }
     let dir = tempfile::tempdir().expect("temp dir");
-    let written = match write_face_gear_fields(dir.path(), &bodies, &drive, &base, &|| {}) {
+    let written = match write_face_gear_fields(dir.path(), &bodies, &drive, &res, &|| {}) {
         Ok(w) => w,
         Err(e) => panic!("{e}"),
     };

@@ -502,7 +502,7 @@ fn face_gear_fe(
                 let bar = crate::progress::bar(positions as u64, "VTK fields");
                 let tick = || bar.inc(1);
                 let written =
-                    fem::position_fields::write_face_gear_fields(&sub, bodies, &d, &base, &tick)
+                    fem::position_fields::write_face_gear_fields(&sub, bodies, &d, &res, &tick)
                         .with_context(|| {
                             format!("writing the VTK fields into {}", sub.display())
                         })?;
