@@ -10,6 +10,7 @@ pub struct ConfigFile {
     /// Where it was read from.
     pub path: PathBuf,
     value: toml::Value,
+    text: String,
 }
 
 impl ConfigFile {
@@ -24,7 +25,34 @@ impl ConfigFile {
         Ok(Self {
             path: path.to_path_buf(),
             value,
+            text,
         })
+    }
+
+    /// The file's text (for the library sections that parse it themselves).
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// `[section] key` as a whole number ≥ `min`, or `None` when absent.
+    ///
+    /// # Errors
+    /// The key is present but not an integer ≥ `min`.
+    pub fn count(&self, section: &str, key: &str, min: usize) -> Result<Option<usize>> {
+        match self.value.get(section).and_then(|s| s.get(key)) {
+            None => Ok(None),
+            Some(v) => v
+                .as_integer()
+                .and_then(|i| usize::try_from(i).ok())
+                .filter(|&n| n >= min)
+                .map(Some)
+                .ok_or_else(|| {
+                    anyhow!(
+                        "{}: [{section}] {key} = {v} must be a whole number >= {min}",
+                        self.path.display()
+                    )
+                }),
+        }
     }
 
     /// `[section] key` as a finite number (integers accepted), or `None` when absent.
@@ -111,7 +139,27 @@ mod tests {
         ConfigFile {
             path: PathBuf::from("c.toml"),
             value: toml::from_str(text).expect("toml"),
+            text: text.to_string(),
         }
+    }
+
+    #[test]
+    fn counts_are_whole_numbers_at_least_the_minimum() {
+        let c = config(
+            "[fem]
+positions = 20
+bad = 1
+real = 2.5
+",
+        );
+        assert_eq!(c.count("fem", "positions", 2).expect("valid"), Some(20));
+        assert_eq!(c.count("fem", "absent", 2).expect("absent"), None);
+        let e = c.count("fem", "bad", 2).expect_err("below min").to_string();
+        assert!(
+            e.contains("c.toml") && e.contains("[fem] bad") && e.contains(">= 2"),
+            "{e}"
+        );
+        assert!(c.count("fem", "real", 2).is_err());
     }
 
     #[test]

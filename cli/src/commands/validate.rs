@@ -10,7 +10,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use dynamics::StiffnessTable;
 use fem::analytic::{face_gear_mesh_stiffness, spur_mesh_stiffness, FaceGearOptions, SpurOptions};
@@ -78,49 +78,26 @@ struct ConfigExtras {
 }
 
 fn read_extras(path: &Path) -> Result<ConfigExtras> {
-    let text = crate::io::read_text(path)?;
-    let value: toml::Value =
-        toml::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
-    let get = |section: &str, key: &str, default: f64| -> Result<f64> {
-        match value.get(section).and_then(|s| s.get(key)) {
-            None => Ok(default),
-            Some(v) => v
-                .as_float()
-                .or_else(|| v.as_integer().map(|i| i as f64))
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| {
-                    anyhow!(
-                        "{}: [{section}] {key} = {v} is not a number",
-                        path.display()
-                    )
-                }),
-        }
-    };
-    let bore = get("fem", "bore_radius_ratio", 0.5)?;
+    let cfg = crate::config::ConfigFile::read(path)?;
+    let bore = cfg.number("fem", "bore_radius_ratio")?.unwrap_or(0.5);
     if !(bore > 0.0 && bore < 1.0) {
         bail!(
             "{}: [fem] bore_radius_ratio = {bore} must lie in (0, 1)",
             path.display()
         );
     }
-    let torque = get("operating", "pinion_torque_n_m", 0.0)?;
+    let torque = cfg.number("operating", "pinion_torque_n_m")?.unwrap_or(0.0);
     if torque < 0.0 {
         bail!(
             "{}: [operating] pinion_torque_n_m = {torque} must be >= 0",
             path.display()
         );
     }
-    let fem_positions = value
-        .get("fem")
-        .and_then(|s| s.get("positions"))
-        .and_then(|v| v.as_integer())
-        .filter(|&n| n >= 2)
-        .map(|n| n as usize);
     Ok(ConfigExtras {
         bore_radius_ratio: bore,
         pinion_torque_n_m: torque,
-        fem_positions,
-        text,
+        fem_positions: cfg.count("fem", "positions", 2)?,
+        text: cfg.text().to_string(),
     })
 }
 
