@@ -63,11 +63,6 @@ pub struct StiffnessArgs {
     pub out: PathBuf,
 }
 
-fn config_f64(value: &toml::Value, section: &str, key: &str) -> Option<f64> {
-    let v = value.get(section)?.get(key)?;
-    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
-}
-
 /// `T.csv` → `T_float0.10mm.csv`.
 pub fn float_path(out: &Path, float_mm: f64) -> PathBuf {
     let stem = out
@@ -217,21 +212,16 @@ fn report_fields(dir: &Path, written: &fem::position_fields::WrittenFields, seco
 /// # Errors
 /// Unreadable or invalid config, FE or contact failures, unwritable outputs.
 pub fn run(args: StiffnessArgs) -> Result<()> {
-    let text = crate::io::read_text(&args.config)?;
+    let cfg = crate::config::ConfigFile::read(&args.config)?;
+    let text = cfg.text();
     let cfg_name = args.config.display().to_string();
     let design =
-        Design::from_toml_str(&text, &cfg_name).with_context(|| format!("design in {cfg_name}"))?;
-    let value: toml::Value =
-        toml::from_str(&text).with_context(|| format!("parsing {cfg_name}"))?;
-    let torque = config_f64(&value, "operating", "pinion_torque_n_m")
-        .with_context(|| format!("{cfg_name}: [operating] pinion_torque_n_m is missing"))?;
-    if !(torque.is_finite() && torque > 0.0) {
-        bail!("{cfg_name}: [operating] pinion_torque_n_m = {torque} must be finite and > 0");
-    }
-    let positions = args
-        .positions
-        .or_else(|| config_f64(&value, "fem", "positions").map(|v| v as usize))
-        .unwrap_or(20);
+        Design::from_toml_str(text, &cfg_name).with_context(|| format!("design in {cfg_name}"))?;
+    let torque = cfg.positive("operating", "pinion_torque_n_m")?;
+    let positions = match args.positions {
+        Some(p) => p,
+        None => cfg.count("fem", "positions", 2)?.unwrap_or(20),
+    };
     if let Some(bad) = args.float_mm.iter().find(|v| !v.is_finite()) {
         bail!("--float-mm {bad} is not a finite number");
     }
@@ -251,7 +241,7 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
             if args.float_mm.iter().any(|&f| f != 0.0) {
                 bail!("--float-mm applies to face-gear designs; {cfg_name} is a spur pair");
             }
-            let mesh = MeshSettings::from_toml_str(&text)
+            let mesh = MeshSettings::from_toml_str(text)
                 .with_context(|| format!("[fem] of {cfg_name}"))?;
             let t0 = std::time::Instant::now();
             eprintln!("FE compliance of both bodies (computed once)…");
@@ -351,7 +341,7 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
             println!("table: {}", args.out.display());
         }
         (Design::Spur(pair), StiffnessMethod::Analytic) => {
-            let bore = config_f64(&value, "fem", "bore_radius_ratio").unwrap_or(0.5);
+            let bore = cfg.number("fem", "bore_radius_ratio")?.unwrap_or(0.5);
             let opts = SpurOptions {
                 pinion_bore_ratio: bore,
                 gear_bore_ratio: bore,
@@ -411,7 +401,7 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
             write_float_study(&args, &summary, "analytic slices")?;
         }
         (Design::FaceGear(drive), StiffnessMethod::Fe) => {
-            face_gear_fe(drive, &args, &text, &cfg_name, &meta, torque, positions)?
+            face_gear_fe(drive, &args, text, &cfg_name, &meta, torque, positions)?
         }
     }
     Ok(())
