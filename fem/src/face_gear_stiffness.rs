@@ -62,11 +62,11 @@ pub struct FaceFlankCompliance {
     pub teeth: Vec<i32>,
     /// N₂.
     pub tooth_count: u32,
-    /// Column radii R_c [m], ascending.
+    /// Column radii R_c \[m\], ascending.
     pub column_radius_m: Vec<f64>,
-    /// Row heights z_cr [m] of each column, ascending.
+    /// Row heights z_cr \[m\] of each column, ascending.
     pub row_z_m: Vec<Vec<f64>>,
-    /// Patch centre (s along the profile, R) [m] and size (Δs, ΔR) [m] of one tooth's nodes.
+    /// Patch centre (s along the profile, R) \[m\] and size (Δs, ΔR) \[m\] of one tooth's nodes.
     pub patches: Vec<([f64; 2], [f64; 2])>,
     /// C [m/N], square of size teeth·C·Rw.
     pub compliance_m_per_n: DMatrix<f64>,
@@ -288,7 +288,7 @@ pub struct FaceCycleSettings {
     pub axial_points: usize,
     /// Half-width of the profile window in Hertz half-widths.
     pub window_half_widths: f64,
-    /// A strip is kept when its smallest unloaded gap is below this [m].
+    /// A strip is kept when its smallest unloaded gap is below this \[m\].
     pub gap_window_m: f64,
     /// Pairs within this many pinion pitches outside the engagement interval are candidates
     /// (loaded teeth enter early and leave late).
@@ -320,13 +320,13 @@ impl Default for FaceCycleSettings {
 pub struct FacePositionResult {
     /// The position as the spur table has it (pinion teeth = pair indices k).
     pub base: PositionResult,
-    /// Face-gear radius of the load centre, Σ p_i R_i / Σ p_i [m].
+    /// Face-gear radius of the load centre, Σ p_i R_i / Σ p_i \[m\].
     pub load_centre_radius_m: f64,
-    /// Face-gear radius of the TCA contact of the loaded pairs, weighted by their loads [m].
+    /// Face-gear radius of the TCA contact of the loaded pairs, weighted by their loads \[m\].
     pub tca_radius_m: f64,
-    /// Axial strip spacing Δz [m].
+    /// Axial strip spacing Δz \[m\].
     pub strip_spacing_m: f64,
-    /// The face-gear angle φ₂ at which the position holds the face gear [rad]: the TCA angle of
+    /// The face-gear angle φ₂ at which the position holds the face gear \[rad\]: the TCA angle of
     /// the first pair to touch (what places the face gear in S_f, e.g. for the VTK fields).
     pub face_gear_angle_rad: f64,
 }

@@ -22,7 +22,15 @@
 //!    load points with many right-hand sides per solve, and displacement fields.
 //! 4. **Contact** ([`contact`]): the influence-coefficient method (Conry & Seireg; Vijayakar's
 //!    split into a coarse FE compliance and an analytic near field), solved exactly by an
-//!    active set; [`stiffness_table`] runs it over a mesh cycle and writes k_m(t).
+//!    active set. Each body's compliance on a coarse flank grid is computed once
+//!    ([`fe_bodies`]) and does not depend on the mesh position or the float; at each position
+//!    [`contact::candidate_compliance`] interpolates it at the contact candidates and adds the
+//!    Love near field. [`stiffness_table`] runs the spur cycle (candidates on the whole active
+//!    flank and both tip edges, gaps in closed form), [`face_gear_stiffness`] the face-gear
+//!    cycle (axial strips through the TCA point, the pinion's tip edge and the face gear's top
+//!    edge; gaps from `geometry`'s `gap_m` and `face_top_edge_gap`), and both write k_m(t);
+//!    [`position_fields`] puts a solved position's contact forces back on the FE bodies
+//!    (displacement and nodal pressure, VTK for ParaView).
 //! 5. **References beside the FE**: [`analytic`] (potential-energy mesh stiffness),
 //!    [`iso6336`] (ISO 6336-1 Method B), [`validate`] (comparison with published curves),
 //!    [`samples`] (patch test, cantilever against Timoshenko), [`export`] (VTK for ParaView,

@@ -57,7 +57,7 @@ pub struct MeshCycleSettings {
     pub axial_points: usize,
     /// Half-width of the fine window in Hertz half-widths (of the whole load on one pair).
     pub window_half_widths: f64,
-    /// A tooth pair is a candidate when its unloaded gap is below this [m].
+    /// A tooth pair is a candidate when its unloaded gap is below this \[m\].
     pub gap_window_m: f64,
     /// Apply the half-space near-field correction (default). `false` uses the interpolated
     /// coarse compliance alone: the comparison that shows why the correction is needed.
@@ -87,11 +87,11 @@ impl Default for MeshCycleSettings {
 /// One loaded contact point of a solved position (for export).
 #[derive(Debug, Clone)]
 pub struct ContactPointResult {
-    /// Position in the pair's frame [m].
+    /// Position in the pair's frame \[m\].
     pub point_m: Point3<f64>,
-    /// Contact force [N].
+    /// Contact force \[N\].
     pub force_n: f64,
-    /// Mean pressure on the point's patch [Pa].
+    /// Mean pressure on the point's patch \[Pa\].
     pub pressure_pa: f64,
     /// Pinion tooth index.
     pub pinion_tooth: i32,
@@ -107,19 +107,19 @@ pub struct PositionResult {
     pub position: usize,
     /// Mesh phase m/N, dimensionless.
     pub mesh_phase: f64,
-    /// Pinion rotation φ₁ [rad].
+    /// Pinion rotation φ₁ \[rad\].
     pub pinion_angle_rad: f64,
     /// k_m [N/m].
     pub k_mesh_n_per_m: f64,
-    /// Unloaded transmission error r_b1·θ₀ [m].
+    /// Unloaded transmission error r_b1·θ₀ \[m\].
     pub unloaded_te_m: f64,
-    /// Loaded transmission error r_b1·θ [m].
+    /// Loaded transmission error r_b1·θ \[m\].
     pub loaded_te_m: f64,
     /// Normal force carried by each pinion tooth (k, N), for every candidate pair.
     pub tooth_force_n: Vec<(i32, f64)>,
     /// Tooth pairs carrying load.
     pub pairs_in_contact: usize,
-    /// Largest contact pressure [Pa].
+    /// Largest contact pressure \[Pa\].
     pub max_pressure_pa: f64,
     /// Candidate points.
     pub candidates: usize,
@@ -615,7 +615,7 @@ pub struct FeRunStats {
     pub gear: crate::solve::FactorStats,
     /// Flank patches per body (coarse grid nodes).
     pub patches: [usize; 2],
-    /// Meshing + factorization + compliance wall time [s].
+    /// Meshing + factorization + compliance wall time \[s\].
     pub compliance_s: f64,
 }
 

@@ -50,24 +50,24 @@ pub type TcaUnknowns = [f64; 5];
 /// The face-gear top edge against the pinion flank ([`FaceGearDrive::face_top_edge_gap`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TopEdgeGap {
-    /// Distance from the pinion flank to the edge along the pinion normal [m], positive apart.
+    /// Distance from the pinion flank to the edge along the pinion normal \[m\], positive apart.
     pub gap_m: f64,
-    /// Pinion axial coordinate z_1 of the foot on the pinion flank [m].
+    /// Pinion axial coordinate z_1 of the foot on the pinion flank \[m\].
     pub pinion_axial_m: f64,
-    /// Pinion roll t_1 of the foot [rad].
+    /// Pinion roll t_1 of the foot \[rad\].
     pub pinion_roll_rad: f64,
-    /// The edge point in the fixed frame S_f [m].
+    /// The edge point in the fixed frame S_f \[m\].
     pub edge_point_m: Vector3<f64>,
 }
 
 /// A solved [`FaceGearDrive::gap_root`]: the gap and the face-gear flank point it lands on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GapRoot {
-    /// The gap g along the pinion normal [m], positive apart.
+    /// The gap g along the pinion normal \[m\], positive apart.
     pub gap_m: f64,
-    /// Shaper parameter u_s of the face-gear point [m].
+    /// Shaper parameter u_s of the face-gear point \[m\].
     pub u_s_m: f64,
-    /// Shaper roll θ_s of the face-gear point [rad].
+    /// Shaper roll θ_s of the face-gear point \[rad\].
     pub theta_s_rad: f64,
 }
 

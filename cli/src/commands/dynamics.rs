@@ -62,7 +62,7 @@ impl IntegrationArgs {
 /// Arguments of `facegear dynamics`.
 #[derive(Debug, Clone, Args)]
 pub struct DynamicsArgs {
-    /// Configuration file (TOML with [pinion], [operating], [dynamics]).
+    /// Configuration file (TOML with `[pinion]`, `[operating]`, `[dynamics]`).
     #[arg(long)]
     pub config: PathBuf,
     /// Mesh-stiffness table (CSV: mesh_phase, k_mesh_n_per_m[, static_te_m]).

@@ -21,7 +21,7 @@ use crate::plot::Figure;
 /// Arguments of `facegear float-equilibrium`.
 #[derive(Debug, Clone, Args)]
 pub struct FloatEquilibriumArgs {
-    /// Configuration file: a face-gear design with a [torque_split] section
+    /// Configuration file: a face-gear design with a `[torque_split]` section
     /// (upper_path_torsional_stiffness_n_m_per_rad, lower_path_torsional_stiffness_n_m_per_rad,
     /// optional max_float_m).
     #[arg(long)]
@@ -32,7 +32,7 @@ pub struct FloatEquilibriumArgs {
     /// Mesh positions per stiffness evaluation.
     #[arg(long, default_value_t = 32)]
     pub positions: usize,
-    /// Also write a copy of the config with [misalignment] float_offset_m set to the solution,
+    /// Also write a copy of the config with `[misalignment]` float_offset_m set to the solution,
     /// ready for `facegear stiffness --config`.
     #[arg(long)]
     pub write_config: Option<PathBuf>,

@@ -27,7 +27,7 @@ use crate::html_report::{render, Section};
 /// Arguments of `facegear run`.
 #[derive(Debug, Clone, Args)]
 pub struct RunArgs {
-    /// Configuration file of a face-gear drive with [operating] and [dynamics] sections.
+    /// Configuration file of a face-gear drive with `[operating]` and `[dynamics]` sections.
     #[arg(long)]
     pub config: PathBuf,
     /// Stiffness method.
@@ -39,7 +39,7 @@ pub struct RunArgs {
     /// Values per bifurcation sweep (default: [run] sweep_steps, else 300).
     #[arg(long)]
     pub sweep_steps: Option<usize>,
-    /// Pinion torque, N·m, instead of the config's [operating] pinion_torque_n_m (a part-load
+    /// Pinion torque, N·m, instead of the config's `[operating]` pinion_torque_n_m (a part-load
     /// study); the run then uses a copy of the config, `config-run.toml`, in the output folder.
     #[arg(long)]
     pub pinion_torque_n_m: Option<f64>,

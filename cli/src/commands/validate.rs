@@ -60,7 +60,7 @@ pub struct ValidateArgs {
     #[arg(long)]
     pub positions: Option<usize>,
     /// Float offset of the pinion for a face-gear design, mm (overrides
-    /// [misalignment] float_offset_m).
+    /// `[misalignment]` float_offset_m).
     #[arg(long)]
     pub float_mm: Option<f64>,
     /// Output folder.

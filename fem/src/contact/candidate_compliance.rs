@@ -32,9 +32,9 @@ pub struct CandidateOnGrids {
     pub gear_weights: Vec<(usize, f64)>,
     /// Tooth pair of the candidate: the near field acts within one group.
     pub group: usize,
-    /// Flattened flank coordinates (arc length s, axial z) [m].
+    /// Flattened flank coordinates (arc length s, axial z) \[m\].
     pub local_m: [f64; 2],
-    /// Sides of the candidate's patch (Δs, Δz) [m].
+    /// Sides of the candidate's patch (Δs, Δz) \[m\].
     pub patch_m: [f64; 2],
 }
 

@@ -29,11 +29,11 @@ use crate::solve::{FactorizedBody, LoadPoint};
 /// Inputs of the FE Hertz problem.
 #[derive(Debug, Clone, Copy)]
 pub struct CylinderCase {
-    /// Radius of cylinder 1 [m].
+    /// Radius of cylinder 1 \[m\].
     pub radius_1_m: f64,
-    /// Radius of cylinder 2 [m].
+    /// Radius of cylinder 2 \[m\].
     pub radius_2_m: f64,
-    /// Young's modulus [Pa] (both).
+    /// Young's modulus \[Pa\] (both).
     pub youngs_modulus_pa: f64,
     /// Poisson's ratio (both), dimensionless.
     pub poisson_ratio: f64,
@@ -50,15 +50,15 @@ pub struct CylinderCase {
 pub struct CylinderResult {
     /// The Hertz reference.
     pub hertz: HertzLineContact,
-    /// FE contact half-width [m]: the outer edge of the outermost loaded facet (the facet
+    /// FE contact half-width \[m\]: the outer edge of the outermost loaded facet (the facet
     /// centre x_c is loaded when b ≳ x_c, so b ∈ [x_c, x_c + h₀]: the edge is the middle estimate).
     pub half_width_m: f64,
-    /// FE half-width from the second moment of the load, b_m = 2 √(Σ x² F / Σ F) [m] (for the
+    /// FE half-width from the second moment of the load, b_m = 2 √(Σ x² F / Σ F) \[m\] (for the
     /// Hertz ellipse ∫x²p dx / ∫p dx = b²/4): a measure that does not jump with the facet grid.
     pub half_width_moment_m: f64,
-    /// FE peak pressure [Pa]: largest facet force over facet area.
+    /// FE peak pressure \[Pa\]: largest facet force over facet area.
     pub peak_pressure_pa: f64,
-    /// Facet centres x [m] and their pressures [Pa].
+    /// Facet centres x \[m\] and their pressures \[Pa\].
     pub pressure_profile: Vec<(f64, f64)>,
     /// Largest relative residual of the contact conditions.
     pub residual: f64,

@@ -31,20 +31,20 @@ use super::half_space::love_rectangle_displacement;
 /// A body's compliance on the coarse flank grid of some of its teeth.
 #[derive(Debug, Clone)]
 pub struct FlankCompliance {
-    /// Base radius r_b of the involute [m].
+    /// Base radius r_b of the involute \[m\].
     pub base_radius_m: f64,
     /// The tooth indices covered (tooth k turned by k·2π/N from the reference tooth; an index
     /// is taken modulo `tooth_count`).
     pub teeth: Vec<i32>,
     /// Teeth N of the gear (for indices modulo N).
     pub tooth_count: u32,
-    /// Roll nodes t_k [rad], ascending: the patch centres in arc length.
+    /// Roll nodes t_k \[rad\], ascending: the patch centres in arc length.
     pub roll_nodes_rad: Vec<f64>,
-    /// Axial nodes z_l [m], ascending: the patch centres.
+    /// Axial nodes z_l \[m\], ascending: the patch centres.
     pub z_nodes_m: Vec<f64>,
-    /// Patch edges in roll [rad], P + 1 ascending values.
+    /// Patch edges in roll \[rad\], P + 1 ascending values.
     pub roll_edges_rad: Vec<f64>,
-    /// Patch edges in z [m], Z + 1 ascending values.
+    /// Patch edges in z \[m\], Z + 1 ascending values.
     pub z_edges_m: Vec<f64>,
     /// C [m/N], square of size teeth·P·Z.
     pub compliance_m_per_n: DMatrix<f64>,
@@ -80,12 +80,12 @@ impl FlankCompliance {
         self.z_nodes_m.len()
     }
 
-    /// Arc length s(t) = r_b t²/2 [m].
+    /// Arc length s(t) = r_b t²/2 \[m\].
     pub fn arc_m(&self, roll_rad: f64) -> f64 {
         0.5 * self.base_radius_m * roll_rad * roll_rad
     }
 
-    /// Coarse patch of node (k, l): centre (s, z) and size (Δs, Δz) [m].
+    /// Coarse patch of node (k, l): centre (s, z) and size (Δs, Δz) \[m\].
     pub fn patch(&self, k: usize, l: usize) -> ([f64; 2], [f64; 2]) {
         let s0 = self.arc_m(self.roll_edges_rad[k]);
         let s1 = self.arc_m(self.roll_edges_rad[k + 1]);

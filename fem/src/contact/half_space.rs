@@ -71,7 +71,7 @@ fn s_plus_r(s: f64, t: f64, r: f64) -> f64 {
     }
 }
 
-/// Normal surface displacement [m] at (x, y) of a half-space under unit total force spread
+/// Normal surface displacement \[m\] at (x, y) of a half-space under unit total force spread
 /// uniformly over the rectangle |x'| ≤ a, |y'| ≤ b (Love 1929), with `compliance_factor` =
 /// (1−ν²)/E of the body [1/Pa] (sum both bodies' factors for the approach).
 ///
@@ -103,7 +103,7 @@ pub fn love_rectangle_displacement(x: f64, y: f64, a: f64, b: f64, compliance_fa
     compliance_factor / std::f64::consts::PI * pressure * bracket
 }
 
-/// Normal displacement [m] at depth `depth_m`, radial distance `radius_m` below a unit normal
+/// Normal displacement \[m\] at depth `depth_m`, radial distance `radius_m` below a unit normal
 /// point force on the surface of a half-space (Boussinesq).
 pub fn boussinesq_depth_displacement(
     radius_m: f64,

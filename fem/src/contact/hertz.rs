@@ -14,16 +14,16 @@
 /// Hertz line contact of two parallel cylinders.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HertzLineContact {
-    /// Effective radius R* [m].
+    /// Effective radius R* \[m\].
     pub effective_radius_m: f64,
-    /// Contact modulus E* [Pa].
+    /// Contact modulus E* \[Pa\].
     pub contact_modulus_pa: f64,
     /// Load per unit length P [N/m].
     pub load_per_length_n_per_m: f64,
 }
 
 impl HertzLineContact {
-    /// Two cylinders of radii r1, r2 [m] of the same material (E [Pa], ν), loaded with P [N/m].
+    /// Two cylinders of radii r1, r2 \[m\] of the same material (E \[Pa\], ν), loaded with P \[N/m\].
     pub fn same_material(
         r1_m: f64,
         r2_m: f64,
@@ -40,19 +40,19 @@ impl HertzLineContact {
         }
     }
 
-    /// Contact half-width b [m].
+    /// Contact half-width b \[m\].
     pub fn half_width_m(&self) -> f64 {
         (4.0 * self.load_per_length_n_per_m * self.effective_radius_m
             / (std::f64::consts::PI * self.contact_modulus_pa))
             .sqrt()
     }
 
-    /// Peak pressure p₀ [Pa].
+    /// Peak pressure p₀ \[Pa\].
     pub fn peak_pressure_pa(&self) -> f64 {
         2.0 * self.load_per_length_n_per_m / (std::f64::consts::PI * self.half_width_m())
     }
 
-    /// Hertz pressure p(x) [Pa] at distance x [m] from the centre line.
+    /// Hertz pressure p(x) \[Pa\] at distance x \[m\] from the centre line.
     pub fn pressure_pa(&self, x_m: f64) -> f64 {
         let b = self.half_width_m();
         if x_m.abs() >= b {

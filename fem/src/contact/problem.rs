@@ -34,7 +34,7 @@ pub struct ContactProblem {
     /// C: summed normal compliance of both bodies at the candidate points [m/N], n × n, symmetric
     /// positive definite.
     pub compliance_m_per_n: DMatrix<f64>,
-    /// h: initial separation along the contact normal at each candidate point [m] (negative =
+    /// h: initial separation along the contact normal at each candidate point \[m\] (negative =
     /// rigid-body interference).
     pub initial_gap_m: DVector<f64>,
     /// a: rigid approach of each point per unit δ; also the weight of its force in the balance
@@ -79,11 +79,11 @@ impl ContactResiduals {
 /// The solution of a [`ContactProblem`].
 #[derive(Debug, Clone)]
 pub struct ContactSolution {
-    /// p: contact force at each candidate point [N] (0 off contact).
+    /// p: contact force at each candidate point \[N\] (0 off contact).
     pub force_n: DVector<f64>,
     /// δ: the rigid approach (pinion rotation in rad when `a` are lever arms).
     pub approach: f64,
-    /// g: gap after deformation [m] (0 in contact, ≥ 0 elsewhere).
+    /// g: gap after deformation \[m\] (0 in contact, ≥ 0 elsewhere).
     pub gap_m: DVector<f64>,
     /// Indices of the points in contact (p_i > 0), ascending.
     pub active: Vec<usize>,
