@@ -99,6 +99,72 @@ fn cantilever_tip_matches_calculix() {
     }
 }
 
+/// What both solvers give for one body under `loads` (held set `held`): the approach of the
+/// loaded points along their load directions (work-conjugate to the total force `force_n`),
+/// max |u| of facegear's field and max |u − u_ccx| over the nodes.
+struct Agreement {
+    approach_m: f64,
+    approach_ccx_m: f64,
+    max_u_m: f64,
+    max_diff_m: f64,
+}
+
+fn solve_both(
+    mesh: &fem::mesh::HexMesh,
+    held: &str,
+    surface: &str,
+    name: &str,
+    loads: &[(LoadPoint, f64)],
+    force_n: f64,
+) -> Agreement {
+    let mat = fem::material::Material::steel();
+    let model = InpModel {
+        mesh,
+        material: mat,
+        formulation: Formulation::Incompatible,
+        held_sets: vec![held.into()],
+        nodal_forces_n: nodal_forces(loads),
+        surfaces: vec![surface.into()],
+        heading: name.into(),
+    };
+    let dir = tempfile::tempdir().expect("temp dir");
+    write_inp(&dir.path().join(format!("{name}.inp")), &model).expect("writes");
+    let u_ccx = run_ccx(dir.path(), name, mesh.n_nodes());
+    let mut cons = Constraints::free(mesh.n_nodes());
+    cons.hold_set(mesh, held).expect("held set");
+    let fb = FactorizedBody::new(
+        mesh.clone(),
+        mat,
+        Formulation::Incompatible,
+        &cons,
+        Par::Seq,
+    )
+    .expect("factorizes");
+    let u = fb.displacement(loads).expect("solves");
+    let approach = |u: &[Vector3<f64>]| -> f64 {
+        loads
+            .iter()
+            .map(|(p, f)| {
+                f / force_n
+                    * p.weights
+                        .iter()
+                        .map(|&(n, w)| w * p.direction.dot(&u[n]))
+                        .sum::<f64>()
+            })
+            .sum()
+    };
+    Agreement {
+        approach_m: approach(&u),
+        approach_ccx_m: approach(&u_ccx),
+        max_u_m: u.iter().map(|v| v.norm()).fold(0.0, f64::max),
+        max_diff_m: u
+            .iter()
+            .zip(&u_ccx)
+            .map(|(x, y)| (x - y).norm())
+            .fold(0.0, f64::max),
+    }
+}
+
 #[test]
 fn pinion_pitch_load_matches_calculix() {
     if !ccx_available() {
@@ -117,50 +183,15 @@ fn pinion_pitch_load_matches_calculix() {
     let body = spur_body(g, &settings, 0).expect("meshes");
     let force_n = 500.0 / g.base_radius_m();
     let loads = pitch_line_load(&body, g, 0, ToothSide::Left, force_n).expect("load");
-    let mat = fem::material::Material::steel();
-    let model = InpModel {
-        mesh: &body.mesh,
-        material: mat,
-        formulation: Formulation::Incompatible,
-        held_sets: vec!["hub".into()],
-        nodal_forces_n: nodal_forces(&loads),
-        surfaces: vec!["tooth0_left_flank".into()],
-        heading: "pinion".into(),
-    };
-    let dir = tempfile::tempdir().expect("temp dir");
-    write_inp(&dir.path().join("pinion.inp"), &model).expect("writes");
-    let u_ccx = run_ccx(dir.path(), "pinion", body.mesh.n_nodes());
-    let mut cons = Constraints::free(body.mesh.n_nodes());
-    cons.hold_set(&body.mesh, "hub").expect("hub");
-    let fb = FactorizedBody::new(
-        body.mesh.clone(),
-        mat,
-        Formulation::Incompatible,
-        &cons,
-        Par::Seq,
-    )
-    .expect("factorizes");
-    let u = fb.displacement(&loads).expect("solves");
-    // Approach of the loaded line along the load (work-conjugate to F_n), both solvers.
-    let approach = |u: &[Vector3<f64>]| -> f64 {
-        loads
-            .iter()
-            .map(|(p, f)| {
-                f / force_n
-                    * p.weights
-                        .iter()
-                        .map(|&(n, w)| w * p.direction.dot(&u[n]))
-                        .sum::<f64>()
-            })
-            .sum()
-    };
-    let (a, a_ccx) = (approach(&u), approach(&u_ccx));
-    let umax = u.iter().map(|v| v.norm()).fold(0.0, f64::max);
-    let dmax = u
-        .iter()
-        .zip(&u_ccx)
-        .map(|(x, y)| (x - y).norm())
-        .fold(0.0, f64::max);
+    let r = solve_both(
+        &body.mesh,
+        "hub",
+        "tooth0_left_flank",
+        "pinion",
+        &loads,
+        force_n,
+    );
+    let (a, a_ccx, umax, dmax) = (r.approach_m, r.approach_ccx_m, r.max_u_m, r.max_diff_m);
     println!(
         "pinion pitch load {force_n:.1} N: approach facegear {a:.6e} m, CalculiX {a_ccx:.6e} m (diff {:+.2e}); max |u| {umax:.3e} m, max |u − u_ccx| {dmax:.3e} m",
         (a - a_ccx) / a_ccx
@@ -187,53 +218,19 @@ fn face_gear_sector_matches_calculix() {
     let force_n = 1000.0;
     let loads = fem::mesh::face_gear::mid_flank_load(&sec, &drive, 0, ToothSide::Right, force_n)
         .expect("load");
-    let mat = fem::material::Material::steel();
-    let model = InpModel {
-        mesh: &sec.mesh,
-        material: mat,
-        formulation: Formulation::Incompatible,
-        held_sets: vec!["base".into()],
-        nodal_forces_n: nodal_forces(&loads),
-        surfaces: vec!["tooth0_right_flank".into()],
-        heading: "face gear sector".into(),
-    };
-    let dir = tempfile::tempdir().expect("temp dir");
-    write_inp(&dir.path().join("face.inp"), &model).expect("writes");
-    let u_ccx = run_ccx(dir.path(), "face", sec.mesh.n_nodes());
-    let mut cons = Constraints::free(sec.mesh.n_nodes());
-    cons.hold_set(&sec.mesh, "base").expect("base");
-    let fb = FactorizedBody::new(
-        sec.mesh.clone(),
-        mat,
-        Formulation::Incompatible,
-        &cons,
-        Par::Seq,
-    )
-    .expect("factorizes");
-    let u = fb.displacement(&loads).expect("solves");
-    let approach = |u: &[Vector3<f64>]| -> f64 {
-        loads
-            .iter()
-            .map(|(p, f)| {
-                f / force_n
-                    * p.weights
-                        .iter()
-                        .map(|&(n, w)| w * p.direction.dot(&u[n]))
-                        .sum::<f64>()
-            })
-            .sum()
-    };
-    let (a, a_ccx) = (approach(&u), approach(&u_ccx));
+    let r = solve_both(
+        &sec.mesh,
+        "base",
+        "tooth0_right_flank",
+        "face",
+        &loads,
+        force_n,
+    );
+    let (a, a_ccx, umax, dmax) = (r.approach_m, r.approach_ccx_m, r.max_u_m, r.max_diff_m);
     println!(
         "face-gear mid-flank load {force_n} N: approach facegear {a:.6e} m, CalculiX {a_ccx:.6e} m (diff {:+.2e})",
         (a - a_ccx) / a_ccx
     );
-    let umax = u.iter().map(|v| v.norm()).fold(0.0, f64::max);
-    let dmax = u
-        .iter()
-        .zip(&u_ccx)
-        .map(|(x, y)| (x - y).norm())
-        .fold(0.0, f64::max);
     println!("face-gear: max |u| {umax:.3e} m, max |u − u_ccx| {dmax:.3e} m");
     // Measured: 0.92 % at the loaded nodes. The loads are point forces at single nodes, whose
     // local displacement is singular and so the most sensitive to how each code maps the
