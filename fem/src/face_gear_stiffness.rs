@@ -583,6 +583,7 @@ fn solve_position(
         };
     let mut cands: Vec<Cand> = Vec::new();
     let mut group = 0usize;
+    let mut row = 0usize;
     let mut pair_tca: Vec<(i32, f64)> = Vec::new();
     for &(k, c, _) in &pairs {
         pair_tca.push((k, c.face_radius_m));
@@ -597,14 +598,18 @@ fn solve_position(
                 continue;
             }
             let s_min = 0.5 * rb1 * t_min * t_min;
-            let mut svals: Vec<f64> = (0..settings.profile_points)
-                .map(|i| s_min - w + i as f64 * du)
-                .filter(|&s| s >= s_form && s < s_tip - 0.25 * du)
+            // The strip's profile points s = s₀ + i·Δu (a row of the lattice the near field
+            // exploits) and, when the window reaches it, the pinion tip s_tip (off the lattice).
+            let s0 = s_min - w;
+            let mut svals: Vec<(f64, Option<i64>)> = (0..settings.profile_points)
+                .map(|i| (s0 + i as f64 * du, Some(i as i64)))
+                .filter(|&(s, _)| s >= s_form && s < s_tip - 0.25 * du)
                 .collect();
             if s_min + w >= s_tip - 0.25 * du {
-                svals.push(s_tip);
+                svals.push((s_tip, None));
             }
-            for &s in &svals {
+            row += 1;
+            for &(s, lattice_index) in &svals {
                 let t = (2.0 * s / rb1).sqrt();
                 let (Some(h), Some(hp), Some(hm)) = (
                     gap(k, phi1, z, t),
@@ -627,6 +632,7 @@ fn solve_position(
                         group,
                         local_m: [s, z],
                         patch_m: [du, dz],
+                        profile_row: lattice_index.map(|i| (row, i)),
                     },
                     point_m: point,
                     face_radius_m: r2,
@@ -671,6 +677,7 @@ fn solve_position(
                     group,
                     local_m: [0.5 * rb1 * t1 * t1, z1],
                     patch_m: [du, dr],
+                    profile_row: None,
                 },
                 point_m: Point3::from(e.edge_point_m),
                 face_radius_m: radius,

@@ -36,6 +36,10 @@ pub struct CandidateOnGrids {
     pub local_m: [f64; 2],
     /// Sides of the candidate's patch (Δs, Δz) \[m\].
     pub patch_m: [f64; 2],
+    /// The candidate's place on a regular profile row, when it is on one: (row id, index k),
+    /// with s = s₀(row) + k·Δs. Candidates of one row share z, s₀ and the patch, so the Love
+    /// term between two rows depends only on k_i − k_j and is evaluated once per difference.
+    pub profile_row: Option<(usize, i64)>,
 }
 
 /// One body's share of the candidate compliance.
@@ -121,6 +125,64 @@ fn sandwich(
     out
 }
 
+/// The profile rows of one group's members: for two members on rows (a, b) with indices
+/// (k_i, k_j) and the same patch, (Δs, Δz) = (s₀_a − s₀_b + (k_i − k_j)·Δs_patch, z_a − z_b), so
+/// the Love term has one value per (a, b, k_i − k_j).
+struct RowLattice {
+    /// Per member: (local row index, k), or `None` off the lattice.
+    place: Vec<Option<(usize, i64)>>,
+    /// Per local row: s₀, z and the patch's Δs.
+    rows: Vec<(f64, f64, f64)>,
+    /// Indices k of the members span [k_min, k_min + span).
+    span: i64,
+}
+
+impl RowLattice {
+    fn new(candidates: &[CandidateOnGrids], members: &[usize]) -> Self {
+        let mut ids: Vec<usize> = Vec::new();
+        let mut rows: Vec<(f64, f64, f64)> = Vec::new();
+        let mut place = Vec::with_capacity(members.len());
+        let (mut k_min, mut k_max) = (i64::MAX, i64::MIN);
+        for &i in members {
+            let c = &candidates[i];
+            place.push(c.profile_row.map(|(id, k)| {
+                let r = ids.iter().position(|&x| x == id).unwrap_or_else(|| {
+                    ids.push(id);
+                    let s0 = c.local_m[0] - k as f64 * c.patch_m[0];
+                    rows.push((s0, c.local_m[1], c.patch_m[0]));
+                    rows.len() - 1
+                });
+                k_min = k_min.min(k);
+                k_max = k_max.max(k);
+                (r, k)
+            }));
+        }
+        let span = if k_max >= k_min { k_max - k_min + 1 } else { 0 };
+        Self { place, rows, span }
+    }
+
+    /// Slots: every ordered pair of rows × the 2·span − 1 index differences.
+    fn memo_len(&self) -> usize {
+        let r = self.rows.len();
+        r * r * (2 * self.span.max(1) - 1) as usize
+    }
+
+    /// The memo slot and (Δs, Δz) of members (ii, jj), when both are on the lattice with the
+    /// same patch Δs.
+    fn slot(&self, ii: usize, jj: usize) -> Option<(usize, f64, f64)> {
+        let ((a, ka), (b, kb)) = (self.place[ii]?, self.place[jj]?);
+        let ((s0a, za, dsa), (s0b, zb, dsb)) = (self.rows[a], self.rows[b]);
+        if dsa != dsb {
+            return None;
+        }
+        let dk = ka - kb;
+        let width = (2 * self.span - 1) as usize;
+        let d = (dk + self.span - 1) as usize;
+        let slot = (a * self.rows.len() + b) * width + d;
+        Some((slot, s0a - s0b + dk as f64 * dsa, za - zb))
+    }
+}
+
 /// The symmetric compliance C [m/N] of the candidates (the equation of the module), with the
 /// near field within each group when `near_field` is set.
 pub fn candidate_compliance(
@@ -152,28 +214,40 @@ pub fn candidate_compliance(
             let (pp, pg) = (pinion.points_per_tooth, gear.points_per_tooth);
             let coarse = sandwich(pinion.coarse_half_space_m_per_n, &mp, |a| a % pp)
                 + sandwich(gear.coarse_half_space_m_per_n, &mg, |a| a % pg);
+            let lattice = RowLattice::new(candidates, &members);
+            let mut memo = vec![f64::NAN; lattice.memo_len()];
             for (ii, &i) in members.iter().enumerate() {
                 for (jj, &j) in members.iter().enumerate().skip(ii) {
                     let (ci, cj) = (&candidates[i], &candidates[j]);
-                    let d = [ci.local_m[0] - cj.local_m[0], ci.local_m[1] - cj.local_m[1]];
-                    // L is even in (x, y): L(x_j − x_i; Δ_i) = L(x_i − x_j; Δ_i).
-                    let fine_ij = love_rectangle_displacement(
-                        d[0],
-                        d[1],
-                        0.5 * cj.patch_m[0],
-                        0.5 * cj.patch_m[1],
-                        f,
-                    );
-                    let fine_ji = if ci.patch_m == cj.patch_m {
-                        fine_ij
-                    } else {
+                    let love = |patch: [f64; 2]| {
                         love_rectangle_displacement(
-                            d[0],
-                            d[1],
-                            0.5 * ci.patch_m[0],
-                            0.5 * ci.patch_m[1],
+                            ci.local_m[0] - cj.local_m[0],
+                            ci.local_m[1] - cj.local_m[1],
+                            0.5 * patch[0],
+                            0.5 * patch[1],
                             f,
                         )
+                    };
+                    // L is even in (x, y): L(x_j − x_i; Δ_i) = L(x_i − x_j; Δ_i).
+                    let (fine_ij, fine_ji) = if ci.patch_m == cj.patch_m {
+                        let v = match lattice.slot(ii, jj) {
+                            Some((slot, ds, dz)) => {
+                                if memo[slot].is_nan() {
+                                    memo[slot] = love_rectangle_displacement(
+                                        ds,
+                                        dz,
+                                        0.5 * cj.patch_m[0],
+                                        0.5 * cj.patch_m[1],
+                                        f,
+                                    );
+                                }
+                                memo[slot]
+                            }
+                            None => love(cj.patch_m),
+                        };
+                        (v, v)
+                    } else {
+                        (love(cj.patch_m), love(ci.patch_m))
                     };
                     c[(i, j)] += fine_ij - coarse[(ii, jj)];
                     if i != j {
@@ -282,6 +356,7 @@ mod tests {
                 group,
                 local_m: [1e-3 * (k as f64 + x), 2e-3 * tooth as f64 + 1e-4 * k as f64],
                 patch_m: patch,
+                profile_row: None,
             };
         let cands = vec![
             cand(0, 0, 0.2, 0, [2e-4, 1e-3]),
@@ -321,5 +396,60 @@ mod tests {
         };
         assert_relative_eq!(coarse[(0, 4)], bil_only(0, 4), max_relative = 1e-13);
         assert_relative_eq!(coarse[(2, 1)], bil_only(2, 1), max_relative = 1e-13);
+    }
+
+    #[test]
+    fn profile_rows_give_the_same_near_field_as_direct_evaluation() {
+        // Three rows of a profile lattice (s = s₀ + k·Δs, rows at different z and s₀, one row
+        // with a gap in k), in one group with one off-lattice point: the memoized Love terms
+        // equal the ones evaluated pair by pair to 1e-13 relative (Δs formed two ways).
+        let m = 12;
+        let cp = DMatrix::from_fn(m, m, |a, b| 1e-9 / (1.0 + (a as f64 - b as f64).abs()));
+        let lp = DMatrix::from_fn(6, 6, |a, b| 3e-10 / (1.0 + (a as f64 - b as f64).powi(2)));
+        let (du, dz) = (1.3e-4, 1e-3);
+        let mut rows = Vec::new();
+        for (row, (s0, z, ks)) in [
+            (2.1e-3, -1e-3, vec![0, 1, 2, 3, 4]),
+            (2.17e-3, 0.0, vec![1, 2, 4, 5]),
+            (1.93e-3, 1e-3, vec![0, 1, 2]),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            for k in ks {
+                rows.push(CandidateOnGrids {
+                    pinion_weights: vec![(k as usize % 6, 0.6), (k as usize % 6 + 1, 0.4)],
+                    gear_weights: vec![(6 + row, 1.0)],
+                    group: 0,
+                    local_m: [s0 + k as f64 * du, z],
+                    patch_m: [du, dz],
+                    profile_row: Some((row, k)),
+                });
+            }
+        }
+        rows.push(CandidateOnGrids {
+            pinion_weights: vec![(5, 1.0)],
+            gear_weights: vec![(7, 1.0)],
+            group: 0,
+            local_m: [2.9e-3, 0.0],
+            patch_m: [du, dz],
+            profile_row: None,
+        });
+        let direct: Vec<CandidateOnGrids> = rows
+            .iter()
+            .cloned()
+            .map(|mut c| {
+                c.profile_row = None;
+                c
+            })
+            .collect();
+        let (bp, bg) = (body(&cp, &lp), body(&cp, &lp));
+        let memo = candidate_compliance(&rows, bp, bg, true);
+        let each = candidate_compliance(&direct, bp, bg, true);
+        for i in 0..rows.len() {
+            for j in 0..rows.len() {
+                assert_relative_eq!(memo[(i, j)], each[(i, j)], max_relative = 1e-13);
+            }
+        }
     }
 }
