@@ -275,6 +275,10 @@ pub fn face_gear_fe_compliance(
         .map(|b| (b.pinion_flank, b.face_flank, b.stats))
 }
 
+/// A flank candidate's foot within this height of the top land is on the top edge \[m\]:
+/// far above Newton's 1e-12 m, far below a profile patch (≈ 0.1 mm).
+const EDGE_TOLERANCE_M: f64 = 1e-9;
+
 /// Settings of the face-gear position loop.
 #[derive(Debug, Clone, Copy)]
 pub struct FaceCycleSettings {
@@ -492,6 +496,7 @@ fn solve_position(
         drive.face_gear.inner_radius_m,
         drive.face_gear.outer_radius_m,
     );
+    let z_top = drive.top_land_z_m();
     let bad = |reason: String| FemError::InvalidContactProblem {
         position: m,
         reason,
@@ -547,17 +552,18 @@ fn solve_position(
     // Each query starts Newton from the root of the one before (the previous scan point, or the
     // same point at φ₁ ∓ ε), which skips the search for a start; the root does not depend on it.
     let last = std::cell::Cell::new(None::<GapRoot>);
-    let gap = |k: i32, ph1: f64, z: f64, t: f64| -> Option<f64> {
+    let root_at = |k: i32, ph1: f64, z: f64, t: f64| -> Option<GapRoot> {
         let root = drive
             .gap_root(side, -k, k, ph1, phi2, z, t, last.get())
             .ok()
             .flatten()
-            .filter(|r| r.gap_m.is_finite());
+            .filter(|r| r.gap_m.is_finite() && r.gap_rate_m_per_rad.is_finite());
         if root.is_some() {
             last.set(root);
         }
-        root.map(|r| r.gap_m)
+        root
     };
+    let gap = |k: i32, ph1: f64, z: f64, t: f64| root_at(k, ph1, z, t).map(|r| r.gap_m);
     // Face-gear point (R, z₂) mating with pinion point (z, t) of pair k, gap g.
     let face_point = |k: i32, z: f64, t: f64, g: f64| -> (Point3<f64>, f64, f64) {
         let (p, nrm) = drive.pinion_point_f(side, phi1 + pitch1 * f64::from(k), z, t);
@@ -611,21 +617,22 @@ fn solve_position(
             row += 1;
             for &(s, lattice_index) in &svals {
                 let t = (2.0 * s / rb1).sqrt();
-                let (Some(h), Some(hp), Some(hm)) = (
-                    gap(k, phi1, z, t),
-                    gap(k, phi1 + eps, z, t),
-                    gap(k, phi1 - eps, z, t),
-                ) else {
+                let Some(root) = root_at(k, phi1, z, t) else {
                     continue;
                 };
+                let h = root.gap_m;
                 let (point, r2, z2) = face_point(k, z, t, h);
-                if r2 < r_in || r2 > r_out {
+                // A foot on the top edge itself (the strip's minimum often lies there: the gap
+                // ends at the edge) is the edge contact, which the top-edge candidates below
+                // carry; a flank candidate there would count that contact twice.
+                if r2 < r_in || r2 > r_out || z2 > z_top - EDGE_TOLERANCE_M {
                     continue;
                 }
                 let (pin_w, face_w) = grid_weights(k, t, z, r2, z2)?;
                 cands.push(Cand {
                     gap_m: h,
-                    approach: (hm - hp) / (2.0 * eps),
+                    // a = −∂h/∂φ₁ (the closed-form rate of the geometry).
+                    approach: -root.gap_rate_m_per_rad,
                     grid: CandidateOnGrids {
                         pinion_weights: pin_w,
                         gear_weights: face_w,

@@ -69,6 +69,14 @@ pub struct GapRoot {
     pub u_s_m: f64,
     /// Shaper roll θ_s of the face-gear point \[rad\].
     pub theta_s_rad: f64,
+    /// dg/dφ₁: how fast the gap changes as the pinion turns with the face gear held
+    /// \[m/rad\], from differentiating P₁ + g·n₁ = r₂ along the face-gear flank (N its
+    /// normal, ω the pinion axis through c):
+    ///
+    /// ```text
+    /// dg/dφ₁ = −[N·(ω × (P₁ − c)) + g·N·(ω × n₁)] / (N·n₁)
+    /// ```
+    pub gap_rate_m_per_rad: f64,
 }
 
 /// One solved contact on `side` of tooth pair `pair`: face-gear tooth k = `pair` with the
@@ -607,8 +615,16 @@ impl FaceGearDrive {
         let phi1 = phi1_rad - 2.0 * PI * f64::from(pinion_tooth) / n1;
         let phi2 = phi2_rad + 2.0 * PI * f64::from(face_tooth) / n2;
         let (p1, nrm) = self.pinion_point_f(side, phi1, pinion_axial_m, pinion_roll_rad);
+        let mate = match side {
+            ToothSide::Right => 0.0,
+            ToothSide::Left => 1.0,
+        };
+        let pose = self.pinion_pose(phi1 - 2.0 * PI * mate / n1);
+        let axis = (pose.rotation * Vector3::z(), pose.translation.vector);
         if let Some(near) = near {
-            if let Some(root) = self.gap_newton(side, p1, nrm, phi2, near.u_s_m, near.theta_s_rad) {
+            if let Some(root) =
+                self.gap_newton(side, p1, nrm, phi2, axis, near.u_s_m, near.theta_s_rad)
+            {
                 return Ok(Some(root));
             }
         }
@@ -653,17 +669,20 @@ impl FaceGearDrive {
         let Ok(start) = self.flank_point_at_radius(side, r, theta) else {
             return Ok(None);
         };
-        Ok(self.gap_newton(side, p1, nrm, phi2, start.u_s_m, theta))
+        Ok(self.gap_newton(side, p1, nrm, phi2, axis, start.u_s_m, theta))
     }
 
     /// Newton's method on P_1 + g·n_1 = R_z(φ₂)·r_2(u_s, θ_s) from (u_s, θ_s), g from the start's
-    /// projection on n_1; `None` if it leaves the flank or does not reach 1e-12 m.
+    /// projection on n_1, and the gap's rate dg/dφ₁ about the pinion axis (ω through c); `None`
+    /// if it leaves the flank or does not reach 1e-12 m.
+    #[allow(clippy::too_many_arguments)]
     fn gap_newton(
         &self,
         side: ToothSide,
         p1: Vector3<f64>,
         nrm: Vector3<f64>,
         phi2: f64,
+        (omega, centre): (Vector3<f64>, Vector3<f64>),
         u_s_m: f64,
         theta_s_rad: f64,
     ) -> Option<GapRoot> {
@@ -695,10 +714,14 @@ impl FaceGearDrive {
         {
             return None;
         }
+        let n_face = rot_z(phi2, fp.normal);
+        let rate = -(n_face.dot(&omega.cross(&(p1 - centre))) + g * n_face.dot(&omega.cross(&nrm)))
+            / n_face.dot(&nrm);
         Some(GapRoot {
             gap_m: g,
             u_s_m: u,
             theta_s_rad: theta,
+            gap_rate_m_per_rad: rate,
         })
     }
 

@@ -397,3 +397,35 @@ fn face_top_edge_lies_on_the_pinion_normal_and_closes_at_the_contact_ends() {
     assert!(checked > 100, "only {checked} edge points");
     assert!(g_min.is_finite(), "no edge point faces the pinion flank");
 }
+
+#[test]
+fn gap_rate_equals_the_central_difference() {
+    // dg/dφ₁ in closed form against (g(φ₁ + ε) − g(φ₁ − ε))/2ε with ε = 1e-6 rad at points
+    // around the TCA contacts of both flanks, with and without a float: the difference is
+    // O(ε²·g‴) plus Newton's 1e-15 m over 2ε, so 1e-6 relative (rates are ≈ r_b = 3e-2 m/rad).
+    for float in ["float_offset_m = 0.0", "float_offset_m = 1.0e-4"] {
+        let d = drive(&[("float_offset_m = 1.0e-4", float)]);
+        for side in [ToothSide::Left, ToothSide::Right] {
+            let r = d.tca(side, 6, 1, 3).unwrap();
+            let mut compared = 0;
+            for c in &r.points {
+                for (dz, dt) in [(0.0, 0.0), (2e-3, 0.02), (-3e-3, -0.03)] {
+                    let (z, t) = (c.pinion_axial_m + dz, c.pinion_roll_rad + dt);
+                    let at = |phi1: f64| {
+                        d.gap_root(side, -c.pair, c.pair, phi1, c.phi2_rad, z, t, None)
+                            .unwrap()
+                    };
+                    let (Some(g0), Some(gp), Some(gm)) =
+                        (at(c.phi1_rad), at(c.phi1_rad + 1e-6), at(c.phi1_rad - 1e-6))
+                    else {
+                        continue;
+                    };
+                    let fd = (gp.gap_m - gm.gap_m) / 2e-6;
+                    assert_relative_eq!(g0.gap_rate_m_per_rad, fd, max_relative = 1e-6);
+                    compared += 1;
+                }
+            }
+            assert!(compared >= 6, "{side:?}, {float}: {compared} points");
+        }
+    }
+}
