@@ -79,6 +79,24 @@ pub struct FaceGearFeBodies {
 /// `mating_flank_touches_at_the_pitch_point` checks it on the geometry's poses.
 pub const GEAR_LOADED_FLANK: ToothSide = ToothSide::Left;
 
+/// A body with the node set `held` held, C3D8I, factorized once (faer sequential: the two
+/// bodies are factorized side by side).
+fn factorize_held(
+    mesh: &crate::mesh::HexMesh,
+    material: Material,
+    held: &str,
+) -> Result<FactorizedBody, FemError> {
+    let mut cons = Constraints::free(mesh.n_nodes());
+    cons.hold_set(mesh, held)?;
+    FactorizedBody::new(
+        mesh.clone(),
+        material,
+        Formulation::Incompatible,
+        &cons,
+        faer::Par::Seq,
+    )
+}
+
 fn side_name(side: ToothSide) -> &'static str {
     match side {
         ToothSide::Left => "left",
@@ -133,15 +151,7 @@ fn spur_body_with_grid(
     group: [usize; 2],
 ) -> Result<(FeBody, FlankCompliance), FemError> {
     let info = crate::mesh::spur::spur_body(g, mesh, centre.rem_euclid(g.teeth as i32) as usize)?;
-    let mut cons = Constraints::free(info.mesh.n_nodes());
-    cons.hold_set(&info.mesh, "hub")?;
-    let fb = FactorizedBody::new(
-        info.mesh.clone(),
-        material,
-        Formulation::Incompatible,
-        &cons,
-        faer::Par::Seq,
-    )?;
+    let fb = factorize_held(&info.mesh, material, "hub")?;
     let half = (mesh.fine_teeth as i32 - 1) / 2;
     let teeth: Vec<i32> = (centre - half..=centre + half).collect();
     let (fc, grid_loads) = spur_flank_compliance_with_loads(g, &fb, &info, side, &teeth, group)?;
@@ -214,15 +224,7 @@ pub fn face_gear_fe_bodies(
         let n2 = drive.face_gear.teeth as i32;
         let sec =
             crate::mesh::face_gear::face_gear_sector(drive, mesh, centre.rem_euclid(n2) as usize)?;
-        let mut cons = Constraints::free(sec.mesh.n_nodes());
-        cons.hold_set(&sec.mesh, "base")?;
-        let fb = FactorizedBody::new(
-            sec.mesh.clone(),
-            material,
-            Formulation::Incompatible,
-            &cons,
-            faer::Par::Seq,
-        )?;
+        let fb = factorize_held(&sec.mesh, material, "base")?;
         let half = (mesh.face_sector_teeth as i32 - 1) / 2;
         let teeth: Vec<i32> = (centre - half..=centre + half).collect();
         let (fc, grid_loads) =
