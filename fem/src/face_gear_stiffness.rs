@@ -11,20 +11,24 @@
 //!    within `engagement_margin` pitches of the engagement interval;
 //! 3. candidate points on the pinion flank (roll t, axial z): axial strips at spacing
 //!    Δz = b/`axial_points` through the TCA contact's z* (the grid follows the contact across
-//!    the face width); in each strip the roll t_min(z) of the smallest gap (scan + golden
-//!    section), and the strip is kept when that gap is below `gap_window_m`; in a kept strip
+//!    the face width); in each strip the roll t_min(z) of the smallest gap (scan + Brent's
+//!    method), and the strip is kept when that gap is below `gap_window_m`; in a kept strip
 //!    `profile_points` points evenly in arc length s = r_b t²/2 over ± `window_half_widths`
-//!    Hertz half-widths about t_min (clipped at the form point; the tip edge is a candidate
-//!    when the window reaches it);
-//! 4. the gap h_i = [`FaceGearDrive::gap_m`] (along the pinion normal) and the rigid approach
-//!    a_i = −σ·∂h_i/∂φ₁ by central difference (ε = 1e-6 rad, face gear held), σ = ±1 the sense
-//!    of pinion rotation that closes the loaded flank (θ below is measured in that sense);
+//!    Hertz half-widths about t_min (clipped at the form point; the pinion's tip edge is a
+//!    candidate when the window reaches it); a point whose foot lies on the face gear's top
+//!    edge is left to the edge candidates of 4;
+//! 4. the gap h_i = [`FaceGearDrive::gap_root`] (along the pinion normal; none above the top
+//!    land) and the rigid approach a_i = −σ·∂h_i/∂φ₁ in closed form (face gear held), σ = ±1
+//!    the sense of pinion rotation that closes the loaded flank (θ below is measured in that
+//!    sense); and the face gear's top edge every ≈ Δz of radius against each pinion flank
+//!    ([`FaceGearDrive::face_top_edge_gap`], its a_i by central difference, ε = 1e-6 rad), a
+//!    near-field group of its own;
 //! 5. compliance: the pinion's coarse FE flank compliance ([`crate::contact::flank_fe`], the
 //!    pinion is a spur gear) at (k, t, z); the face-gear sector's FE compliance at its flank
 //!    facets ([`FaceFlankCompliance`]) at the mating point P₁ + h·n₁ taken into S₂ (radius and
-//!    height, which do not depend on the tooth's turn); both with the half-space near-field
-//!    correction of [`crate::contact::FlankCompliance`]; both computed once, reused for every
-//!    position and every float;
+//!    height, which do not depend on the tooth's turn); both computed once, reused for every
+//!    position and every float, and interpolated with the half-space near field by
+//!    [`crate::contact::candidate_compliance`];
 //! 6. the exact contact solution ([`crate::contact::solve_contact`]) with Σ a_i p_i = T_p and
 //!
 //! ```text
@@ -548,9 +552,11 @@ fn solve_position(
     let hertz_b = (4.0 * force / (0.25 * face_b) * rho / (PI * e_star)).sqrt();
     let w = settings.window_half_widths * hertz_b;
     let du = 2.0 * w / (settings.profile_points - 1) as f64;
+    // φ₁ step of the top-edge candidates' central difference (the flank candidates take the
+    // geometry's closed-form rate dg/dφ₁).
     let eps = 1e-6;
-    // Each query starts Newton from the root of the one before (the previous scan point, or the
-    // same point at φ₁ ∓ ε), which skips the search for a start; the root does not depend on it.
+    // Each query starts Newton from the root of the one before (the previous scan point or
+    // candidate), which skips the search for a start; the root does not depend on it.
     let last = std::cell::Cell::new(None::<GapRoot>);
     let root_at = |k: i32, ph1: f64, z: f64, t: f64| -> Option<GapRoot> {
         let root = drive
