@@ -11,7 +11,8 @@
 //! | [`DesignLimits`] | undercut (inner) and pointing (outer) radii, [`FaceGearDrive::validate_limits`] |
 //! | [`FaceGearDrive::pinion_pose`], [`FaceGearDrive::face_gear_pose`] | S_1 → S_f and S_2 → S_f at each mesh position |
 //! | [`FaceGearDrive::tca`], [`ContactPoint`], [`TcaResult`] | unloaded TCA, transmission error, contact path, contact ratio |
-//! | [`FaceGearDrive::gap_m`], [`FaceGearDrive::gap_field`] | separation between the flanks around a contact point |
+//! | [`FaceGearDrive::gap_m`], [`FaceGearDrive::gap_root`], [`FaceGearDrive::gap_field`] | separation between the flanks around a contact point (with its rate dg/dφ₁) |
+//! | [`FaceGearDrive::face_top_edge_gap`] | the face gear's top edge against the pinion flank, closed form |
 //! | [`ToothSurface`] | a rows × cols grid of points and outward unit normals, with parameters and region tags |
 //! | [`export`] | STL, legacy VTK, CSV; closed tooth solids; STL reader |
 //!
