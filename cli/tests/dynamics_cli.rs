@@ -377,3 +377,85 @@ fn a_diverging_value_is_recorded_as_failed_and_the_sweep_goes_on() {
         "{reg}"
     );
 }
+
+#[test]
+fn a_support_sweep_at_speed_rpm_equals_one_on_a_config_with_that_speed() {
+    // `--speed-rpm 7000` on the bundled config must run exactly the sweep of a config copy whose
+    // [operating] pinion_speed_rpm is 7000: the same regimes, byte for byte. And the flag is
+    // refused on a speed sweep, whose speeds come from --from/--to.
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let (cfg, tab) = (config(), table());
+    let text = std::fs::read_to_string(&cfg).expect("config");
+    assert!(
+        text.contains("pinion_speed_rpm = 6000.0"),
+        "the bundled speed moved"
+    );
+    let cfg7000 = tmp.path().join("at7000.toml");
+    std::fs::write(
+        &cfg7000,
+        text.replacen("pinion_speed_rpm = 6000.0", "pinion_speed_rpm = 7000.0", 1),
+    )
+    .expect("write config");
+    let sweep = |config: &Path, out: &Path, extra: &[&str]| {
+        let mut a = vec![
+            "bifurcation",
+            "--config",
+            p(config),
+            "--table",
+            p(&tab),
+            "--param",
+            "pinion-support-stiffness",
+            "--from",
+            "5e8",
+            "--to",
+            "2e9",
+            "--steps",
+            "4",
+            "--steps-per-period",
+            "32",
+            "--transient-periods",
+            "40",
+            "--record-periods",
+            "16",
+            "--out",
+            p(out),
+        ];
+        a.extend_from_slice(extra);
+        a.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+    };
+    let (a, b) = (tmp.path().join("flag"), tmp.path().join("copy"));
+    let args_a = sweep(&cfg, &a, &["--speed-rpm", "7000"]);
+    ok(&args_a.iter().map(String::as_str).collect::<Vec<_>>());
+    let args_b = sweep(&cfg7000, &b, &[]);
+    ok(&args_b.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(read(&a, "regimes.csv"), read(&b, "regimes.csv"));
+    // At 6000 rpm (no flag) the sweep differs: the flag did something.
+    let c = tmp.path().join("default");
+    let args_c = sweep(&cfg, &c, &[]);
+    ok(&args_c.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_ne!(read(&a, "regimes.csv"), read(&c, "regimes.csv"));
+    let refused = tmp.path().join("refused");
+    let e = err(&[
+        "bifurcation",
+        "--config",
+        p(&cfg),
+        "--table",
+        p(&tab),
+        "--param",
+        "speed-rpm",
+        "--from",
+        "5000",
+        "--to",
+        "6000",
+        "--steps",
+        "2",
+        "--speed-rpm",
+        "7000",
+        "--out",
+        p(&refused),
+    ]);
+    assert!(
+        e.contains("--speed-rpm") && e.contains("--from/--to"),
+        "{e}"
+    );
+}

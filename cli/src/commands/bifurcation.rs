@@ -64,6 +64,10 @@ pub struct BifurcationArgs {
     /// Skip the values already in --out (an interrupted run goes on where it stopped).
     #[arg(long)]
     pub resume: bool,
+    /// Pinion speed of a support-stiffness sweep, rpm (overrides the config's `[operating]`
+    /// pinion_speed_rpm; not allowed with `--param speed-rpm`).
+    #[arg(long)]
+    pub speed_rpm: Option<f64>,
     #[command(flatten)]
     pub integration: IntegrationArgs,
     /// Output folder.
@@ -88,6 +92,9 @@ pub struct SweepRecord {
     pub shard: Option<String>,
     /// The integration settings.
     pub settings: IntegratorSettings,
+    /// `--speed-rpm` of a support-stiffness sweep, or null for the config's speed.
+    #[serde(default)]
+    pub speed_rpm: Option<f64>,
 }
 
 impl SweepRecord {
@@ -99,6 +106,7 @@ impl SweepRecord {
             && self.steps == other.steps
             && self.continuation == other.continuation
             && self.settings == other.settings
+            && self.speed_rpm == other.speed_rpm
     }
 }
 
@@ -363,7 +371,13 @@ fn regime_row(p: &SweepPoint) -> RegimeRow {
 
 /// Runs `facegear bifurcation`.
 pub fn run(args: BifurcationArgs) -> Result<()> {
-    let (params, table) = load_inputs(&args.config, &args.table)?;
+    let (mut params, table) = load_inputs(&args.config, &args.table)?;
+    if let Some(n) = args.speed_rpm {
+        if args.param == ParamArg::SpeedRpm {
+            bail!("--speed-rpm sets the speed of a support-stiffness sweep; a speed sweep takes its speeds from --from/--to");
+        }
+        params = params.with_speed_rpm(n, "--speed-rpm")?;
+    }
     let shard: Option<Shard> = args
         .shard
         .as_deref()
@@ -390,6 +404,7 @@ pub fn run(args: BifurcationArgs) -> Result<()> {
         continuation: args.continuation,
         shard: args.shard.clone(),
         settings: settings.clone(),
+        speed_rpm: args.speed_rpm,
     };
     let dir = &args.out;
     crate::io::ensure_dir(dir)?;

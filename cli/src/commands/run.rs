@@ -214,22 +214,12 @@ pub fn run(mut args: RunArgs) -> Result<()> {
     .context("stage dynamics")?;
 
     eprintln!("[4/4] bifurcation sweeps on the floated and the standard table");
-    let support_config = out.join("config-support-sweep.toml");
-    let text = config.with_number("operating", "pinion_speed_rpm", support_speed)?;
-    crate::io::write_atomic(
-        &support_config,
-        format!(
-            "# {} with [operating] pinion_speed_rpm = {support_speed} for the support-stiffness sweep\n{text}",
-            args.config.display()
-        )
-        .as_bytes(),
-    )?;
     let mut sections = Vec::new();
     let mut sweep_tables = Vec::new();
-    for (param, cfg, from, to, name, unit, scale, digits) in [
+    for (param, speed_rpm, from, to, name, unit, scale, digits) in [
         (
             ParamArg::SpeedRpm,
-            &args.config,
+            None,
             speed_from,
             speed_to,
             "speed",
@@ -239,7 +229,7 @@ pub fn run(mut args: RunArgs) -> Result<()> {
         ),
         (
             ParamArg::PinionSupportStiffness,
-            &support_config,
+            Some(support_speed),
             support_from,
             support_to,
             "support",
@@ -251,7 +241,7 @@ pub fn run(mut args: RunArgs) -> Result<()> {
         for (label, table) in [("floated", &floated), ("standard", &standard)] {
             let dir = out.join(format!("bifurcation-{name}-{label}"));
             crate::commands::bifurcation::run(BifurcationArgs {
-                config: cfg.clone(),
+                config: args.config.clone(),
                 table: table.clone(),
                 param,
                 from,
@@ -260,6 +250,7 @@ pub fn run(mut args: RunArgs) -> Result<()> {
                 continuation: false,
                 shard: None,
                 resume: false,
+                speed_rpm,
                 integration: args.integration.clone(),
                 out: dir.clone(),
             })
