@@ -57,7 +57,59 @@ fn main() {
         Command::Validate(args) => commands::validate::run(args),
     };
     if let Err(err) = result {
-        eprintln!("error: {err:#}");
+        eprintln!("error: {}", error_chain(&err));
         std::process::exit(1);
+    }
+}
+
+/// The error and its causes joined by ": ", each cause left out when the message before it
+/// already quotes it (the libraries' errors show their source in their own message).
+fn error_chain(err: &anyhow::Error) -> String {
+    let mut msg = String::new();
+    for cause in err.chain() {
+        let text = cause.to_string();
+        if msg.is_empty() {
+            msg = text;
+        } else if !msg.contains(&text) {
+            msg.push_str(": ");
+            msg.push_str(&text);
+        }
+    }
+    msg
+}
+
+#[cfg(test)]
+mod tests {
+    use super::error_chain;
+    use anyhow::Context;
+
+    /// An error that quotes its source in its message, as the libraries' errors do.
+    #[derive(Debug)]
+    struct Quoting(std::io::Error);
+
+    impl std::fmt::Display for Quoting {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "outer: {}", self.0)
+        }
+    }
+
+    impl std::error::Error for Quoting {
+        fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+            Some(&self.0)
+        }
+    }
+
+    #[test]
+    fn a_cause_the_message_already_quotes_is_said_once() {
+        let io = std::io::Error::other("disk full");
+        let err: anyhow::Result<()> = Err(Quoting(io)).context("writing k.csv");
+        let err = err.expect_err("an error");
+        assert_eq!(error_chain(&err), "writing k.csv: outer: disk full");
+        // A cause that is not quoted is kept.
+        let plain: anyhow::Result<()> = Err(anyhow::anyhow!("root cause")).context("ctx");
+        assert_eq!(
+            error_chain(&plain.expect_err("an error")),
+            "ctx: root cause"
+        );
     }
 }

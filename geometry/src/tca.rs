@@ -433,6 +433,23 @@ impl FaceGearDrive {
         let first = flags.iter().position(|&a| a);
         let last = flags.iter().rposition(|&a| a);
         let (Some(i0), Some(i1)) = (first, last) else {
+            // Most often the float (or another misalignment) has moved the localized contact
+            // off the face width: say so with the radius, rather than "no contact".
+            let (r_in, r_out) = (self.face_gear.inner_radius_m, self.face_gear.outer_radius_m);
+            if let Ok(c) = self.solve_contact(side, centre, None, None) {
+                if c.face_radius_m < r_in || c.face_radius_m > r_out {
+                    return Err(GeometryError::DesignLimit {
+                        key: "misalignment.float_offset_m".to_string(),
+                        value_m: self.misalignment.float_offset_m,
+                        limit: "contact on the face width".to_string(),
+                        limit_value_m: if c.face_radius_m < r_in { r_in } else { r_out },
+                        valid: format!(
+                            "a float (and misalignment) that keeps the unloaded contact inside the face width [{r_in}, {r_out}] m; at this one it lies at R = {:.5} m",
+                            c.face_radius_m
+                        ),
+                    });
+                }
+            }
             return Err(GeometryError::NotConverged {
                 what: format!(
                     "engagement of one tooth pair on the {side:?} flank (no active contact found)"

@@ -429,3 +429,26 @@ fn gap_rate_equals_the_central_difference() {
         }
     }
 }
+
+#[test]
+fn a_float_that_moves_the_contact_off_the_face_is_a_named_design_limit() {
+    // At −0.2 mm the aligned contact moves from L = 0.200 m to L(1 + δ/(r_ps − r_p1)) = 0.1893 m,
+    // inside the inner radius 0.190 m: the engagement error must say that, with the key, the
+    // radius and the face width, not "no active contact".
+    let d = drive(&[("float_offset_m = 1.0e-4", "float_offset_m = -2.0e-4")]);
+    let e = d
+        .engagement_interval(ToothSide::Right)
+        .expect_err("off the face");
+    let text = e.to_string();
+    assert!(
+        matches!(e, geometry::GeometryError::DesignLimit { .. }),
+        "{text}"
+    );
+    assert!(
+        text.contains("misalignment.float_offset_m") && text.contains("R = 0.1893"),
+        "{text}"
+    );
+    // At −0.1 mm the contact (0.1947 m) is on the face and the engagement is found.
+    let d = drive(&[("float_offset_m = 1.0e-4", "float_offset_m = -1.0e-4")]);
+    assert!(d.engagement_interval(ToothSide::Right).is_ok());
+}

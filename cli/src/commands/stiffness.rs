@@ -43,7 +43,7 @@ pub struct StiffnessArgs {
     #[arg(long)]
     pub config: PathBuf,
     /// Pinion float offset(s) in mm, comma separated (face-gear designs): one table per value.
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub float_mm: Vec<f64>,
     /// Positions over one mesh cycle (default: `[fem] positions`, else 20).
     #[arg(long)]
