@@ -2,7 +2,8 @@
 
 use thiserror::Error;
 
-/// Everything that can go wrong in meshing, assembly, factorization and export.
+/// Everything that can go wrong in meshing, assembly, factorization, contact, export, the analytic
+/// methods (ISO 6336, potential energy, slices) and reading or comparing a reference curve.
 #[derive(Debug, Error)]
 pub enum FemError {
     /// A material constant outside its physical range.
@@ -118,5 +119,130 @@ pub enum FemError {
         position: usize,
         /// what is wrong, with the numbers
         reason: String,
+    },
+    /// An input of an analytic method or of a comparison outside its valid range.
+    #[error("`{key}` = {value} is invalid (valid: {valid})")]
+    InvalidInput {
+        /// The input's name.
+        key: &'static str,
+        /// The value given.
+        value: f64,
+        /// The valid range.
+        valid: &'static str,
+    },
+    /// The geometry does not allow an analytic computation (e.g. a tip circle inside the base
+    /// circle).
+    #[error("{what} (value {value})")]
+    Degenerate {
+        /// What is wrong.
+        what: String,
+        /// The number concerned.
+        value: f64,
+    },
+    /// The geometry crate refused a quantity.
+    #[error("geometry: {0}")]
+    Design(#[from] geometry::GeometryError),
+    /// A stiffness table could not be built.
+    #[error("stiffness table: {0}")]
+    Table(#[from] dynamics::DynamicsError),
+    // Reading a reference curve ([`crate::validate`]).
+    /// A reference curve's file cannot be read.
+    #[error("{file}: cannot read: {source}")]
+    ReadFile {
+        /// The file.
+        file: String,
+        /// The OS error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// No `# source:` metadata line.
+    #[error("{file}: no `# source:` line; a reference curve must cite where it comes from")]
+    MissingSource {
+        /// The file.
+        file: String,
+    },
+    /// No header row.
+    #[error("{file}: no header row (expected `mesh_phase,k_mesh_n_per_m` or `pinion_angle_rad,…` or `time_s,…`)")]
+    NoHeader {
+        /// The file.
+        file: String,
+    },
+    /// The header lacks a required column.
+    #[error("{file}: line {line}: header `{header}` has no column {expected}")]
+    MissingColumn {
+        /// The file.
+        file: String,
+        /// 1-based line of the header.
+        line: usize,
+        /// The header as found.
+        header: String,
+        /// What was expected.
+        expected: &'static str,
+    },
+    /// A field is not a finite number, or a row has too few fields.
+    #[error(
+        "{file}: line {line} (data row {row}): column `{column}`: `{text}` is not a finite number"
+    )]
+    BadValue {
+        /// The file.
+        file: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based data row.
+        row: usize,
+        /// The column.
+        column: String,
+        /// The text found.
+        text: String,
+    },
+    /// The abscissa does not increase strictly.
+    #[error("{file}: line {line} (data row {row}): `{column}` = {value} does not increase (previous row {previous})")]
+    NonMonotonic {
+        /// The file.
+        file: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based data row.
+        row: usize,
+        /// The abscissa column.
+        column: String,
+        /// This row's value.
+        value: f64,
+        /// The previous row's value.
+        previous: f64,
+    },
+    /// A stiffness is not positive.
+    #[error("{file}: line {line} (data row {row}): k_mesh_n_per_m = {value} is not > 0")]
+    NonPositive {
+        /// The file.
+        file: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based data row.
+        row: usize,
+        /// The value.
+        value: f64,
+    },
+    /// Fewer than 2 rows.
+    #[error("{file}: {rows} data row(s); a curve needs at least 2")]
+    TooFewRows {
+        /// The file.
+        file: String,
+        /// Rows found.
+        rows: usize,
+    },
+    /// A `time_s` curve without the speed.
+    #[error("{file}: column `time_s` needs `# pinion_speed_rpm: <n>` (> 0) in the metadata to convert time to mesh phase")]
+    MissingSpeed {
+        /// The file.
+        file: String,
+    },
+    /// The curve spans more than one mesh cycle.
+    #[error("{file}: the curve spans {span_cycles} mesh cycles; give one cycle (at most 1)")]
+    SpansMoreThanOneCycle {
+        /// The file.
+        file: String,
+        /// The span in cycles.
+        span_cycles: f64,
     },
 }

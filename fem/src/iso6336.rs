@@ -21,7 +21,7 @@
 //! the ISO form reproduces ISO/TR 6336-30 Example 1 (c′th = 17.856; the cos³β_b form gives
 //! 17.842). This module uses the ISO form; for spur gears the two are the same.
 
-use crate::analytic::error::AnalyticError;
+use crate::error::FemError;
 use serde::{Deserialize, Serialize};
 
 /// The coefficients C1..C9 of ISO 6336-1:2019, Method B, for q′ in mm·µm/N.
@@ -118,7 +118,7 @@ impl Iso6336Pair {
     /// d_a = d + 2 m_n (h_aP* + x), inv α_wt = inv α_t + 2 tan α_n (x1 + x2)/(z1 + z2).
     ///
     /// # Errors
-    /// [`AnalyticError::InvalidInput`] for a non-positive module, face width or modulus, fewer
+    /// [`FemError::InvalidInput`] for a non-positive module, face width or modulus, fewer
     /// than 5 teeth, or a pressure or helix angle out of range.
     #[allow(clippy::too_many_arguments)]
     pub fn from_shifts(
@@ -131,7 +131,7 @@ impl Iso6336Pair {
         addendum_coefficient: [f64; 2],
         rack_dedendum_coefficient: [f64; 2],
         youngs_modulus_pa: f64,
-    ) -> Result<Self, AnalyticError> {
+    ) -> Result<Self, FemError> {
         let alpha_t = (normal_pressure_angle_rad.tan() / helix_angle_rad.cos()).atan();
         let inv_wt = involute(alpha_t)
             + 2.0 * normal_pressure_angle_rad.tan() * (profile_shift[0] + profile_shift[1])
@@ -166,9 +166,9 @@ impl Iso6336Pair {
     /// material.
     ///
     /// # Errors
-    /// [`AnalyticError::Design`] if the centre distance cannot be computed, else as
+    /// [`FemError::Design`] if the centre distance cannot be computed, else as
     /// [`Iso6336Pair::stiffness`]'s input checks.
-    pub fn from_spur_pair(pair: &geometry::SpurPair) -> Result<Self, AnalyticError> {
+    pub fn from_spur_pair(pair: &geometry::SpurPair) -> Result<Self, FemError> {
         let p = Self {
             normal_module_m: pair.pinion.module_m,
             teeth: [pair.pinion.teeth, pair.gear.teeth],
@@ -196,9 +196,9 @@ impl Iso6336Pair {
         Ok(p)
     }
 
-    fn check(&self) -> Result<(), AnalyticError> {
+    fn check(&self) -> Result<(), FemError> {
         let bad = |key: &'static str, value: f64, valid: &'static str| {
-            Err(AnalyticError::InvalidInput { key, value, valid })
+            Err(FemError::InvalidInput { key, value, valid })
         };
         let finite_pos = |v: f64| v.is_finite() && v > 0.0;
         if !finite_pos(self.normal_module_m) {
@@ -258,9 +258,9 @@ impl Iso6336Pair {
     /// Evaluates Method B.
     ///
     /// # Errors
-    /// [`AnalyticError::InvalidInput`] for invalid fields, [`AnalyticError::Geometry`] when the
+    /// [`FemError::InvalidInput`] for invalid fields, [`FemError::Degenerate`] when the
     /// tip circles do not reach the base circles or the contact ratio is not positive.
-    pub fn stiffness(&self) -> Result<Iso6336Stiffness, AnalyticError> {
+    pub fn stiffness(&self) -> Result<Iso6336Stiffness, FemError> {
         self.check()?;
         let beta = self.helix_angle_rad.abs();
         let alpha_n = self.normal_pressure_angle_rad;
@@ -283,7 +283,7 @@ impl Iso6336Pair {
             + c[7] * x1 * x1
             + c[8] * x2 * x2;
         if !(q_prime.is_finite() && q_prime > 0.0) {
-            return Err(AnalyticError::Geometry {
+            return Err(FemError::Degenerate {
                 what: "q' (Method B flexibility) not positive".into(),
                 value: q_prime,
             });
@@ -313,7 +313,7 @@ impl Iso6336Pair {
         let db = [d[0] * alpha_t.cos(), d[1] * alpha_t.cos()];
         let cos_wt = 0.5 * (db[0] + db[1]) / self.centre_distance_m;
         if !(cos_wt > 0.0 && cos_wt < 1.0) {
-            return Err(AnalyticError::Geometry {
+            return Err(FemError::Degenerate {
                 what: "cos of the working pressure angle out of (0, 1)".into(),
                 value: cos_wt,
             });
@@ -323,7 +323,7 @@ impl Iso6336Pair {
         for (i, (&da, &dbi)) in self.tip_diameter_m.iter().zip(&db).enumerate() {
             let s = da * da - dbi * dbi;
             if s.is_nan() || s <= 0.0 {
-                return Err(AnalyticError::Geometry {
+                return Err(FemError::Degenerate {
                     what: format!("tip diameter of gear {} not above its base diameter", i + 1),
                     value: da,
                 });
@@ -332,7 +332,7 @@ impl Iso6336Pair {
         }
         let eps_alpha = g / (std::f64::consts::PI * m_t * alpha_t.cos());
         if !(eps_alpha.is_finite() && eps_alpha > 0.0) {
-            return Err(AnalyticError::Geometry {
+            return Err(FemError::Degenerate {
                 what: "transverse contact ratio not positive".into(),
                 value: eps_alpha,
             });
@@ -495,7 +495,7 @@ mod tests {
         let mut p = spur_validation();
         p.face_width_m = -1.0;
         match p.stiffness() {
-            Err(AnalyticError::InvalidInput { key, .. }) => assert_eq!(key, "face_width_m"),
+            Err(FemError::InvalidInput { key, .. }) => assert_eq!(key, "face_width_m"),
             other => panic!("expected InvalidInput, got {other:?}"),
         }
     }

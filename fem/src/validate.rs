@@ -42,129 +42,13 @@
 //! lasts more than 10 % of the cycle (true for 1.1 < ε_α < 1.9). Relative errors are
 //! (computed − reference)/reference; the RMS difference is relative to the reference mean.
 
+use crate::error::FemError;
 use crate::iso6336::{Iso6336Pair, Iso6336Stiffness};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// Samples per cycle for resampling, metrics and the shift search.
 pub const ALIGN_SAMPLES: usize = 2048;
-
-/// Errors of reading a reference curve or comparing with it.
-#[derive(Debug, thiserror::Error)]
-pub enum ValidateError {
-    /// The file cannot be read.
-    #[error("{file}: cannot read: {source}")]
-    Io {
-        /// The file.
-        file: String,
-        /// The OS error.
-        #[source]
-        source: std::io::Error,
-    },
-    /// No `# source:` metadata line.
-    #[error("{file}: no `# source:` line; a reference curve must cite where it comes from")]
-    MissingSource {
-        /// The file.
-        file: String,
-    },
-    /// No header row.
-    #[error("{file}: no header row (expected `mesh_phase,k_mesh_n_per_m` or `pinion_angle_rad,…` or `time_s,…`)")]
-    Empty {
-        /// The file.
-        file: String,
-    },
-    /// The header lacks a required column.
-    #[error("{file}: line {line}: header `{header}` has no column {expected}")]
-    MissingColumn {
-        /// The file.
-        file: String,
-        /// 1-based line of the header.
-        line: usize,
-        /// The header as found.
-        header: String,
-        /// What was expected.
-        expected: &'static str,
-    },
-    /// A field is not a finite number, or a row has too few fields.
-    #[error(
-        "{file}: line {line} (data row {row}): column `{column}`: `{text}` is not a finite number"
-    )]
-    BadValue {
-        /// The file.
-        file: String,
-        /// 1-based line.
-        line: usize,
-        /// 1-based data row.
-        row: usize,
-        /// The column.
-        column: String,
-        /// The text found.
-        text: String,
-    },
-    /// The abscissa does not increase strictly.
-    #[error("{file}: line {line} (data row {row}): `{column}` = {value} does not increase (previous row {previous})")]
-    NonMonotonic {
-        /// The file.
-        file: String,
-        /// 1-based line.
-        line: usize,
-        /// 1-based data row.
-        row: usize,
-        /// The abscissa column.
-        column: String,
-        /// This row's value.
-        value: f64,
-        /// The previous row's value.
-        previous: f64,
-    },
-    /// A stiffness is not positive.
-    #[error("{file}: line {line} (data row {row}): k_mesh_n_per_m = {value} is not > 0")]
-    NonPositive {
-        /// The file.
-        file: String,
-        /// 1-based line.
-        line: usize,
-        /// 1-based data row.
-        row: usize,
-        /// The value.
-        value: f64,
-    },
-    /// Fewer than 2 rows.
-    #[error("{file}: {rows} data row(s); a curve needs at least 2")]
-    TooFewRows {
-        /// The file.
-        file: String,
-        /// Rows found.
-        rows: usize,
-    },
-    /// A `time_s` curve without the speed.
-    #[error("{file}: column `time_s` needs `# pinion_speed_rpm: <n>` (> 0) in the metadata to convert time to mesh phase")]
-    MissingSpeed {
-        /// The file.
-        file: String,
-    },
-    /// The curve spans more than one mesh cycle.
-    #[error("{file}: the curve spans {span_cycles} mesh cycles; give one cycle (at most 1)")]
-    SpansMoreThanOneCycle {
-        /// The file.
-        file: String,
-        /// The span in cycles.
-        span_cycles: f64,
-    },
-    /// Invalid comparison input (tooth count, tolerance, computed curve).
-    #[error("validate: `{key}` = {value} is invalid ({valid})")]
-    InvalidInput {
-        /// The input.
-        key: &'static str,
-        /// The value.
-        value: f64,
-        /// The valid range.
-        valid: &'static str,
-    },
-    /// ISO 6336 could not be evaluated.
-    #[error("validate: ISO 6336: {0}")]
-    Iso(#[from] crate::analytic::AnalyticError),
-}
 
 /// Which column a reference curve's abscissa came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -199,10 +83,10 @@ impl ReferenceCurve {
     /// Reads a reference file; `pinion_teeth` converts angles and times to phase.
     ///
     /// # Errors
-    /// See [`ReferenceCurve::from_csv_str`]; [`ValidateError::Io`] if unreadable.
-    pub fn from_path(path: &Path, pinion_teeth: u32) -> Result<Self, ValidateError> {
+    /// See [`ReferenceCurve::from_csv_str`]; [`FemError::ReadFile`] if unreadable.
+    pub fn from_path(path: &Path, pinion_teeth: u32) -> Result<Self, FemError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| ValidateError::Io {
+        let text = std::fs::read_to_string(path).map_err(|source| FemError::ReadFile {
             file: file.clone(),
             source,
         })?;
@@ -215,9 +99,9 @@ impl ReferenceCurve {
     /// Missing `# source:`, no header, missing columns, a non-numeric field, a non-increasing
     /// abscissa, a non-positive stiffness, fewer than 2 rows, a `time_s` curve without a speed,
     /// a span over one cycle: each names the file and the line/row.
-    pub fn from_csv_str(text: &str, file: &str, pinion_teeth: u32) -> Result<Self, ValidateError> {
+    pub fn from_csv_str(text: &str, file: &str, pinion_teeth: u32) -> Result<Self, FemError> {
         if pinion_teeth == 0 {
-            return Err(ValidateError::InvalidInput {
+            return Err(FemError::InvalidInput {
                 key: "pinion_teeth",
                 value: 0.0,
                 valid: ">= 1",
@@ -248,10 +132,10 @@ impl ReferenceCurve {
             .iter()
             .find(|(k, v)| k.eq_ignore_ascii_case("source") && !v.is_empty())
             .map(|(_, v)| v.clone())
-            .ok_or_else(|| ValidateError::MissingSource { file: f() })?;
-        let (header_line, names) = header.ok_or_else(|| ValidateError::Empty { file: f() })?;
+            .ok_or_else(|| FemError::MissingSource { file: f() })?;
+        let (header_line, names) = header.ok_or_else(|| FemError::NoHeader { file: f() })?;
         let col = |name: &str| names.iter().position(|n| n == name);
-        let k_col = col("k_mesh_n_per_m").ok_or_else(|| ValidateError::MissingColumn {
+        let k_col = col("k_mesh_n_per_m").ok_or_else(|| FemError::MissingColumn {
             file: f(),
             line: header_line,
             header: names.join(","),
@@ -264,7 +148,7 @@ impl ReferenceCurve {
         } else if let Some(c) = col("time_s") {
             (ReferenceAxis::Time, c, "time_s")
         } else {
-            return Err(ValidateError::MissingColumn {
+            return Err(FemError::MissingColumn {
                 file: f(),
                 line: header_line,
                 header: names.join(","),
@@ -280,19 +164,19 @@ impl ReferenceCurve {
                     .find(|(k, _)| k == "pinion_speed_rpm")
                     .and_then(|(_, v)| v.split_whitespace().next()?.parse::<f64>().ok())
                     .filter(|v| v.is_finite() && *v > 0.0)
-                    .ok_or_else(|| ValidateError::MissingSpeed { file: f() })?;
+                    .ok_or_else(|| FemError::MissingSpeed { file: f() })?;
                 f64::from(pinion_teeth) * rpm / 60.0
             }
         };
         let mut xs = Vec::with_capacity(rows.len());
         let mut ks = Vec::with_capacity(rows.len());
         for (r, (line, fields)) in rows.iter().enumerate() {
-            let get = |c: usize, name: &str| -> Result<f64, ValidateError> {
+            let get = |c: usize, name: &str| -> Result<f64, FemError> {
                 let text = fields.get(c).map(String::as_str).unwrap_or("");
                 text.parse::<f64>()
                     .ok()
                     .filter(|v| v.is_finite())
-                    .ok_or_else(|| ValidateError::BadValue {
+                    .ok_or_else(|| FemError::BadValue {
                         file: f(),
                         line: *line,
                         row: r + 1,
@@ -304,7 +188,7 @@ impl ReferenceCurve {
             let k = get(k_col, "k_mesh_n_per_m")?;
             if let Some(&prev) = xs.last() {
                 if x <= prev {
-                    return Err(ValidateError::NonMonotonic {
+                    return Err(FemError::NonMonotonic {
                         file: f(),
                         line: *line,
                         row: r + 1,
@@ -315,7 +199,7 @@ impl ReferenceCurve {
                 }
             }
             if k <= 0.0 {
-                return Err(ValidateError::NonPositive {
+                return Err(FemError::NonPositive {
                     file: f(),
                     line: *line,
                     row: r + 1,
@@ -326,7 +210,7 @@ impl ReferenceCurve {
             ks.push(k);
         }
         if xs.len() < 2 {
-            return Err(ValidateError::TooFewRows {
+            return Err(FemError::TooFewRows {
                 file: f(),
                 rows: xs.len(),
             });
@@ -334,7 +218,7 @@ impl ReferenceCurve {
         let mut phases: Vec<f64> = xs.iter().map(|x| x * cycles_per_unit).collect();
         let span = phases[phases.len() - 1] - phases[0];
         if span > 1.0 + 1e-9 {
-            return Err(ValidateError::SpansMoreThanOneCycle {
+            return Err(FemError::SpansMoreThanOneCycle {
                 file: f(),
                 span_cycles: span,
             });
@@ -477,16 +361,16 @@ impl Comparison {
 /// Compares a computed curve (phases in [0, 1), increasing; k > 0) with a reference.
 ///
 /// # Errors
-/// [`ValidateError::InvalidInput`] for a computed curve with fewer than 2 points, non-finite
+/// [`FemError::InvalidInput`] for a computed curve with fewer than 2 points, non-finite
 /// or non-positive values, phases not increasing in [0, 1), or a negative tolerance.
 pub fn compare(
     computed_phase: &[f64],
     computed_k_n_per_m: &[f64],
     reference: &ReferenceCurve,
     tolerance_pct: f64,
-) -> Result<Comparison, ValidateError> {
+) -> Result<Comparison, FemError> {
     if !(tolerance_pct.is_finite() && tolerance_pct >= 0.0) {
-        return Err(ValidateError::InvalidInput {
+        return Err(FemError::InvalidInput {
             key: "tolerance_pct",
             value: tolerance_pct,
             valid: ">= 0",
@@ -494,7 +378,7 @@ pub fn compare(
     }
     let n = computed_phase.len();
     if n < 2 || computed_k_n_per_m.len() != n {
-        return Err(ValidateError::InvalidInput {
+        return Err(FemError::InvalidInput {
             key: "computed curve points",
             value: n as f64,
             valid: ">= 2, as many stiffness values as phases",
@@ -503,14 +387,14 @@ pub fn compare(
     for i in 0..n {
         let (p, k) = (computed_phase[i], computed_k_n_per_m[i]);
         if !(p.is_finite() && (0.0..1.0).contains(&p) && (i == 0 || p > computed_phase[i - 1])) {
-            return Err(ValidateError::InvalidInput {
+            return Err(FemError::InvalidInput {
                 key: "computed mesh_phase",
                 value: p,
                 valid: "in [0, 1), strictly increasing",
             });
         }
         if !(k.is_finite() && k > 0.0) {
-            return Err(ValidateError::InvalidInput {
+            return Err(FemError::InvalidInput {
                 key: "computed k_mesh_n_per_m",
                 value: k,
                 valid: "finite, > 0",
@@ -655,16 +539,16 @@ pub struct IsoComparison {
 /// with c′·b (ISO 6336-1:2019 Method B, [`crate::iso6336`]).
 ///
 /// # Errors
-/// [`ValidateError::Iso`] if ISO cannot be evaluated, [`ValidateError::InvalidInput`] for a
-/// negative tolerance or non-positive computed values.
+/// [`FemError::InvalidInput`] or [`FemError::Degenerate`] if ISO cannot be evaluated, and
+/// [`FemError::InvalidInput`] for a negative tolerance or non-positive computed values.
 pub fn compare_with_iso(
     pair: &Iso6336Pair,
     computed_mean_n_per_m: f64,
     computed_single_pair_n_per_m: f64,
     tolerance_pct: f64,
-) -> Result<IsoComparison, ValidateError> {
+) -> Result<IsoComparison, FemError> {
     if !(tolerance_pct.is_finite() && tolerance_pct >= 0.0) {
-        return Err(ValidateError::InvalidInput {
+        return Err(FemError::InvalidInput {
             key: "tolerance_pct",
             value: tolerance_pct,
             valid: ">= 0",
@@ -672,7 +556,7 @@ pub fn compare_with_iso(
     }
     for v in [computed_mean_n_per_m, computed_single_pair_n_per_m] {
         if !(v.is_finite() && v > 0.0) {
-            return Err(ValidateError::InvalidInput {
+            return Err(FemError::InvalidInput {
                 key: "computed stiffness",
                 value: v,
                 valid: "finite, > 0",
@@ -837,16 +721,13 @@ mod tests {
             25,
         )
         .expect_err("no source");
-        assert!(matches!(e, ValidateError::MissingSource { .. }));
+        assert!(matches!(e, FemError::MissingSource { .. }));
         assert!(e.to_string().contains("nosrc.csv"));
 
         let e =
             ReferenceCurve::from_csv_str("# source: x\nphase,stiffness\n0,1e8\n", "cols.csv", 25)
                 .expect_err("bad columns");
-        assert!(
-            matches!(e, ValidateError::MissingColumn { line: 2, .. }),
-            "{e}"
-        );
+        assert!(matches!(e, FemError::MissingColumn { line: 2, .. }), "{e}");
         assert!(e.to_string().contains("cols.csv") && e.to_string().contains("k_mesh_n_per_m"));
 
         let e = ReferenceCurve::from_csv_str(
@@ -856,7 +737,7 @@ mod tests {
         )
         .expect_err("non-monotonic");
         match &e {
-            ValidateError::NonMonotonic { line, row, .. } => assert_eq!((*line, *row), (5, 3)),
+            FemError::NonMonotonic { line, row, .. } => assert_eq!((*line, *row), (5, 3)),
             other => panic!("{other}"),
         }
         assert!(e.to_string().contains("mono.csv") && e.to_string().contains("line 5"));
@@ -870,7 +751,7 @@ mod tests {
         assert!(
             matches!(
                 e,
-                ValidateError::BadValue {
+                FemError::BadValue {
                     line: 4,
                     row: 2,
                     ..
@@ -885,7 +766,7 @@ mod tests {
             25,
         )
         .expect_err("no speed");
-        assert!(matches!(e, ValidateError::MissingSpeed { .. }));
+        assert!(matches!(e, FemError::MissingSpeed { .. }));
 
         let e = ReferenceCurve::from_csv_str(
             "# source: x\nmesh_phase,k_mesh_n_per_m\n0,1e8\n1.5,2e8\n",
@@ -893,7 +774,7 @@ mod tests {
             25,
         )
         .expect_err("span");
-        assert!(matches!(e, ValidateError::SpansMoreThanOneCycle { .. }));
+        assert!(matches!(e, FemError::SpansMoreThanOneCycle { .. }));
 
         let e = ReferenceCurve::from_csv_str(
             "# source: x\nmesh_phase,k_mesh_n_per_m\n0,1e8\n0.5,-2e8\n",
@@ -901,7 +782,7 @@ mod tests {
             25,
         )
         .expect_err("negative");
-        assert!(matches!(e, ValidateError::NonPositive { row: 2, .. }));
+        assert!(matches!(e, FemError::NonPositive { row: 2, .. }));
     }
 
     #[test]

@@ -30,9 +30,9 @@
 //!   `shared/spec/dynamics.md`. It depends on the load: a point contact has no stiffness at
 //!   zero load, so the torque must be positive.
 
-use super::error::AnalyticError;
 use super::spur::SpurTooth;
 use super::tooth_beam::{hertz_compliance_m_per_n, BeamLoad, Elastic, ToothBeam};
+use crate::error::FemError;
 use geometry::{FaceGearDrive, ToothSide};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -104,29 +104,29 @@ struct Slice {
 /// misalignments are used as they are.
 ///
 /// # Errors
-/// [`AnalyticError::InvalidInput`] for bad options; [`AnalyticError::Design`] when the
-/// geometry cannot find the engagement; [`AnalyticError::Geometry`] when a position has no
+/// [`FemError::InvalidInput`] for bad options; [`FemError::Design`] when the
+/// geometry cannot find the engagement; [`FemError::Degenerate`] when a position has no
 /// contact.
 pub fn face_gear_mesh_stiffness(
     drive: &FaceGearDrive,
     options: &FaceGearOptions,
-) -> Result<FaceMeshStiffness, AnalyticError> {
+) -> Result<FaceMeshStiffness, FemError> {
     if options.slices < 4 {
-        return Err(AnalyticError::InvalidInput {
+        return Err(FemError::InvalidInput {
             key: "slices",
             value: options.slices as f64,
             valid: ">= 4",
         });
     }
     if options.positions < 4 {
-        return Err(AnalyticError::InvalidInput {
+        return Err(FemError::InvalidInput {
             key: "positions",
             value: options.positions as f64,
             valid: ">= 4",
         });
     }
     if !(options.pinion_torque_n_m.is_finite() && options.pinion_torque_n_m > 0.0) {
-        return Err(AnalyticError::InvalidInput {
+        return Err(FemError::InvalidInput {
             key: "pinion_torque_n_m",
             value: options.pinion_torque_n_m,
             valid: "> 0 (a point contact has no stiffness at zero load)",
@@ -148,7 +148,7 @@ pub fn face_gear_mesh_stiffness(
     let r_lo = drive.face_gear.inner_radius_m.max(mid + shift - half_b);
     let r_hi = drive.face_gear.outer_radius_m.min(mid + shift + half_b);
     if r_hi <= r_lo {
-        return Err(AnalyticError::Geometry {
+        return Err(FemError::Degenerate {
             what: "pinion face and face-gear annulus do not overlap".into(),
             value: r_hi - r_lo,
         });
@@ -229,7 +229,7 @@ pub fn face_gear_mesh_stiffness(
             ToothSide::Left => active.iter().map(|p| p.2).fold(f64::NEG_INFINITY, f64::max),
         };
         if active.is_empty() || !phi2_mesh.is_finite() {
-            return Err(AnalyticError::Geometry {
+            return Err(FemError::Degenerate {
                 what: format!("no tooth pair in contact at mesh phase {phase}"),
                 value: phi1,
             });
@@ -270,7 +270,7 @@ pub fn face_gear_mesh_stiffness(
             }
         }
         if springs.is_empty() {
-            return Err(AnalyticError::Geometry {
+            return Err(FemError::Degenerate {
                 what: format!("no slice in contact at mesh phase {phase}"),
                 value: phi1,
             });
@@ -376,11 +376,11 @@ impl FaceMeshStiffness {
     /// `max_contact_pressure_pa`.
     ///
     /// # Errors
-    /// [`AnalyticError::Table`] if the table does not validate.
+    /// [`FemError::Table`] if the table does not validate.
     pub fn to_table(
         &self,
         mut metadata: Vec<(String, String)>,
-    ) -> Result<dynamics::StiffnessTable, AnalyticError> {
+    ) -> Result<dynamics::StiffnessTable, FemError> {
         metadata.push((
             "method".into(),
             "analytic slices: pinion-rack pairs (potential energy, Yang & Lin Hertz, Sainsot pinion fillet) on the geometry's gap field".into(),

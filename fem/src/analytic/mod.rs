@@ -21,15 +21,14 @@
 //! - Sainsot, P., Velex, P., Duverger, O., ASME J. Mech. Des. 126 (2004) 748–752.
 //! - Ma, H., Song, R., Pang, X., Wen, B., Eng. Fail. Anal. 44 (2014) 179–194.
 
-pub mod error;
 pub mod face_gear;
 pub mod spur;
 pub mod tooth_beam;
 
-pub use error::AnalyticError;
 pub use face_gear::{face_gear_mesh_stiffness, FaceGearOptions, FaceMeshStiffness};
 pub use spur::{spur_mesh_stiffness, SpurMeshModel, SpurMeshStiffness, SpurOptions};
 
+use crate::error::FemError;
 use dynamics::StiffnessTable;
 
 impl SpurMeshStiffness {
@@ -38,12 +37,12 @@ impl SpurMeshStiffness {
     /// `max_contact_pressure_pa`.
     ///
     /// # Errors
-    /// [`AnalyticError::Table`] if the table does not validate (it does for any model built
+    /// [`FemError::Table`] if the table does not validate (it does for any model built
     /// by [`spur_mesh_stiffness`]).
     pub fn to_table(
         &self,
         mut metadata: Vec<(String, String)>,
-    ) -> Result<StiffnessTable, AnalyticError> {
+    ) -> Result<StiffnessTable, FemError> {
         metadata.push((
             "method".into(),
             "analytic potential energy (Yang & Lin 1987, Tian 2004, Sainsot et al. 2004)".into(),

@@ -29,11 +29,11 @@
 //! (φ < ε_α − 1) and ends with the single one. Rigid teeth: the contact zones come from the
 //! unloaded geometry (no early or late contact of loaded teeth).
 
-use super::error::AnalyticError;
 use super::tooth_beam::{
     hertz_compliance_m_per_n, hertz_line_contact, BeamCompliance, BeamLoad, Elastic,
     FilletFoundation, ToothBeam,
 };
+use crate::error::FemError;
 use geometry::{SpurGearDesign, SpurPair};
 use serde::{Deserialize, Serialize};
 
@@ -98,11 +98,11 @@ impl SpurTooth {
     /// `bore_ratio`·r_f.
     ///
     /// # Errors
-    /// [`AnalyticError::InvalidInput`] for a bore ratio outside (0, 1);
-    /// [`AnalyticError::Geometry`] if the root circle lies above the tip circle.
-    pub fn new(gear: &SpurGearDesign, bore_ratio: f64) -> Result<Self, AnalyticError> {
+    /// [`FemError::InvalidInput`] for a bore ratio outside (0, 1);
+    /// [`FemError::Degenerate`] if the root circle lies above the tip circle.
+    pub fn new(gear: &SpurGearDesign, bore_ratio: f64) -> Result<Self, FemError> {
         if !(bore_ratio > 0.0 && bore_ratio < 1.0) {
-            return Err(AnalyticError::InvalidInput {
+            return Err(FemError::InvalidInput {
                 key: "bore_radius_ratio",
                 value: bore_ratio,
                 valid: "in (0, 1)",
@@ -113,7 +113,7 @@ impl SpurTooth {
         let ra = gear.tip_radius_m();
         let psi_b = gear.half_thickness_angle_base_rad();
         if rf >= ra {
-            return Err(AnalyticError::Geometry {
+            return Err(FemError::Degenerate {
                 what: "root radius not below the tip radius".into(),
                 value: rf,
             });
@@ -123,7 +123,7 @@ impl SpurTooth {
         let t_start = if rf < rb {
             let hb = rb * psi_b.sin();
             if hb >= rf {
-                return Err(AnalyticError::Geometry {
+                return Err(FemError::Degenerate {
                     what: "base-circle half thickness not below the root radius".into(),
                     value: hb,
                 });
@@ -144,7 +144,7 @@ impl SpurTooth {
                 }
             }
             if hi <= 0.0 {
-                return Err(AnalyticError::Geometry {
+                return Err(FemError::Degenerate {
                     what: "tooth pointed below its tip circle".into(),
                     value: ra,
                 });
@@ -281,11 +281,11 @@ impl SpurMeshModel {
     /// Prepares a pair.
     ///
     /// # Errors
-    /// [`AnalyticError::InvalidInput`] for bad options, [`AnalyticError::Geometry`] for a tooth
+    /// [`FemError::InvalidInput`] for bad options, [`FemError::Degenerate`] for a tooth
     /// that cannot be built or a path of contact that starts below a base circle.
-    pub fn new(pair: &SpurPair, options: &SpurOptions) -> Result<Self, AnalyticError> {
+    pub fn new(pair: &SpurPair, options: &SpurOptions) -> Result<Self, FemError> {
         if options.positions < 4 {
-            return Err(AnalyticError::InvalidInput {
+            return Err(FemError::InvalidInput {
                 key: "positions",
                 value: options.positions as f64,
                 valid: ">= 4",
@@ -316,7 +316,7 @@ impl SpurMeshModel {
         let start = tangent - l2;
         let path = l1 + l2 - tangent;
         if start <= 0.0 || path <= 0.0 {
-            return Err(AnalyticError::Geometry {
+            return Err(FemError::Degenerate {
                 what: "path of contact starts below the pinion's base circle (interference)".into(),
                 value: start,
             });
@@ -439,7 +439,7 @@ impl SpurMeshModel {
 pub fn spur_mesh_stiffness(
     pair: &SpurPair,
     options: &SpurOptions,
-) -> Result<SpurMeshStiffness, AnalyticError> {
+) -> Result<SpurMeshStiffness, FemError> {
     let model = SpurMeshModel::new(pair, options)?;
     Ok(model.mesh_stiffness(options.positions, options.pinion_torque_n_m))
 }
