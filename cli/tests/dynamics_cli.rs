@@ -435,25 +435,12 @@ fn a_support_sweep_at_speed_rpm_equals_one_on_a_config_with_that_speed() {
     ok(&args_c.iter().map(String::as_str).collect::<Vec<_>>());
     assert_ne!(read(&a, "regimes.csv"), read(&c, "regimes.csv"));
     let refused = tmp.path().join("refused");
-    let e = err(&[
-        "bifurcation",
-        "--config",
-        p(&cfg),
-        "--table",
-        p(&tab),
-        "--param",
-        "speed-rpm",
-        "--from",
-        "5000",
-        "--to",
-        "6000",
-        "--steps",
-        "2",
-        "--speed-rpm",
-        "7000",
-        "--out",
+    let e = err(&sweep_args(
         p(&refused),
-    ]);
+        &["--speed-rpm", "7000"],
+        p(&cfg),
+        p(&tab),
+    ));
     assert!(
         e.contains("--speed-rpm") && e.contains("--from/--to"),
         "{e}"
