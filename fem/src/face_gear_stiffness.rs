@@ -78,22 +78,6 @@ pub struct FaceFlankCompliance {
     pub half_space_factor_per_pa: f64,
 }
 
-fn lin_weights(nodes: &[f64], x: f64) -> [(usize, f64); 2] {
-    let n = nodes.len();
-    if n == 1 || x <= nodes[0] {
-        return [(0, 1.0), (0, 0.0)];
-    }
-    if x >= nodes[n - 1] {
-        return [(n - 1, 1.0), (n - 1, 0.0)];
-    }
-    let k = nodes
-        .partition_point(|&v| v <= x)
-        .saturating_sub(1)
-        .min(n - 2);
-    let f = (x - nodes[k]) / (nodes[k + 1] - nodes[k]);
-    [(k, 1.0 - f), (k + 1, f)]
-}
-
 impl FaceFlankCompliance {
     fn per_tooth(&self) -> usize {
         self.patches.len()
@@ -114,8 +98,8 @@ impl FaceFlankCompliance {
         let nc = self.column_radius_m.len();
         let nr = self.rows();
         let mut out = Vec::with_capacity(4);
-        for (c, a) in lin_weights(&self.column_radius_m, radius_m) {
-            for (r, b) in lin_weights(&self.row_z_m[c], z_m) {
+        for (c, a) in crate::contact::linear_weights(&self.column_radius_m, radius_m) {
+            for (r, b) in crate::contact::linear_weights(&self.row_z_m[c], z_m) {
                 if a * b != 0.0 {
                     out.push(((ti * nc + c) * nr + r, a * b));
                 }

@@ -25,6 +25,7 @@ mod problem;
 
 pub use active_set::{solve_contact, ContactSettings};
 pub use candidate_compliance::{candidate_compliance, BodyGridCompliance, CandidateOnGrids};
+pub(crate) use flank::linear_weights;
 pub use flank::FlankCompliance;
 pub use hertz::HertzLineContact;
 pub use problem::{ContactProblem, ContactResiduals, ContactSolution};
