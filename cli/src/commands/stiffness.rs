@@ -20,8 +20,7 @@ use fem::analytic::{face_gear_mesh_stiffness, spur_mesh_stiffness, FaceGearOptio
 use fem::iso6336::Iso6336Pair;
 use fem::mesh::settings::MeshSettings;
 use fem::stiffness_table::{
-    cycle_table, spur_fe_compliance, spur_mesh_cycle_with_progress, MeshCycleSettings,
-    PositionResult,
+    cycle_table, spur_mesh_cycle_with_progress, MeshCycleSettings, PositionResult,
 };
 use geometry::Design;
 
@@ -245,21 +244,11 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
                 .with_context(|| format!("[fem] of {cfg_name}"))?;
             let t0 = std::time::Instant::now();
             eprintln!("FE compliance of both bodies (computed once)…");
-            // --vtk keeps both factorized bodies for the fields; without it they are dropped.
-            let (kept, bare) = if args.vtk.is_some() {
-                let b = fem::fe_bodies::spur_fe_bodies(pair, &mesh, [1, 1])
-                    .with_context(|| format!("FE compliance of {cfg_name}"))?;
-                (Some(b), None)
-            } else {
-                let c = spur_fe_compliance(pair, &mesh, [1, 1])
-                    .with_context(|| format!("FE compliance of {cfg_name}"))?;
-                (None, Some(c))
-            };
-            let (pc, gc, stats) = match (&kept, &bare) {
-                (Some(b), _) => (&b.pinion_flank, &b.gear_flank, b.stats),
-                (None, Some(c)) => (&c.0, &c.1, c.2),
-                (None, None) => bail!("no FE compliance computed for {cfg_name}"),
-            };
+            // The factorized bodies stay for --vtk's fields; the peak memory is the compliance
+            // phase's (both factors and the right-hand sides) either way.
+            let bodies = fem::fe_bodies::spur_fe_bodies(pair, &mesh, [1, 1])
+                .with_context(|| format!("FE compliance of {cfg_name}"))?;
+            let (pc, gc, stats) = (&bodies.pinion_flank, &bodies.gear_flank, bodies.stats);
             let settings = MeshCycleSettings {
                 positions,
                 pinion_torque_n_m: torque,
@@ -304,13 +293,13 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
                 "spur pair, FE contact",
                 Some((iso.single_stiffness_n_per_m, iso.mesh_stiffness_n_per_m)),
             )?;
-            if let (Some(dir), Some(bodies)) = (&args.vtk, &kept) {
+            if let Some(dir) = &args.vtk {
                 write_points_vtk(dir, &res)?;
                 let tv = std::time::Instant::now();
                 let bar = crate::progress::bar(positions as u64, "VTK fields");
                 let tick = || bar.inc(1);
                 let written =
-                    fem::position_fields::write_spur_fields(dir, bodies, pair, &res, &tick)
+                    fem::position_fields::write_spur_fields(dir, &bodies, pair, &res, &tick)
                         .with_context(|| {
                             format!("writing the VTK fields into {}", dir.display())
                         })?;
@@ -419,9 +408,7 @@ fn face_gear_fe(
     torque: f64,
     positions: usize,
 ) -> Result<()> {
-    use fem::face_gear_stiffness::{
-        face_cycle_table, face_gear_fe_compliance, face_gear_mesh_cycle, FaceCycleSettings,
-    };
+    use fem::face_gear_stiffness::{face_cycle_table, face_gear_mesh_cycle, FaceCycleSettings};
     let floats = if args.float_mm.is_empty() {
         vec![drive.misalignment.float_offset_m * 1e3]
     } else {
@@ -432,21 +419,11 @@ fn face_gear_fe(
     eprintln!(
         "FE compliance of the pinion and the face-gear sector (computed once for every float)…"
     );
-    // --vtk keeps both factorized bodies for the fields; without it they are dropped.
-    let (kept, bare) = if args.vtk.is_some() {
-        let b = fem::fe_bodies::face_gear_fe_bodies(drive, &mesh, 1)
-            .with_context(|| format!("FE compliance of {cfg_name}"))?;
-        (Some(b), None)
-    } else {
-        let c = face_gear_fe_compliance(drive, &mesh, 1)
-            .with_context(|| format!("FE compliance of {cfg_name}"))?;
-        (None, Some(c))
-    };
-    let (pc, fc, stats) = match (&kept, &bare) {
-        (Some(b), _) => (&b.pinion_flank, &b.face_flank, b.stats),
-        (None, Some(c)) => (&c.0, &c.1, c.2),
-        (None, None) => bail!("no FE compliance computed for {cfg_name}"),
-    };
+    // The factorized bodies stay for --vtk's fields; the peak memory is the compliance phase's
+    // (both factors and the right-hand sides) either way.
+    let bodies = fem::fe_bodies::face_gear_fe_bodies(drive, &mesh, 1)
+        .with_context(|| format!("FE compliance of {cfg_name}"))?;
+    let (pc, fc, stats) = (&bodies.pinion_flank, &bodies.face_flank, bodies.stats);
     let settings = FaceCycleSettings {
         positions,
         pinion_torque_n_m: torque,
@@ -487,18 +464,14 @@ fn face_gear_fe(
                 dir.clone()
             };
             write_points_vtk(&sub, &base)?;
-            if let Some(bodies) = &kept {
-                let tv = std::time::Instant::now();
-                let bar = crate::progress::bar(positions as u64, "VTK fields");
-                let tick = || bar.inc(1);
-                let written =
-                    fem::position_fields::write_face_gear_fields(&sub, bodies, &d, &res, &tick)
-                        .with_context(|| {
-                            format!("writing the VTK fields into {}", sub.display())
-                        })?;
-                bar.finish_and_clear();
-                report_fields(&sub, &written, tv.elapsed().as_secs_f64());
-            }
+            let tv = std::time::Instant::now();
+            let bar = crate::progress::bar(positions as u64, "VTK fields");
+            let tick = || bar.inc(1);
+            let written =
+                fem::position_fields::write_face_gear_fields(&sub, &bodies, &d, &res, &tick)
+                    .with_context(|| format!("writing the VTK fields into {}", sub.display()))?;
+            bar.finish_and_clear();
+            report_fields(&sub, &written, tv.elapsed().as_secs_f64());
         }
         let lc = res.iter().map(|r| r.load_centre_radius_m).sum::<f64>() / res.len() as f64;
         println!("float {f_mm:.3} mm: mean k_m {:.4e} N/m, mean load centre radius {lc:.5} m ({:.1} s) → {}", table.mean_k_mesh_n_per_m(), t0.elapsed().as_secs_f64(), out.display());
