@@ -21,8 +21,8 @@
 //!    land) and the rigid approach a_i = −σ·∂h_i/∂φ₁ in closed form (face gear held), σ = ±1
 //!    the sense of pinion rotation that closes the loaded flank (θ below is measured in that
 //!    sense); and the face gear's top edge every ≈ Δz of radius against each pinion flank
-//!    ([`FaceGearDrive::face_top_edge_gap`], its a_i by central difference, ε = 1e-6 rad), a
-//!    near-field group of its own;
+//!    ([`FaceGearDrive::face_top_edge_gap_at`] from edge points found once per cycle, its a_i
+//!    by central difference, ε = 1e-6 rad), a near-field group of its own;
 //! 5. compliance: the pinion's coarse FE flank compliance ([`crate::contact::flank_fe`], the
 //!    pinion is a spur gear) at (k, t, z); the face-gear sector's FE compliance at its flank
 //!    facets ([`FaceFlankCompliance`]) at the mating point P₁ + h·n₁ taken into S₂ (radius and
@@ -267,6 +267,13 @@ pub fn face_gear_fe_compliance(
 /// far above Newton's 1e-12 m, far below a profile patch (≈ 0.1 mm).
 const EDGE_TOLERANCE_M: f64 = 1e-9;
 
+/// The face gear's top edge of tooth 0 in S_2 at the sampled radii (radius, point), and their
+/// spacing, the same at every position.
+struct TopEdge<'a> {
+    points: &'a [(f64, Vector3<f64>)],
+    spacing_m: f64,
+}
+
 /// Settings of the face-gear position loop.
 #[derive(Debug, Clone, Copy)]
 pub struct FaceCycleSettings {
@@ -357,10 +364,37 @@ pub fn face_gear_mesh_cycle(
     let (a, b) = drive.engagement_interval(LOADED_SIDE).map_err(geo)?;
     let lc_p = pinion.coarse_half_space();
     let lc_g = face.coarse_half_space();
+    // The face gear's top edge at radii every ≈ Δz across the annulus (the pinion axis runs
+    // along the face-gear radius), in S_2: the same at every position, so found once.
+    let (r_in, r_out) = (
+        drive.face_gear.inner_radius_m,
+        drive.face_gear.outer_radius_m,
+    );
+    let dz = drive.pinion.face_width_m / settings.axial_points as f64;
+    let n_r = ((r_out - r_in) / dz).ceil().max(1.0) as usize;
+    let dr = (r_out - r_in) / n_r as f64;
+    let edge_points: Vec<(f64, Vector3<f64>)> = (0..=n_r)
+        .map(|ir| r_in + dr * ir as f64)
+        .filter_map(|r| Some((r, drive.face_top_edge_point_m(LOADED_SIDE, r).ok()?)))
+        .collect();
+    let edges = TopEdge {
+        points: &edge_points,
+        spacing_m: dr,
+    };
     (0..settings.positions)
         .into_par_iter()
         .map(|m| {
-            let r = solve_position(drive, pinion, face, &lc_p, &lc_g, (a, b), settings, m);
+            let r = solve_position(
+                drive,
+                pinion,
+                face,
+                &lc_p,
+                &lc_g,
+                (a, b),
+                &edges,
+                settings,
+                m,
+            );
             progress();
             r
         })
@@ -467,6 +501,7 @@ fn solve_position(
     lc_p: &DMatrix<f64>,
     lc_g: &DMatrix<f64>,
     (ea, eb): (f64, f64),
+    edges: &TopEdge<'_>,
     settings: &FaceCycleSettings,
     m: usize,
 ) -> Result<FacePositionResult, FemError> {
@@ -639,29 +674,24 @@ fn solve_position(
         }
         group += 1;
         // The face gear's top edge against this pinion tooth (loaded teeth touch outside the
-        // theoretical path: the face gear's tip on the pinion's lower flank), at radii every
-        // ≈ Δz across the annulus (the pinion axis runs along the face-gear radius), kept
-        // within the gap window and on the pinion's active flank; its own near-field group.
-        let edge = |ph1: f64, radius: f64| {
-            drive
-                .face_top_edge_gap(side, -k, k, ph1, phi2, radius)
-                .ok()
-                .flatten()
-                .filter(|e| e.gap_m.is_finite())
-        };
-        let n_r = ((r_out - r_in) / dz).ceil().max(1.0) as usize;
-        let dr = (r_out - r_in) / n_r as f64;
+        // theoretical path: the face gear's tip on the pinion's lower flank), kept within the
+        // gap window and on the pinion's active flank; its own near-field group.
+        let dr = edges.spacing_m;
         let mut edge_points = 0;
-        for ir in 0..=n_r {
-            let radius = r_in + dr * ir as f64;
-            let Some(e) = edge(phi1, radius) else {
+        for &(radius, edge_s2) in edges.points {
+            let edge = |ph1: f64| {
+                drive
+                    .face_top_edge_gap_at(side, -k, k, ph1, phi2, edge_s2)
+                    .filter(|e| e.gap_m.is_finite())
+            };
+            let Some(e) = edge(phi1) else {
                 continue;
             };
             let (t1, z1) = (e.pinion_roll_rad, e.pinion_axial_m);
             if e.gap_m >= settings.gap_window_m || t1 < tf || t1 > ta || z1.abs() > 0.5 * face_b {
                 continue;
             }
-            let (Some(hp), Some(hm)) = (edge(phi1 + eps, radius), edge(phi1 - eps, radius)) else {
+            let (Some(hp), Some(hm)) = (edge(phi1 + eps), edge(phi1 - eps)) else {
                 continue;
             };
             let (pin_w, face_w) = grid_weights(k, t1, z1, radius, e.edge_point_m.z)?;

@@ -769,14 +769,37 @@ impl FaceGearDrive {
         phi2_rad: f64,
         radius_m: f64,
     ) -> Result<Option<TopEdgeGap>> {
+        let edge = self.face_top_edge_point_m(side, radius_m)?;
+        Ok(self.face_top_edge_gap_at(side, pinion_tooth, face_tooth, phi1_rad, phi2_rad, edge))
+    }
+
+    /// The top edge of face tooth 0 on `side` at face-gear radius R, in S_2: the flank point at
+    /// θ_s = θ_top(R). It does not depend on the mesh position, so a position loop computes it
+    /// once per radius.
+    ///
+    /// # Errors
+    /// As [`FaceGearDrive::face_top_edge_gap`].
+    pub fn face_top_edge_point_m(&self, side: ToothSide, radius_m: f64) -> Result<Vector3<f64>> {
+        let theta = self.top_roll_at_radius(radius_m)?;
+        Ok(self.flank_point_at_radius(side, radius_m, theta)?.point_m)
+    }
+
+    /// [`FaceGearDrive::face_top_edge_gap`] from the edge point `edge_s2_m` of
+    /// [`FaceGearDrive::face_top_edge_point_m`]; `None` where the edge lies inside the pinion's
+    /// base cylinder.
+    pub fn face_top_edge_gap_at(
+        &self,
+        side: ToothSide,
+        pinion_tooth: i32,
+        face_tooth: i32,
+        phi1_rad: f64,
+        phi2_rad: f64,
+        edge_s2_m: Vector3<f64>,
+    ) -> Option<TopEdgeGap> {
         let n1 = f64::from(self.pinion.teeth);
         let n2 = f64::from(self.face_gear.teeth);
         let phi2 = phi2_rad + 2.0 * PI * f64::from(face_tooth) / n2;
-        let theta = self.top_roll_at_radius(radius_m)?;
-        let edge = rot_z(
-            phi2,
-            self.flank_point_at_radius(side, radius_m, theta)?.point_m,
-        );
+        let edge = rot_z(phi2, edge_s2_m);
         let mate = match side {
             ToothSide::Right => 0.0,
             ToothSide::Left => 1.0,
@@ -784,18 +807,15 @@ impl FaceGearDrive {
         let phi1 = phi1_rad - 2.0 * PI * f64::from(pinion_tooth) / n1;
         let pose = self.pinion_pose(phi1 - 2.0 * PI * mate / n1);
         let q = pose.inverse() * Point3::from(edge);
-        let Some((g, roll)) = self
+        let (g, roll) = self
             .pinion
-            .involute_normal_distance(side, Vector2::new(q.x, q.y))
-        else {
-            return Ok(None);
-        };
-        Ok(Some(TopEdgeGap {
+            .involute_normal_distance(side, Vector2::new(q.x, q.y))?;
+        Some(TopEdgeGap {
             gap_m: g,
             pinion_axial_m: q.z,
             pinion_roll_rad: roll,
             edge_point_m: edge,
-        }))
+        })
     }
 
     /// The separation field around a contact point: [`FaceGearDrive::gap_m`] at the pinion
