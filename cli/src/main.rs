@@ -1,5 +1,6 @@
 //! `facegear`: face-gear geometry, FE mesh stiffness and nonlinear dynamics from one command.
 
+mod axis_ticks;
 mod commands;
 mod config;
 mod float_study;

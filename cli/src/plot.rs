@@ -215,9 +215,19 @@ impl Figure {
         let err = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{e:?}");
         root.fill(&WHITE).map_err(err)?;
         let ((x0, x1), (y0, y1)) = self.data_range();
-        let mut chart = ChartBuilder::on(root)
-            .caption(&self.title, ("sans-serif", 22))
-            .margin(14)
+        // The legend gets its own column right of the data, so it never covers a curve.
+        let labelled: Vec<&Series> = self.series.iter().filter(|s| s.label.is_some()).collect();
+        let legend_px = legend_width_px(&labelled);
+        let (plot_area, legend_area) = root.split_horizontally(self.size_px.0 - legend_px);
+        root.titled(&self.title, ("sans-serif", 22)).map_err(err)?;
+        let x_fmt = |v: &f64| crate::axis_ticks::tick_label(*v, x0, x1);
+        let y_fmt = |v: &f64| crate::axis_ticks::tick_label(*v, y0, y1);
+        let mut chart = ChartBuilder::on(&plot_area)
+            .margin_top(40)
+            .margin_left(14)
+            .margin_bottom(14)
+            // Room for half of the last x tick's text, which is centred on the axis end.
+            .margin_right(if legend_px == 0 { 36 } else { 24 })
             .x_label_area_size(48)
             .y_label_area_size(84)
             .build_cartesian_2d(x0..x1, y0..y1)
@@ -226,6 +236,10 @@ impl Figure {
             .configure_mesh()
             .x_desc(&self.x_label)
             .y_desc(&self.y_label)
+            .x_labels(crate::axis_ticks::TICKS)
+            .y_labels(crate::axis_ticks::TICKS)
+            .x_label_formatter(&x_fmt)
+            .y_label_formatter(&y_fmt)
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 16))
             .max_light_lines(2)
@@ -255,40 +269,163 @@ impl Figure {
                     .map_err(err)?;
             }
         }
-        let mut any_label = false;
+        let lines = self.series.iter().filter(|s| s.mark == Mark::Line).count();
+        let mut line_rank = 0;
         for s in &self.series {
             let c = palette(s.color);
-            let pts = s
+            let pts: Vec<(f64, f64)> = s
                 .points
                 .iter()
                 .copied()
-                .filter(|(x, y)| x.is_finite() && y.is_finite());
-            let anno = match s.mark {
-                Mark::Line => chart
-                    .draw_series(LineSeries::new(pts, c.stroke_width(2)))
-                    .map_err(err)?,
-                Mark::Dots(r) => chart
-                    .draw_series(pts.map(|p| Circle::new(p, r, c.filled())))
-                    .map_err(err)?,
-            };
-            if let Some(label) = &s.label {
-                any_label = true;
-                anno.label(label.clone()).legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 4), (x + 18, y + 4)], c.filled())
-                });
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .collect();
+            match s.mark {
+                Mark::Line => {
+                    // Curves that coincide stay distinguishable: the first drawn is the widest
+                    // and every other one dashed, so a later curve on top leaves its edges
+                    // visible.
+                    let style = line_style(c, line_rank, lines);
+                    if line_rank % 2 == 1 {
+                        chart
+                            .draw_series(DashedLineSeries::new(pts.clone(), 9, 5, style))
+                            .map_err(err)?;
+                    } else {
+                        chart
+                            .draw_series(LineSeries::new(pts.clone(), style))
+                            .map_err(err)?;
+                    }
+                    if pts.len() <= SPARSE_POINTS {
+                        let pts = pts.iter().copied();
+                        match MarkerShape::of(line_rank) {
+                            MarkerShape::Circle => chart
+                                .draw_series(pts.map(|p| Circle::new(p, 4, c.filled())))
+                                .map(|_| ()),
+                            MarkerShape::Triangle => chart
+                                .draw_series(pts.map(|p| TriangleMarker::new(p, 6, c.filled())))
+                                .map(|_| ()),
+                            MarkerShape::Square => chart
+                                .draw_series(pts.map(|p| {
+                                    EmptyElement::at(p)
+                                        + Rectangle::new([(-4, -4), (4, 4)], c.filled())
+                                }))
+                                .map(|_| ()),
+                            MarkerShape::Cross => chart
+                                .draw_series(pts.map(|p| Cross::new(p, 5, c.stroke_width(2))))
+                                .map(|_| ()),
+                        }
+                        .map_err(err)?;
+                    }
+                    line_rank += 1;
+                }
+                Mark::Dots(r) => {
+                    chart
+                        .draw_series(pts.iter().map(|&p| Circle::new(p, r, c.filled())))
+                        .map_err(err)?;
+                }
             }
         }
-        if any_label {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(180, 180, 180))
-                .label_font(("sans-serif", 14))
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
+        if legend_px > 0 {
+            self.draw_legend(&legend_area, &labelled, lines)
                 .map_err(err)?;
         }
         Ok(())
+    }
+
+    /// One row per labelled series in the column right of the data: the line (with its marker
+    /// when the series is sparse) or a dot, then the label.
+    fn draw_legend<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        labelled: &[&Series],
+        lines: usize,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        let font = ("sans-serif", 14).into_font();
+        let mut line_rank = 0;
+        for s in &self.series {
+            let rank = (s.mark == Mark::Line).then_some(line_rank);
+            if s.mark == Mark::Line {
+                line_rank += 1;
+            }
+            let Some(row) = labelled.iter().position(|l| std::ptr::eq(*l, s)) else {
+                continue;
+            };
+            let y = 60 + 24 * row as i32;
+            let c = palette(s.color);
+            match rank {
+                Some(rank) => {
+                    let seg = vec![(4, y), (34, y)];
+                    let style = line_style(c, rank, lines);
+                    if rank % 2 == 1 {
+                        area.draw(&plotters::element::DashedPathElement::new(seg, 6, 4, style))?;
+                    } else {
+                        area.draw(&PathElement::new(seg, style))?;
+                    }
+                    if s.points.len() <= SPARSE_POINTS {
+                        let p = (19, y);
+                        match MarkerShape::of(rank) {
+                            MarkerShape::Circle => area.draw(&Circle::new(p, 4, c.filled()))?,
+                            MarkerShape::Triangle => {
+                                area.draw(&TriangleMarker::new(p, 6, c.filled()))?
+                            }
+                            MarkerShape::Square => {
+                                area.draw(&Rectangle::new([(15, y - 4), (23, y + 4)], c.filled()))?
+                            }
+                            MarkerShape::Cross => {
+                                area.draw(&Cross::new(p, 5, c.stroke_width(2)))?
+                            }
+                        }
+                    }
+                }
+                None => area.draw(&Circle::new((19, y), 4, c.filled()))?,
+            }
+            let label = s.label.clone().unwrap_or_default();
+            area.draw(&Text::new(
+                label,
+                (42, y),
+                font.clone()
+                    .into_text_style(area)
+                    .pos(plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Left,
+                        plotters::style::text_anchor::VPos::Center,
+                    )),
+            ))?;
+        }
+        Ok(())
+    }
+}
+
+/// A line with at most this many points gets a marker at every point.
+const SPARSE_POINTS: usize = 40;
+
+/// Width of the legend column: the longest label at about 8 px per character, or 0 without
+/// labels.
+fn legend_width_px(labelled: &[&Series]) -> u32 {
+    let chars = labelled
+        .iter()
+        .filter_map(|s| s.label.as_ref())
+        .map(|l| l.chars().count())
+        .max();
+    chars.map_or(0, |n| (52 + 8 * n as u32).clamp(120, 380))
+}
+
+/// The stroke of the `rank`-th of `lines` line series: the first drawn is the widest.
+fn line_style(c: RGBColor, rank: usize, lines: usize) -> ShapeStyle {
+    let width = 2 + (lines.saturating_sub(rank + 1)).min(2) as u32;
+    c.stroke_width(width)
+}
+
+/// The marker of a sparse line series, by its rank among the lines.
+#[derive(Debug, Clone, Copy)]
+enum MarkerShape {
+    Circle,
+    Triangle,
+    Square,
+    Cross,
+}
+
+impl MarkerShape {
+    fn of(rank: usize) -> Self {
+        [Self::Circle, Self::Triangle, Self::Square, Self::Cross][rank % 4]
     }
 }
 
@@ -336,6 +473,68 @@ mod tests {
         let svg_text = std::fs::read_to_string(&svg).expect("svg");
         assert!(svg_text.contains("sine") && svg_text.contains("P1"));
         std::fs::remove_dir_all(&dir).expect("clean up");
+    }
+
+    /// The texts of an SVG's `<text>` elements with their x positions.
+    fn svg_texts(svg: &str) -> Vec<(f64, String)> {
+        svg.split("<text")
+            .skip(1)
+            .filter_map(|t| {
+                let x = t.split("x=\"").nth(1)?.split('"').next()?.parse().ok()?;
+                let body = t.split('>').nth(1)?.split('<').next()?.trim().to_string();
+                Some((x, body))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn tick_text_is_short_unclipped_and_the_legend_sits_beside_the_data() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let line: Vec<(f64, f64)> = (0..=20)
+            .map(|i| (1000.0 + 550.0 * f64::from(i), 5e8 + 7.5e7 * f64::from(i)))
+            .collect();
+        let fig = Figure::new("support sweep", "speed (rpm)", "k (N/m)")
+            .line("floated table", line.clone())
+            .line("standard table", line);
+        let [_, svg] = fig.save(&dir.path().join("ticks")).expect("saved");
+        let text = std::fs::read_to_string(svg).expect("svg");
+        let texts = svg_texts(&text);
+        let numbers: Vec<&(f64, String)> = texts
+            .iter()
+            .filter(|(_, t)| t.parse::<f64>().is_ok())
+            .collect();
+        assert!(numbers.len() >= 8, "tick labels found: {texts:?}");
+        for (_, t) in &numbers {
+            // A journal's tick has at most 5 characters here ("12000", "1.4e9"); raw floats such
+            // as "600000000.0" or "12000." are what this test exists to refuse.
+            assert!(t.len() <= 5 && !t.ends_with('.'), "raw tick text `{t}`");
+        }
+        assert!(texts.iter().any(|(_, t)| t == "12000"), "{texts:?}");
+        assert!(texts.iter().any(|(_, t)| t == "2e9"), "{texts:?}");
+        // The last x tick is centred on the axis end: its centre must leave room for half of
+        // its text (5 characters at 14 px, about 20 px) before the plot column ends, and the
+        // legend's labels start right of every tick.
+        let (w, legend_w) = (
+            1000.0,
+            f64::from(legend_width_px(&fig.series.iter().collect::<Vec<_>>())),
+        );
+        let x_12000 = texts
+            .iter()
+            .find(|(_, t)| t == "12000")
+            .map(|p| p.0)
+            .expect("tick");
+        assert!(x_12000 + 20.0 < w - legend_w, "last tick at {x_12000} px");
+        for label in ["floated table", "standard table"] {
+            let x = texts
+                .iter()
+                .find(|(_, t)| t == label)
+                .map(|p| p.0)
+                .expect("legend");
+            assert!(
+                x > w - legend_w,
+                "legend `{label}` at {x} px overlaps the data"
+            );
+        }
     }
 
     #[test]
