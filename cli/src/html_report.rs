@@ -5,17 +5,87 @@
 
 use std::fmt::Write as _;
 
-/// One section of the page: a heading, some text, pictures and tables.
+/// One section of the page: a heading, how to read it, some text, pictures, tables and the
+/// data files they come from.
 #[derive(Debug, Clone, Default)]
 pub struct Section {
     /// The heading.
     pub heading: String,
+    /// How to read the section (one short paragraph, shown first in italics).
+    pub guide: String,
     /// Paragraphs of plain text (escaped when written).
     pub paragraphs: Vec<String>,
     /// Pictures: (relative path, caption).
     pub images: Vec<(String, String)>,
     /// Tables: (caption, header cells, rows of cells).
     pub tables: Vec<(String, Vec<String>, Vec<Vec<String>>)>,
+    /// Data files: (relative path, what is in it).
+    pub files: Vec<(String, String)>,
+}
+
+/// A number at `digits` significant digits, in exponent form outside 1e-3..1e5 (`6.056e8`,
+/// `0.1155`, `7.378e-5`); integers below 1e5 as they are.
+pub fn significant(value: f64, digits: usize) -> String {
+    if !value.is_finite() {
+        return value.to_string();
+    }
+    if value == value.trunc() && value.abs() < 1e5 {
+        return format!("{value:.0}");
+    }
+    let a = value.abs();
+    if (1e-3..1e5).contains(&a) {
+        let decimals = (digits as i32 - 1 - a.log10().floor() as i32).max(0) as usize;
+        format!("{value:.decimals$}")
+    } else {
+        format!("{value:.*e}", digits.saturating_sub(1))
+    }
+}
+
+/// The quantity name and unit that a key's suffix states (`lambda_rms_m` → ("lambda rms",
+/// "m")); keys without a unit suffix are dimensionless or text ("–").
+pub fn quantity_and_unit(key: &str) -> (String, &'static str) {
+    const SUFFIXES: [(&str, &str); 14] = [
+        ("_n_s_per_m", "N·s/m"),
+        ("_n_per_m", "N/m"),
+        ("_per_mesh_period", "1/period"),
+        ("_per_s", "1/s"),
+        ("_n_m", "N·m"),
+        ("_kg_m2", "kg·m²"),
+        ("_rpm", "rpm"),
+        ("_hz", "Hz"),
+        ("_pa", "Pa"),
+        ("_rad", "rad"),
+        ("_kg", "kg"),
+        ("_m", "m"),
+        ("_n", "N"),
+        ("_s", "s"),
+    ];
+    for (suffix, unit) in SUFFIXES {
+        if let Some(name) = key.strip_suffix(suffix) {
+            return (name.replace('_', " "), unit);
+        }
+    }
+    (key.replace('_', " "), "–")
+}
+
+/// The rows (quantity, value, unit) of a flat JSON object such as `summary.json`: numbers at 4
+/// significant digits, text as it is, nested values skipped.
+pub fn quantity_rows(json: &serde_json::Value) -> Vec<Vec<String>> {
+    let Some(map) = json.as_object() else {
+        return Vec::new();
+    };
+    map.iter()
+        .filter_map(|(key, v)| {
+            let value = match v {
+                serde_json::Value::Number(n) => significant(n.as_f64()?, 4),
+                serde_json::Value::String(t) => t.clone(),
+                serde_json::Value::Bool(b) => b.to_string(),
+                _ => return None,
+            };
+            let (name, unit) = quantity_and_unit(key);
+            Some(vec![name, value, unit.to_string()])
+        })
+        .collect()
 }
 
 /// Escapes text for HTML content and attribute values.
@@ -44,7 +114,9 @@ pub fn render(title: &str, sections: &[Section]) -> String {
          body{{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}}\
          img{{max-width:100%;border:1px solid #ddd}}figure{{margin:1em 0}}\
          table{{border-collapse:collapse;margin:1em 0}}td,th{{border:1px solid #ccc;padding:3px 8px;\
-         text-align:right}}th{{background:#f3f3f3}}nav a{{margin-right:1em}}</style></head><body>\n\
+         text-align:right}}td:first-child{{text-align:left}}th{{background:#f3f3f3}}\
+         caption{{text-align:left;font-weight:bold;padding:4px 0}}nav a{{margin-right:1em}}\
+         .guide{{font-style:italic;color:#444}}</style></head><body>\n\
          <h1>{t}</h1>\n<nav>",
         t = escape(title)
     );
@@ -54,6 +126,9 @@ pub fn render(title: &str, sections: &[Section]) -> String {
     h.push_str("</nav>\n");
     for (i, s) in sections.iter().enumerate() {
         let _ = writeln!(h, "<h2 id=\"s{i}\">{}</h2>", escape(&s.heading));
+        if !s.guide.is_empty() {
+            let _ = writeln!(h, "<p class=\"guide\">{}</p>", escape(&s.guide));
+        }
         for p in &s.paragraphs {
             let _ = writeln!(h, "<p>{}</p>", escape(p));
         }
@@ -81,6 +156,19 @@ pub fn render(title: &str, sections: &[Section]) -> String {
                 c = escape(caption)
             );
         }
+        if !s.files.is_empty() {
+            h.push_str("<p>Data:</p><ul class=\"files\">");
+            for (href, what) in &s.files {
+                let _ = write!(
+                    h,
+                    "<li><a href=\"{}\">{}</a>: {}</li>",
+                    escape(href),
+                    escape(href),
+                    escape(what)
+                );
+            }
+            h.push_str("</ul>\n");
+        }
     }
     h.push_str("</body></html>\n");
     h
@@ -103,10 +191,41 @@ mod tests {
                     vec!["from".into()],
                     vec![vec!["1".into()]],
                 )],
+                files: vec![("dynamics/summary.json".into(), "numbers".into())],
+                ..Section::default()
             }],
         );
         assert!(page.contains("<img src=\"dynamics/phase.png\""));
         assert!(page.contains("run &lt;1&gt;") && page.contains("a &amp; b"));
         assert!(page.contains("<td>1</td>"));
+        assert!(page.contains("<a href=\"dynamics/summary.json\">"));
+    }
+
+    #[test]
+    fn numbers_get_sensible_precision_and_keys_their_units() {
+        assert_eq!(significant(605574688.8582368, 4), "6.056e8");
+        assert_eq!(significant(1.1551253120380098, 4), "1.155");
+        assert_eq!(significant(0.00007377574881753464, 4), "7.378e-5");
+        assert_eq!(significant(2500.0, 4), "2500");
+        assert_eq!(significant(0.0004, 4), "4.000e-4");
+        assert_eq!(
+            quantity_and_unit("lambda_rms_m"),
+            ("lambda rms".into(), "m")
+        );
+        assert_eq!(
+            quantity_and_unit("mesh_damping_n_s_per_m"),
+            ("mesh damping".into(), "N·s/m")
+        );
+        assert_eq!(
+            quantity_and_unit("lyapunov_per_mesh_period"),
+            ("lyapunov".into(), "1/period")
+        );
+        assert_eq!(
+            quantity_and_unit("dynamic_factor"),
+            ("dynamic factor".into(), "–")
+        );
+        let rows = quantity_rows(&serde_json::json!({"k_mean_n_per_m": 6.0557e8, "motion": "P1"}));
+        assert_eq!(rows[0], vec!["k mean", "6.056e8", "N/m"]);
+        assert_eq!(rows[1], vec!["motion", "P1", "–"]);
     }
 }

@@ -8,6 +8,7 @@ mod html_report;
 mod io;
 mod plot;
 mod progress;
+mod report_captions;
 
 use clap::{Parser, Subcommand};
 

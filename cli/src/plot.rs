@@ -294,7 +294,7 @@ impl Figure {
                             .draw_series(LineSeries::new(pts.clone(), style))
                             .map_err(err)?;
                     }
-                    if pts.len() <= SPARSE_POINTS {
+                    if (3..=SPARSE_POINTS).contains(&pts.len()) {
                         let pts = pts.iter().copied();
                         match MarkerShape::of(line_rank) {
                             MarkerShape::Circle => chart
@@ -360,7 +360,7 @@ impl Figure {
                     } else {
                         area.draw(&PathElement::new(seg, style))?;
                     }
-                    if s.points.len() <= SPARSE_POINTS {
+                    if (3..=SPARSE_POINTS).contains(&s.points.len()) {
                         let p = (19, y);
                         match MarkerShape::of(rank) {
                             MarkerShape::Circle => area.draw(&Circle::new(p, 4, c.filled()))?,
@@ -394,7 +394,8 @@ impl Figure {
     }
 }
 
-/// A line with at most this many points gets a marker at every point.
+/// A line with 3 to this many points gets a marker at every point (two points are a reference
+/// line).
 const SPARSE_POINTS: usize = 40;
 
 /// Width of the legend column: the longest label at about 8 px per character, or 0 without

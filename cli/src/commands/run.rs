@@ -22,7 +22,8 @@ use crate::commands::dynamics::{DynamicsArgs, IntegrationArgs};
 use crate::commands::geometry::GeometryArgs;
 use crate::commands::stiffness::{StiffnessArgs, StiffnessMethod};
 use crate::config::ConfigFile;
-use crate::html_report::{render, Section};
+use crate::html_report::{quantity_rows, render, Section};
+use crate::report_captions::{file_description, plot_caption};
 
 /// Arguments of `facegear run`.
 #[derive(Debug, Clone, Args)]
@@ -276,60 +277,104 @@ pub fn run(mut args: RunArgs) -> Result<()> {
             .map(|r| r.display().to_string())
             .unwrap_or_else(|_| p.display().to_string())
     };
-    let pngs = |dir: &str| -> Vec<(String, String)> {
-        let mut v: Vec<(String, String)> = std::fs::read_dir(out.join(dir))
-            .map(|rd| {
-                rd.filter_map(|e| e.ok())
-                    .map(|e| e.path())
-                    .filter(|p| p.extension().is_some_and(|x| x == "png"))
-                    .map(|p| {
-                        (
-                            rel(&p),
-                            p.file_stem()
-                                .map(|s| s.to_string_lossy().into_owned())
-                                .unwrap_or_default(),
-                        )
-                    })
-                    .collect()
-            })
-            .unwrap_or_default();
-        v.sort();
-        v
+    let method = match args.method {
+        StiffnessMethod::Fe => "FE contact",
+        StiffnessMethod::Analytic => "analytic slices",
     };
+    // The plots of a stage folder with their captions in words, and its data files.
+    let listing = |dir: &str| -> (Vec<(String, String)>, Vec<(String, String)>) {
+        let mut paths: Vec<PathBuf> = std::fs::read_dir(out.join(dir))
+            .map(|rd| rd.filter_map(|e| e.ok()).map(|e| e.path()).collect())
+            .unwrap_or_default();
+        paths.sort();
+        let name = |p: &Path| {
+            p.file_name()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        };
+        let images = paths
+            .iter()
+            .filter(|p| p.extension().is_some_and(|x| x == "png"))
+            .map(|p| {
+                let stem = p
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                (rel(p), plot_caption(dir, &stem, method))
+            })
+            .collect();
+        let files = paths
+            .iter()
+            .filter_map(|p| file_description(&name(p)).map(|d| (rel(p), d)))
+            .collect();
+        (images, files)
+    };
+    let (images, files) = listing("geometry");
     sections.push(Section {
         heading: "Geometry".into(),
+        guide: "The face-gear tooth with its undercut and pointing limits and the unloaded \
+                contact: check that the contact path of the floated design stays inside the \
+                face width, and that the unloaded transmission error is zero for unmodified teeth."
+            .into(),
         paragraphs: vec![format!(
-            "Tooth surfaces, design limits and unloaded contact of {} (report.json, STL, VTK, CSV beside the plots).",
+            "Design {}: tooth surfaces, design limits and the unloaded contact.",
             args.config.display()
         )],
-        images: pngs("geometry"),
-        tables: vec![],
+        images,
+        files,
+        ..Section::default()
     });
+    let (images, files) = listing("stiffness");
     sections.push(Section {
         heading: "Mesh stiffness".into(),
+        guide: "k_m over one mesh cycle of the standard and the floated mesh: the dynamics is \
+                driven by its mean (the resonance speeds) and by its ripple, the peak-to-peak \
+                between the two-pair and the single-pair zones (the parametric excitation)."
+            .into(),
         paragraphs: vec![format!(
-            "k_m over one mesh cycle, standard mesh ({}) and floated by {float_mm:.3} mm ({}).",
+            "Method: {method}. Standard mesh {} and mesh floated by {float_mm:.3} mm {}.",
             rel(&standard),
             rel(&floated)
         )],
-        images: pngs("stiffness"),
-        tables: vec![],
+        images,
+        files,
+        ..Section::default()
     });
+    let summary_path = out.join("dynamics").join("summary.json");
+    let summary: serde_json::Value = serde_json::from_str(&crate::io::read_text(&summary_path)?)
+        .with_context(|| format!("reading {}", summary_path.display()))?;
+    let (images, files) = listing("dynamics");
     sections.push(Section {
         heading: "Dynamics at the configured speed".into(),
-        paragraphs: vec![format!(
-            "summary.json: {}",
-            crate::io::read_text(&out.join("dynamics").join("summary.json")).unwrap_or_default()
+        guide: "One run on the floated table: the motion class with the numbers behind it \
+                (Poincaré recurrence, Lyapunov exponent), the mesh deflection λ against the \
+                half backlash (contact loss where λ < b), and the dynamic factor, the largest \
+                mesh force over the static one."
+            .into(),
+        tables: vec![(
+            "summary.json".into(),
+            vec!["quantity".into(), "value".into(), "unit".into()],
+            quantity_rows(&summary),
         )],
-        images: pngs("dynamics"),
-        tables: vec![],
+        images,
+        files,
+        ..Section::default()
     });
     for (caption, header, rows, png) in sweep_tables {
+        let dir = png.split('/').next().unwrap_or_default().to_string();
+        let (_, files) = listing(&dir);
         sections.push(Section {
             heading: caption.replace(": regime intervals", ""),
-            paragraphs: vec![],
-            images: vec![(png, caption.clone())],
+            guide: "Each parameter value's Poincaré points (λ at t = k·T_m) after the transient; \
+                    shaded bands are the intervals of equal motion, bounded to the sweep step."
+                .into(),
+            images: vec![(
+                png,
+                caption.replace(": regime intervals", ": bifurcation diagram"),
+            )],
             tables: vec![(caption, header, rows)],
+            files,
+            ..Section::default()
         });
     }
     let page = render(
