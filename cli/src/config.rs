@@ -111,23 +111,40 @@ impl ConfigFile {
         }
     }
 
-    /// The text of the file with `[section] key` set to `value` (the key is added when absent).
+    /// The text of the file with `[section] key` set to `value` (the key, and the section, are
+    /// added when absent). Everything else of the user's file stays as it was: comments, key
+    /// order, formatting (`toml_edit`).
     ///
     /// # Errors
     /// The section exists but is not a table.
     pub fn with_number(&self, section: &str, key: &str, value: f64) -> Result<String> {
-        let mut v = self.value.clone();
-        let table = v
-            .as_table_mut()
-            .ok_or_else(|| anyhow!("{}: not a TOML table", self.path.display()))?;
-        let sec = table
-            .entry(section.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::map::Map::new()));
-        let sec = sec
-            .as_table_mut()
+        let mut doc: toml_edit::DocumentMut = self
+            .text
+            .parse()
+            .with_context(|| format!("parsing {} as TOML", self.path.display()))?;
+        let sec = doc
+            .entry(section)
+            .or_insert_with(|| toml_edit::Item::Table(toml_edit::Table::new()));
+        let table = sec
+            .as_table_like_mut()
             .ok_or_else(|| anyhow!("{}: [{section}] is not a table", self.path.display()))?;
-        sec.insert(key.to_string(), toml::Value::Float(value));
-        toml::to_string(&v).with_context(|| format!("writing a copy of {}", self.path.display()))
+        // Shortest round-trip text in exponent form (4.21e-5, as a user writes it), a valid
+        // TOML float.
+        let new_value: toml_edit::Value = format!("{value:e}")
+            .parse()
+            .with_context(|| format!("writing [{section}] {key} = {value:e}"))?;
+        match table.get_mut(key).and_then(|item| item.as_value_mut()) {
+            // Keep the comment that trails the old value.
+            Some(old) => {
+                let decor = old.decor().clone();
+                *old = new_value;
+                *old.decor_mut() = decor;
+            }
+            None => {
+                table.insert(key, toml_edit::Item::Value(new_value));
+            }
+        }
+        Ok(doc.to_string())
     }
 }
 
@@ -173,6 +190,23 @@ real = 2.5
         assert!(e.contains("[a] z"), "{e}");
         let e = c.positive("b", "q").expect_err("missing").to_string();
         assert!(e.contains("missing"), "{e}");
+    }
+
+    #[test]
+    fn a_copy_keeps_the_comments_and_the_order_of_the_file() {
+        let text = "# the design\n[pinion]\nteeth = 25 # N1\n\n[misalignment]\n# the float\nfloat_offset_m = 1e-4 # toward the lower face gear\noffset_m = 0.0\n";
+        let c = config(text);
+        let copy = c
+            .with_number("misalignment", "float_offset_m", 4.21e-5)
+            .expect("copy");
+        assert_eq!(
+            copy,
+            text.replace("float_offset_m = 1e-4 ", "float_offset_m = 4.21e-5 ")
+        );
+        let added = c
+            .with_number("torque_split", "max_float_m", 3e-4)
+            .expect("copy");
+        assert!(added.starts_with(text) && added.contains("[torque_split]\nmax_float_m = 3e-4"));
     }
 
     #[test]
