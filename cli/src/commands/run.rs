@@ -192,17 +192,27 @@ pub fn run(mut args: RunArgs) -> Result<()> {
 
     eprintln!("[2/4] stiffness: standard mesh and float {float_mm:.3} mm");
     let table_stem = out.join("stiffness").join("k_mesh.csv");
+    let standard = crate::commands::stiffness::float_path(&table_stem, 0.0);
+    let floated = crate::commands::stiffness::float_path(&table_stem, float_mm);
+    // An unfloated design has one table, which is both the standard and the floated one.
+    let unfloated = standard == floated;
     crate::commands::stiffness::run(StiffnessArgs {
         config: args.config.clone(),
-        float_mm: vec![0.0, float_mm],
+        float_mm: if unfloated {
+            vec![0.0]
+        } else {
+            vec![0.0, float_mm]
+        },
         positions: args.positions,
         method: args.method,
         vtk: None,
-        out: table_stem.clone(),
+        out: if unfloated {
+            standard.clone()
+        } else {
+            table_stem.clone()
+        },
     })
     .context("stage stiffness")?;
-    let standard = crate::commands::stiffness::float_path(&table_stem, 0.0);
-    let floated = crate::commands::stiffness::float_path(&table_stem, float_mm);
 
     eprintln!("[3/4] dynamics at the configured speed on the floated table");
     crate::commands::dynamics::run(DynamicsArgs {

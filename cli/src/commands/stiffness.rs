@@ -68,12 +68,25 @@ pub fn float_path(out: &Path, float_mm: f64) -> PathBuf {
         .file_stem()
         .map(|s| s.to_string_lossy().to_string())
         .unwrap_or_default();
-    let tag = if float_mm < 0.0 {
-        format!("m{:.2}", -float_mm)
+    out.with_file_name(format!("{stem}_float{}mm.csv", float_tag(float_mm)))
+}
+
+/// The float's tag in a table name, in mm: two decimals when they are exact to 1 pm (`0.10`;
+/// `m0.05` for −0.05 mm), otherwise the value to 1e-9 mm (`0.0042`, `0.0421`), so that floats
+/// that differ by more than 1 pm never share a name.
+pub fn float_tag(float_mm: f64) -> String {
+    let a = float_mm.abs();
+    let sign = if float_mm < 0.0 { "m" } else { "" };
+    let two = (a * 100.0).round() / 100.0;
+    let body = if (a - two).abs() <= 1e-9 {
+        format!("{two:.2}")
     } else {
-        format!("{float_mm:.2}")
+        format!("{a:.9}")
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_string()
     };
-    out.with_file_name(format!("{stem}_float{tag}mm.csv"))
+    format!("{sign}{body}")
 }
 
 fn plot_table(
@@ -223,6 +236,14 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
     };
     if let Some(bad) = args.float_mm.iter().find(|v| !v.is_finite()) {
         bail!("--float-mm {bad} is not a finite number");
+    }
+    for (i, a) in args.float_mm.iter().enumerate() {
+        if let Some(b) = args.float_mm[..i]
+            .iter()
+            .find(|b| float_tag(**b) == float_tag(*a))
+        {
+            bail!("--float-mm lists {b} and {a}, the same float to 1e-9 mm: give each float once");
+        }
     }
     let version = env!("CARGO_PKG_VERSION");
     let mut meta = vec![
@@ -459,7 +480,7 @@ fn face_gear_fe(
         if let Some(dir) = &args.vtk {
             let base: Vec<PositionResult> = res.iter().map(|r| r.base.clone()).collect();
             let sub = if floats.len() > 1 {
-                dir.join(format!("float{f_mm:.2}mm"))
+                dir.join(format!("float{}mm", float_tag(f_mm)))
             } else {
                 dir.clone()
             };
@@ -508,7 +529,10 @@ fn write_float_table(
     plot_table(
         table,
         &out,
-        &format!("face gear, {method}, float {f_mm:.2} mm"),
+        &format!(
+            "face gear, {method}, float {} mm",
+            float_tag(f_mm).replace('m', "−")
+        ),
         None,
     )?;
     Ok(out)
@@ -530,4 +554,26 @@ fn write_float_study(
         println!("float study: {}", dir.join("float_summary.csv").display());
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn float_tags_keep_two_decimals_when_exact_and_never_collide() {
+        assert_eq!(float_tag(0.0), "0.00");
+        assert_eq!(float_tag(0.1), "0.10");
+        assert_eq!(float_tag(-0.05), "m0.05");
+        assert_eq!(float_tag(0.0042), "0.0042");
+        assert_eq!(float_tag(1e-4 * 1e3), "0.10");
+        assert_eq!(float_tag(0.15), "0.15");
+        // A float below 5 µm used to be named float0.00mm and overwrote the standard table.
+        assert_ne!(float_tag(0.004), float_tag(0.0));
+        assert_ne!(float_tag(0.0421), float_tag(0.04));
+        assert_eq!(
+            float_path(Path::new("out/k.csv"), 0.004),
+            PathBuf::from("out/k_float0.004mm.csv")
+        );
+    }
 }
