@@ -85,6 +85,7 @@ pub mod mesh;
 pub mod position_fields;
 pub mod quadrature;
 pub mod samples;
+pub mod single_pair;
 pub mod solve;
 pub mod stiffness_table;
 pub mod torque_split;

@@ -327,11 +327,6 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
                 bar.finish_and_clear();
                 report_fields(dir, &written, tv.elapsed().as_secs_f64());
             }
-            let single: Vec<f64> = res
-                .iter()
-                .filter(|r| r.pairs_in_contact == 1)
-                .map(|r| r.k_mesh_n_per_m)
-                .collect();
             let mean = table.mean_k_mesh_n_per_m();
             println!(
                 "model: {:?} bodies; pinion {} dofs, gear {} dofs; {} positions in {wall:.1} s",
@@ -342,11 +337,9 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
                 iso.mesh_stiffness_n_per_m,
                 100.0 * (mean / iso.mesh_stiffness_n_per_m - 1.0)
             );
-            if single.is_empty() {
-                println!("single-pair k_m     (no single-pair position among {positions})     ISO 6336-1 B c′·b {:.4e} N/m", iso.single_stiffness_n_per_m);
-            } else {
-                let s = single.iter().sum::<f64>() / single.len() as f64;
-                println!("single-pair k_m     {s:.4e} N/m   ISO 6336-1 B c′·b   {:.4e} N/m ({:+.1} %; mean over {} single-pair positions)", iso.single_stiffness_n_per_m, 100.0 * (s / iso.single_stiffness_n_per_m - 1.0), single.len());
+            match fem::single_pair::single_pair_stiffness(&table) {
+                None => println!("single-pair k_m     (no single-pair position among {positions})     ISO 6336-1 B c′·b {:.4e} N/m", iso.single_stiffness_n_per_m),
+                Some((s, how)) => println!("single-pair k_m     {s:.4e} N/m   ISO 6336-1 B c′·b   {:.4e} N/m ({:+.1} %; {})", iso.single_stiffness_n_per_m, 100.0 * (s / iso.single_stiffness_n_per_m - 1.0), how.describe()),
             }
             println!("table: {}", args.out.display());
         }

@@ -123,39 +123,22 @@ struct Computed {
     label: String,
 }
 
-fn single_pair_from_table(table: &StiffnessTable) -> (f64, String) {
-    if let Some(v) = table
-        .metadata_value("pitch_point_pair_stiffness_n_per_m")
-        .and_then(|s| s.parse::<f64>().ok())
-    {
-        return (
-            v,
-            "pitch-point pair stiffness from the table's metadata".into(),
-        );
-    }
-    // The single-contact zone: the values below the midpoint of the 10th and 90th percentiles
-    // (the definition of fem::validate); ISO's c′ is the maximum single-pair stiffness.
-    let mut s = table.k_mesh_n_per_m.clone();
-    s.sort_by(f64::total_cmp);
-    let n = s.len() as f64;
-    let pct = |q: f64| s[((q * (n - 1.0)).round() as usize).min(s.len() - 1)];
-    let threshold = 0.5 * (pct(0.1) + pct(0.9));
-    let v = s
-        .iter()
-        .cloned()
-        .filter(|&k| k <= threshold)
-        .fold(0.0, f64::max);
-    (
-        v,
-        "maximum of k_m in the single-contact zone of the table".into(),
-    )
+fn single_pair_from_table(table: &StiffnessTable) -> Result<(f64, String)> {
+    fem::single_pair::single_pair_stiffness(table)
+        .map(|(v, how)| (v, how.describe().to_string()))
+        .ok_or_else(|| {
+            anyhow::anyhow!(
+                "the table has no position with a single pair in contact: its single-pair \
+                 stiffness cannot be compared with ISO c′·b (use more --positions)"
+            )
+        })
 }
 
 fn compute(args: &ValidateArgs, design: &Design, extras: &ConfigExtras) -> Result<Computed> {
     if let Some(path) = &args.computed {
         let table = StiffnessTable::from_csv_path(path)
             .with_context(|| format!("reading the computed table {}", path.display()))?;
-        let (single, def) = single_pair_from_table(&table);
+        let (single, def) = single_pair_from_table(&table)?;
         return Ok(Computed {
             table,
             single_pair_n_per_m: single,
@@ -225,7 +208,7 @@ fn compute(args: &ValidateArgs, design: &Design, extras: &ConfigExtras) -> Resul
                 ("slices".to_string(), format!("{}", opts.slices)),
             ];
             let table = m.to_table(meta)?;
-            let (single, def) = single_pair_from_table(&table);
+            let (single, def) = single_pair_from_table(&table)?;
             Ok(Computed {
                 table,
                 single_pair_n_per_m: single,
@@ -266,7 +249,7 @@ fn compute(args: &ValidateArgs, design: &Design, extras: &ConfigExtras) -> Resul
                 ("pinion_torque_n_m".to_string(), format!("{}", settings.pinion_torque_n_m)),
             ];
             let table = cycle_table(&res, meta)?;
-            let (single, def) = single_pair_from_table(&table);
+            let (single, def) = single_pair_from_table(&table)?;
             Ok(Computed {
                 table,
                 single_pair_n_per_m: single,
@@ -448,25 +431,25 @@ pub fn run(args: ValidateArgs) -> Result<()> {
 mod tests {
     use super::*;
 
-    /// A two-level table: single level 2.5e8..2.6e8 (40 % of the cycle), double 4e8: the
-    /// single-pair stiffness is the largest value of the single zone, 2.6e8.
+    /// The definition is `fem::single_pair` (tested there); here: a table without a
+    /// single-pair position is an error that says what to do, not a silent number.
     #[test]
     fn single_pair_stiffness_from_a_table() {
-        let phase: Vec<f64> = (0..10).map(|i| i as f64 / 10.0).collect();
-        let k = vec![4e8, 4e8, 4e8, 4e8, 4e8, 4e8, 2.5e8, 2.6e8, 2.55e8, 2.5e8];
-        let t = StiffnessTable::new(vec![], phase, k, None, vec![]).expect("table");
-        let (v, def) = single_pair_from_table(&t);
-        assert_eq!(v, 2.6e8);
-        assert!(def.contains("single-contact zone"));
-        let t2 = StiffnessTable::new(
-            vec![("pitch_point_pair_stiffness_n_per_m".into(), "2.51e8".into())],
-            vec![0.0, 0.5],
-            vec![4e8, 2.5e8],
-            None,
+        let t = StiffnessTable::new(
             vec![],
+            vec![0.0, 0.5],
+            vec![4e8, 4.2e8],
+            None,
+            vec![("pairs_in_contact".into(), vec![2.0, 2.0])],
         )
         .expect("table");
-        assert_eq!(single_pair_from_table(&t2).0, 2.51e8);
+        let e = single_pair_from_table(&t)
+            .expect_err("no single pair")
+            .to_string();
+        assert!(e.contains("--positions"), "{e}");
+        let t = StiffnessTable::new(vec![], vec![0.0, 0.5], vec![4e8, 2.5e8], None, vec![])
+            .expect("table");
+        assert_eq!(single_pair_from_table(&t).expect("single").0, 2.5e8);
     }
 
     #[test]
