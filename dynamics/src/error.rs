@@ -252,6 +252,39 @@ pub enum DynamicsError {
         param_value: f64,
     },
 
+    /// Newton's method on Pⁿ(u) − u = 0 did not reach its tolerance.
+    #[error("periodic orbit of period {period} mesh cycle(s) with {param} = {param_value}: Newton did not converge in {iterations} iteration(s) (relative residual {residual:.3e}, tolerance {tolerance:.1e}); the motion may not be periodic there: give another --period or a start nearer the orbit")]
+    ShootingNotConverged {
+        /// The period n tried, mesh cycles.
+        period: usize,
+        /// Iterations made.
+        iterations: usize,
+        /// The last relative residual ‖Pⁿ(u) − u‖/‖u‖.
+        residual: f64,
+        /// The tolerance it had to reach.
+        tolerance: f64,
+        /// The name of the operating parameter identifying the run.
+        param: String,
+        /// That parameter's value.
+        param_value: f64,
+    },
+
+    /// The Newton matrix Φ − I is singular (a multiplier at exactly +1) or Φ has no
+    /// eigenvalues (the Schur iteration failed).
+    #[error(
+        "periodic orbit of period {period} mesh cycle(s) with {param} = {param_value}: {what}"
+    )]
+    MonodromyDegenerate {
+        /// The period n, mesh cycles.
+        period: usize,
+        /// What failed.
+        what: String,
+        /// The name of the operating parameter identifying the run.
+        param: String,
+        /// That parameter's value.
+        param_value: f64,
+    },
+
     /// A sweep shard specification is invalid.
     #[error("invalid shard `{spec}`: {reason}")]
     Shard {

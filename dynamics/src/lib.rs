@@ -16,6 +16,8 @@
 //! | [`amplitude_spectrum`] | Hann-windowed FFT amplitude spectrum, Hz and mesh orders |
 //! | [`classify()`], [`classify_run`], [`Motion`] | `P<n>`, quasi-periodic, chaotic |
 //! | [`run_sweep`], [`SweepSpec`], [`Shard`] | parallel / continuation sweeps, shards, resume |
+//! | [`find_periodic_orbit`], [`shoot`], [`PeriodicOrbit`] | n-periodic orbits by Newton shooting, Floquet multipliers |
+//! | [`PoincareMap`], [`RelativeCoordinates`] | the stroboscopic map and its monodromy (variational equation + saltation) |
 //! | [`samples`] | reference problems with exact answers (Lorenz, linear oscillators, Hénon) |
 //!
 //! ## The model
@@ -73,26 +75,36 @@
 pub mod bifurcation;
 pub mod classify;
 pub mod error;
+pub mod floquet;
 pub mod integrate;
 pub mod lyapunov;
 pub mod mesh_excitation;
 pub mod model;
+pub mod orbit_statistics;
 pub mod output;
 pub mod params;
 pub mod poincare;
+pub mod relative_coordinates;
 pub mod samples;
+pub mod shooting;
 pub mod simulation;
 pub mod spectrum;
 pub mod stiffness_table;
+pub mod variational;
 
 pub use bifurcation::{run_sweep, Shard, SweepParam, SweepPoint, SweepSpec};
 pub use classify::{classify, classify_run, Classification, ClassifySettings, Motion};
 pub use error::{DynamicsError, Result, RowLocation};
+pub use floquet::Multiplier;
 pub use integrate::Integrator;
 pub use mesh_excitation::PeriodicLinear;
 pub use model::{ContactMode, Model, State, NSTATE, STATE_NAMES};
+pub use orbit_statistics::{orbit_statistics, OrbitStatistics};
 pub use params::DynamicsParams;
 pub use poincare::PoincareSection;
+pub use relative_coordinates::{RelativeCoordinates, NREL};
+pub use shooting::{find_periodic_orbit, shoot, PeriodicOrbit, ShootingSettings};
 pub use simulation::{simulate, IntegratorSettings, RunLabel, RunOutput, RunStatistics};
 pub use spectrum::{amplitude_spectrum, Spectrum};
 pub use stiffness_table::StiffnessTable;
+pub use variational::{MapSettings, OrbitSample, PoincareMap};

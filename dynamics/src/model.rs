@@ -327,6 +327,22 @@ impl Model {
         }
     }
 
+    /// The phases in (0, 1) at which the excitation is not smooth in time: the table's nodes,
+    /// where k_m and e' change slope or jump. They are time events (the surface t = const has
+    /// ∇ₓh = 0, so their saltation matrix is the identity); an accurate integrator stops there.
+    pub fn kink_phases(&self) -> Vec<f64> {
+        let mut p: Vec<f64> = self
+            .k_mesh
+            .nodes()
+            .iter()
+            .map(|v| v - v.floor())
+            .filter(|v| *v > 0.0)
+            .collect();
+        p.sort_by(f64::total_cmp);
+        p.dedup();
+        p
+    }
+
     /// Removes from a tangent vector its components along the rigid-body rotation
     /// r = (0, 0, 1, 0, 0, 1) (both gears turning together by the same arc), in position and
     /// velocity, with the M-orthogonal projector P = I − r rᵀM/(rᵀM r). The flow is invariant
