@@ -30,6 +30,8 @@ enum Command {
     Dynamics(commands::dynamics::DynamicsArgs),
     /// A parameter sweep (speed or pinion support stiffness): bifurcation diagram and regimes.
     Bifurcation(commands::bifurcation::BifurcationArgs),
+    /// The n-periodic orbit by shooting with its Floquet multipliers: orbit.csv, orbit.json, floquet.csv, phase plane.
+    Orbit(commands::orbit::OrbitArgs),
     /// The FE model of one gear body: Abaqus/CalculiX .inp or VTK.
     Mesh(commands::mesh::MeshArgs),
     /// Join the shards of a sweep (`bifurcation --shard I/N`) into one sweep folder.
@@ -52,6 +54,7 @@ fn main() {
         Command::Bifurcation(args) => commands::bifurcation::run(args),
         Command::Merge(args) => commands::merge::run(args),
         Command::Mesh(args) => commands::mesh::run(args),
+        Command::Orbit(args) => commands::orbit::run(args),
         Command::Bench(args) => commands::bench::run(args),
         Command::Stiffness(args) => commands::stiffness::run(args),
         Command::Validate(args) => commands::validate::run(args),

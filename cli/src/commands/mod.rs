@@ -6,6 +6,7 @@ pub mod float_equilibrium;
 pub mod geometry;
 pub mod merge;
 pub mod mesh;
+pub mod orbit;
 pub mod run;
 pub mod stiffness;
 pub mod validate;
