@@ -268,3 +268,59 @@ fn shooting_finds_the_p1_orbit_a_long_simulation_converges_to_at_6000_rpm() {
     let (lam, _) = model.mesh_deflection(&orbit.state, &ex);
     assert_relative_eq!(lam, out.poincare.lambda_m[0], max_relative = 1e-6);
 }
+
+#[test]
+fn the_period_three_orbit_at_10500_rpm_is_found_without_being_told_its_period() {
+    // The sweep's P3 window (10480–10900 rpm): the period is read from the simulated Poincaré
+    // points, shooting converges on P³, and a long run of `simulate` visits the same three
+    // points (to 1e-9 m), in the same cyclic order.
+    let model = seed_model(10500.0);
+    let settings = ShootingSettings::default();
+    let orbit = find_periodic_orbit(&model, &[0.0; NSTATE], None, &settings).expect("orbit");
+    eprintln!(
+        "P{}, max |μ| {:.6}, residual {:e}",
+        orbit.period_mesh_cycles, orbit.max_abs_multiplier, orbit.newton_residual
+    );
+    assert_eq!(orbit.period_mesh_cycles, 3);
+    assert!(orbit.stable && orbit.newton_residual <= 1e-10);
+    let map = PoincareMap::new(&model, settings.map);
+    let mut points = vec![orbit.state];
+    for k in 0..2 {
+        points.push(map.advance(&points[k], 1).expect("map"));
+    }
+    // Three distinct points: the split is far above the 1e-9 m asserted below.
+    let dist = |a: &[f64; NSTATE], b: &[f64; NSTATE]| {
+        (0..6).map(|j| (a[j] - b[j]).abs()).fold(0.0, f64::max)
+    };
+    let split = dist(&points[0], &points[1])
+        .min(dist(&points[1], &points[2]))
+        .min(dist(&points[0], &points[2]));
+    eprintln!("smallest split of the three points {split:e} m");
+    assert!(split > 1e-7);
+    // max |μ| is the multiplier of P³: per three periods.
+    let periods = 3 * ((1e-8f64).ln() / orbit.max_abs_multiplier.ln()).ceil() as usize + 50;
+    let run = IntegratorSettings {
+        integrator: Integrator::Dopri5,
+        transient_periods: periods,
+        record_periods: 3,
+        lyapunov: false,
+        rtol: 1e-11,
+        atol_m: 1e-17,
+        ..IntegratorSettings::default()
+    };
+    let label = RunLabel {
+        name: "speed-rpm".into(),
+        value: 10500.0,
+    };
+    let out = simulate(&model, &run, &[0.0; NSTATE], &label).expect("run");
+    let first = &out.poincare.states[0];
+    let start = (0..3)
+        .min_by(|&a, &b| dist(first, &points[a]).total_cmp(&dist(first, &points[b])))
+        .expect("three points");
+    let mut worst = 0.0f64;
+    for k in 0..3 {
+        worst = worst.max(dist(&out.poincare.states[k], &points[(start + k) % 3]));
+    }
+    eprintln!("simulated {periods} periods; largest difference {worst:e} m");
+    assert!(worst <= 1e-9, "Poincaré points differ by {worst:e} m");
+}
