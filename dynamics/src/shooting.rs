@@ -12,7 +12,7 @@
 //! ```
 //!
 //! The linear system is solved in the weighted coordinates (D(Φ − I)D⁻¹, D = diag of
-//! [`RelativeCoordinates::weight`]) by LU with partial pivoting. "Orbit size" ‖u‖ is the
+//! [`RelativeCoordinates::weight`](crate::RelativeCoordinates::weight)) by LU with partial pivoting. "Orbit size" ‖u‖ is the
 //! weighted norm of the Poincaré point itself (it includes the static deflection under load).
 //!
 //! The period n, when not given, is read from the stroboscopic points of a run after a
