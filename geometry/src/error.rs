@@ -53,6 +53,30 @@ pub enum GeometryError {
         /// The valid range, in words.
         valid: String,
     },
+    /// A key that another key's value requires is missing.
+    #[error("missing key `{key}`: it is required by {needed_for}")]
+    MissingKey {
+        /// The missing key, as `section.key`.
+        key: String,
+        /// What requires it, in words.
+        needed_for: String,
+    },
+    /// Two keys that say the same thing two ways were both given.
+    #[error("keys `{first}` and `{second}` both given: give one of them")]
+    ConflictingKeys {
+        /// One key, as `section.key`.
+        first: String,
+        /// The other.
+        second: String,
+    },
+    /// A section or key that this kind of design does not have.
+    #[error("`{key}` is not supported here: {reason}")]
+    Unsupported {
+        /// The key or section.
+        key: String,
+        /// Why, and what is valid.
+        reason: String,
+    },
     /// An error found while validating a file: wraps the error with the file name.
     #[error("{file}: {source}")]
     InFile {

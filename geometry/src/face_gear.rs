@@ -4,6 +4,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{GeometryError, Result};
+use crate::modification::FlankModification;
 use crate::params::{
     in_closed, in_open, positive, FaceGearConfig, Material, Misalignment, ShaperConfig,
     SpurGearConfig, ToothConfig,
@@ -43,6 +44,13 @@ pub struct FaceGearDrive {
     pub misalignment: Misalignment,
     /// The material.
     pub material: Material,
+    /// The pinion's flank modification (roll t_1, axial z_1 from the middle of its face).
+    #[serde(default)]
+    pub pinion_modification: FlankModification,
+    /// The shaper's flank modification (roll θ_s, axial u_s − x_mid), which the face gear
+    /// carries through the envelope (see [`crate::modified_contact`]).
+    #[serde(default)]
+    pub shaper_modification: FlankModification,
 }
 
 impl FaceGearDrive {
@@ -78,6 +86,8 @@ impl FaceGearDrive {
             shaft_angle_rad: shaft_deg.to_radians(),
             misalignment,
             material,
+            pinion_modification: FlankModification::default(),
+            shaper_modification: FlankModification::default(),
         };
         drive.validate_ranges()?;
         drive.validate_limits()?;

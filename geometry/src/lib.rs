@@ -13,6 +13,9 @@
 //! | [`FaceGearDrive::tca`], [`ContactPoint`], [`TcaResult`] | unloaded TCA, transmission error, contact path, contact ratio |
 //! | [`FaceGearDrive::gap_m`], [`FaceGearDrive::gap_root`], [`FaceGearDrive::gap_field`] | separation between the flanks around a contact point (with its rate dg/dφ₁) |
 //! | [`FaceGearDrive::face_top_edge_gap`] | the face gear's top edge against the pinion flank, closed form |
+//! | [`FlankModification`] | tip/root relief, crowning, lead slope: the normal removal δ(t, z) ([`modification`]) |
+//! | [`FaceGearDrive::unloaded_te`], [`SpurPair::unloaded_te`], [`UnloadedTe`] | the unloaded TE of the modified flanks, from the point of least separation ([`modified_contact`]) |
+//! | [`FaceGearDrive::modified_gap_root`], [`FaceGearDrive::modification_gap_m`] | the gap between modified flanks (what the FE adds to its initial gaps) |
 //! | [`ToothSurface`] | a rows × cols grid of points and outward unit normals, with parameters and region tags |
 //! | [`export`] | STL, legacy VTK, CSV; closed tooth solids; STL reader |
 //!
@@ -68,6 +71,8 @@ pub mod face_gear;
 pub mod involute;
 pub mod limits;
 pub mod misalignment;
+pub mod modification;
+pub mod modified_contact;
 pub mod params;
 pub mod shaper;
 pub mod spur;
@@ -77,6 +82,8 @@ pub mod tca;
 pub use error::{GeometryError, Result};
 pub use face_gear::{FaceFilletPoint, FaceFlankPoint, FaceGearDesign, FaceGearDrive, SectionPoint};
 pub use limits::DesignLimits;
+pub use modification::{FlankModification, ModificationConfig, ProfileRelief, ReliefShape};
+pub use modified_contact::{UnloadedContact, UnloadedTe};
 pub use params::{Design, DesignFile, Material, Misalignment, PairKind};
 pub use shaper::ShaperDesign;
 pub use spur::{ProfilePoint, ProfileRegion, SpurGearDesign, SpurPair, ToothSide};

@@ -13,6 +13,11 @@
 //!                dedendum_coefficient
 //! [misalignment] float_offset_m, offset_error_m, shaft_angle_error_rad, pinion_axial_shift_m
 //! [material]     youngs_modulus_pa, poisson_ratio, density_kg_m3
+//! [modification.pinion], [modification.shaper] (face-gear drives only)
+//!                tip_relief_m, tip_relief_start_diameter_m | tip_relief_start_roll_rad,
+//!                tip_relief_shape = "linear" | "parabolic", root_relief_m,
+//!                root_relief_start_diameter_m | root_relief_start_roll_rad, root_relief_shape,
+//!                crowning_m, crowning_offset_m, lead_slope_m   (see [`crate::modification`])
 //! ```
 //!
 //! Sections that belong to other stages (`[operating]`, `[dynamics]`, `[fem]`) are ignored here;
@@ -23,6 +28,9 @@ use std::path::Path;
 
 use crate::error::{GeometryError, Result};
 use crate::face_gear::FaceGearDrive;
+use crate::modification::{
+    FlankLimits, FlankModification, ModificationConfig, ModificationSection,
+};
 use crate::spur::{SpurGearDesign, SpurPair};
 
 /// Which kind of pair a design file describes.
@@ -173,6 +181,9 @@ pub struct DesignFile {
     pub misalignment: Misalignment,
     /// `[material]`.
     pub material: Material,
+    /// `[modification.pinion]`, `[modification.shaper]` (absent: nominal flanks).
+    #[serde(default)]
+    pub modification: Option<ModificationSection>,
 }
 
 /// A validated design: either kind of pair.
@@ -233,7 +244,16 @@ impl DesignFile {
                 let pinion = SpurGearDesign::from_config(&self.tooth, &self.pinion, "pinion")
                     .map_err(wrap)?;
                 let gear = SpurGearDesign::from_config(&self.tooth, gear, "gear").map_err(wrap)?;
-                let pair = SpurPair::new(pinion, gear, self.material).map_err(wrap)?;
+                let mut pair = SpurPair::new(pinion, gear, self.material).map_err(wrap)?;
+                let section = self.modification.clone().unwrap_or_default();
+                if section.shaper.is_some() {
+                    return Err(wrap(GeometryError::Unsupported {
+                        key: "modification.shaper".to_string(),
+                        reason: "a spur pair has no shaper; modify its pinion with [modification.pinion]".to_string(),
+                    }));
+                }
+                pair.pinion_modification =
+                    pinion_modification(section.pinion.as_ref(), &pair.pinion).map_err(wrap)?;
                 Ok(Design::Spur(pair))
             }
             PairKind::FaceGear => {
@@ -254,10 +274,46 @@ impl DesignFile {
                     self.material,
                 )
                 .map_err(wrap)?;
+                let mut drive = drive;
+                let section = self.modification.clone().unwrap_or_default();
+                drive.pinion_modification =
+                    pinion_modification(section.pinion.as_ref(), &drive.pinion).map_err(wrap)?;
+                if let Some(c) = section.shaper.as_ref() {
+                    let lim = FlankLimits {
+                        section: "modification.shaper",
+                        module_m: drive.shaper.module_m,
+                        base_radius_m: drive.shaper.base_radius_m(),
+                        // The shaper's involute runs from its base circle to its sharp tip.
+                        form_roll_rad: 0.0,
+                        tip_roll_rad: drive.shaper.tip_roll_rad(),
+                        face_width_m: drive.face_gear.outer_radius_m
+                            - drive.face_gear.inner_radius_m,
+                    };
+                    drive.shaper_modification = c.validate(&lim).map_err(wrap)?;
+                }
                 Ok(Design::FaceGear(drive))
             }
         }
     }
+}
+
+/// The pinion's modification from `[modification.pinion]` (none when absent), against its form
+/// and tip rolls and its face width.
+fn pinion_modification(
+    config: Option<&ModificationConfig>,
+    pinion: &SpurGearDesign,
+) -> Result<FlankModification> {
+    let Some(c) = config else {
+        return Ok(FlankModification::default());
+    };
+    c.validate(&FlankLimits {
+        section: "modification.pinion",
+        module_m: pinion.module_m,
+        base_radius_m: pinion.base_radius_m(),
+        form_roll_rad: pinion.form_roll_rad(),
+        tip_roll_rad: pinion.tip_roll_rad(),
+        face_width_m: pinion.face_width_m,
+    })
 }
 
 /// Checks `value > 0` and finite.

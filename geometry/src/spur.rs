@@ -49,6 +49,7 @@ use std::f64::consts::PI;
 
 use crate::error::{GeometryError, Result};
 use crate::involute::{inv, inv_inverse};
+use crate::modification::FlankModification;
 use crate::params::{in_closed, in_open, positive, Material, SpurGearConfig, ToothConfig};
 use crate::surface::{SurfaceRegion, ToothSurface};
 
@@ -565,6 +566,10 @@ pub struct SpurPair {
     pub gear: SpurGearDesign,
     /// The material of both.
     pub material: Material,
+    /// The pinion's flank modification (roll t, axial z from the middle of the face); the gear's
+    /// flanks are nominal.
+    #[serde(default)]
+    pub pinion_modification: FlankModification,
 }
 
 impl SpurPair {
@@ -593,6 +598,7 @@ impl SpurPair {
             pinion,
             gear,
             material,
+            pinion_modification: FlankModification::default(),
         };
         let aw = pair.working_pressure_angle_rad()?;
         let a = pair.centre_distance_m()?;
