@@ -1,5 +1,7 @@
 //! Reading the keys of a config file that no library section owns (`[operating]`, `[fem]`,
-//! `[torque_split]`, `[run]`), with the file, the section and the key named in every error.
+//! `[torque_split]`, `[run]`), with the file, the section and the key named in every error; and
+//! the typed view of `[modification]` (owned by `geometry`, which validates it with the design)
+//! for the commands that must know whether the flanks are modified.
 
 use anyhow::{anyhow, bail, Context, Result};
 use std::path::{Path, PathBuf};
@@ -32,6 +34,41 @@ impl ConfigFile {
     /// The file's text (for the library sections that parse it themselves).
     pub fn text(&self) -> &str {
         &self.text
+    }
+
+    /// `[modification]` as `geometry` reads it (`[modification.pinion]`, `[modification.shaper]`,
+    /// unknown keys refused), or `None` when the file has none. Its values are validated with
+    /// the design ([`geometry::Design::from_file`]); a command that cannot use modified flanks
+    /// asks this and refuses the file rather than ignore the section.
+    ///
+    /// # Errors
+    /// The section is not a table of the known subsections and keys.
+    pub fn modification(&self) -> Result<Option<geometry::modification::ModificationSection>> {
+        match self.value.get("modification") {
+            None => Ok(None),
+            Some(v) => v
+                .clone()
+                .try_into()
+                .map(Some)
+                .with_context(|| format!("{}: [modification]", self.path.display())),
+        }
+    }
+
+    /// Whether the file modifies any flank (a non-zero amount in `[modification]`).
+    ///
+    /// # Errors
+    /// As [`ConfigFile::modification`].
+    pub fn has_modification(&self) -> Result<bool> {
+        let Some(m) = self.modification()? else {
+            return Ok(false);
+        };
+        let nonzero = |c: &geometry::ModificationConfig| {
+            c.tip_relief_m != 0.0
+                || c.root_relief_m != 0.0
+                || c.crowning_m != 0.0
+                || c.lead_slope_m != 0.0
+        };
+        Ok(m.pinion.as_ref().is_some_and(nonzero) || m.shaper.as_ref().is_some_and(nonzero))
     }
 
     /// `[section] key` as a whole number ≥ `min`, or `None` when absent.
@@ -173,6 +210,31 @@ real = 2.5
         assert!(e.contains("[a] z"), "{e}");
         let e = c.positive("b", "q").expect_err("missing").to_string();
         assert!(e.contains("missing"), "{e}");
+    }
+
+    #[test]
+    fn the_modification_section_is_read_typed_and_unknown_keys_are_refused() {
+        let c = config(
+            "[modification.pinion]\ntip_relief_m = 1e-5\ntip_relief_start_diameter_m = 0.0628\n",
+        );
+        let m = c.modification().expect("valid").expect("present");
+        assert_eq!(m.pinion.expect("pinion").tip_relief_m, 1e-5);
+        assert!(c.has_modification().expect("valid"));
+        assert!(!config("[fem]\npositions = 2\n")
+            .has_modification()
+            .expect("valid"));
+        let e = config("[modification.pinion]\ntip_releif_m = 1e-5\n")
+            .modification()
+            .expect_err("typo");
+        let e = format!("{e:#}");
+        assert!(e.contains("c.toml") && e.contains("tip_releif_m"), "{e}");
+        let e = format!(
+            "{:#}",
+            config("[modification.gear]\ncrowning_m = 1e-6\n")
+                .modification()
+                .expect_err("no such member")
+        );
+        assert!(e.contains("gear"), "{e}");
     }
 
     #[test]

@@ -201,12 +201,13 @@ fn scan_then_golden(
     }
 }
 
-/// Iterations of the golden-section searches: 0.618^50 ≈ 3.5e-11 of the interval (1e-12 m of a
-/// 36 mm face width, 1e-11 rad of roll), far below what the gaps resolve.
-const GOLDEN_ITERATIONS: usize = 50;
+/// Iterations of the golden-section searches: 0.618^40 ≈ 4e-9 of the interval (1.5e-10 m of a
+/// 36 mm face width, 2e-10 rad within a roll scan step): a relief slope of 1e-4 m/rad then
+/// errs by 2e-14 m, a quadratic minimum by far less.
+const GOLDEN_ITERATIONS: usize = 40;
 /// Samples of the pre-scan along the profile (the gap is not unimodal where the normal misses
 /// the mate's flank: the scan finds the finite valley first).
-const ROLL_SCAN: usize = 17;
+const ROLL_SCAN: usize = 13;
 
 /// Moves the `Flank` points of a surface whose parameters are (z, roll t) by −δ(t, z)·n and
 /// tilts their normals by the slopes of δ (module doc of [`crate::modification`]); `base_radius_m`

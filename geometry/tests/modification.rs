@@ -468,11 +468,61 @@ fn spur_crowning_puts_the_contact_at_the_crown_centre() {
         ));
         let te = p.unloaded_te(6, 1).unwrap();
         for c in &te.points {
-            // Golden section to 0.618^50 of the face width: 1e-12 m; the gap's minimum is
+            // Golden section to 0.618^40 of the face width: 1e-10 m; the gap's minimum is
             // flat (quadratic), so the position is resolved to ~√(1e-16 m / K) ≈ 1e-7 m.
             assert!((c.pinion_axial_m - zc).abs() < 1e-6, "{zc}: {c:?}");
             // Zero TE: at the crown's centre the crown removes nothing.
             assert!(c.unloaded_te_m.abs() < 1e-12, "{c:?}");
         }
     }
+}
+
+/// The exported surfaces carry the modification: every flank point of the pinion moves by
+/// −δ(t, z) along its nominal normal and every face-gear flank point by +δ_s(θ_s, u_s − x_mid)
+/// (the shaper cuts less), to rounding; the other regions do not move.
+#[test]
+fn modified_surfaces_move_the_flank_points_by_the_removal() {
+    let d = seed(
+        1e-4,
+        "\n[modification.pinion]\ntip_relief_m = 1e-5\ntip_relief_start_diameter_m = 0.0628\ncrowning_m = 5e-6\n\
+         [modification.shaper]\nroot_relief_m = 4e-6\nroot_relief_start_diameter_m = 0.070\n",
+    );
+    let nominal = d.pinion.tooth_surface(5, 8).unwrap();
+    let modified = d.modified_pinion_tooth_surface(5, 8).unwrap();
+    let mut moved = 0;
+    for i in 0..nominal.points_m.len() {
+        let p0 = nalgebra::Vector3::from(nominal.points_m[i]);
+        let p1 = nalgebra::Vector3::from(modified.points_m[i]);
+        let n = nalgebra::Vector3::from(nominal.normals[i]);
+        let [z, t] = nominal.params[i];
+        let expected = if nominal.regions[i] == geometry::SurfaceRegion::Flank {
+            d.pinion_modification.removal_m(t, z)
+        } else {
+            0.0
+        };
+        assert!(((p0 - p1).dot(&n) - expected).abs() < 1e-15, "{i}");
+        assert!(((p0 - p1) - expected * n).norm() < 1e-15);
+        moved += usize::from(expected > 0.0);
+    }
+    assert!(moved > 10, "{moved}");
+    let face0 = d.face_tooth_surface(3, 6).unwrap();
+    let face1 = d.modified_face_tooth_surface(3, 6).unwrap();
+    let mut moved = 0;
+    for i in 0..face0.points_m.len() {
+        let p0 = nalgebra::Vector3::from(face0.points_m[i]);
+        let p1 = nalgebra::Vector3::from(face1.points_m[i]);
+        let n = nalgebra::Vector3::from(face0.normals[i]);
+        let expected = if face0.regions[i] == geometry::SurfaceRegion::Flank {
+            let [r, theta] = face0.params[i];
+            let fp = d.flank_point_at_radius(face0.sides[i], r, theta).unwrap();
+            d.shaper_modification
+                .removal_m(theta, fp.u_s_m - d.mid_face_m())
+        } else {
+            0.0
+        };
+        // 1e-14 m: the flank point is re-solved at its radius (Newton to 1e-14 relative).
+        assert!(((p1 - p0).dot(&n) - expected).abs() < 1e-14, "{i}");
+        moved += usize::from(expected > 0.0);
+    }
+    assert!(moved > 3, "{moved}");
 }

@@ -7,8 +7,8 @@ use anyhow::{Context, Result};
 use clap::Args;
 use geometry::export::{write_stl_binary, write_surface_csv, write_vtk_structured_grid};
 use geometry::{
-    ContactPathSummary, ContactPoint, Design, DesignLimits, FaceGearDrive, Misalignment, SpurPair,
-    TcaResult, ToothSide, ToothSurface,
+    ContactPathSummary, ContactPoint, Design, DesignLimits, FaceGearDrive, FlankModification,
+    Misalignment, SpurPair, TcaResult, ToothSide, ToothSurface, UnloadedTe,
 };
 use nalgebra::{Point3, Vector3};
 use serde::Serialize;
@@ -74,6 +74,44 @@ impl FlankReport {
     }
 }
 
+/// The unloaded TE of the modified flanks on one side, as reported.
+#[derive(Debug, Serialize)]
+struct UnloadedTeReport {
+    side: ToothSide,
+    unloaded_te_along_line_of_action_peak_to_peak_m: f64,
+    unloaded_te_along_line_of_action_max_m: f64,
+    unloaded_te_along_line_of_action_min_m: f64,
+    unloaded_te_along_line_of_action_mean_m: f64,
+    unloaded_transmission_error_peak_to_peak_rad: f64,
+}
+
+impl UnloadedTeReport {
+    fn from(r: &UnloadedTe) -> Self {
+        Self {
+            side: r.side,
+            unloaded_te_along_line_of_action_peak_to_peak_m: r.peak_to_peak_m,
+            unloaded_te_along_line_of_action_max_m: r.max_m,
+            unloaded_te_along_line_of_action_min_m: r.min_m,
+            unloaded_te_along_line_of_action_mean_m: r.mean_m,
+            unloaded_transmission_error_peak_to_peak_rad: r.peak_to_peak_rad,
+        }
+    }
+}
+
+/// The modifications and the unloaded TE they cause, as reported.
+#[derive(Debug, Serialize)]
+struct ModifiedFlanksReport {
+    note: &'static str,
+    pinion_modification: FlankModification,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    shaper_modification: Option<FlankModification>,
+    drive: UnloadedTeReport,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    coast: Option<UnloadedTeReport>,
+}
+
+const MODIFIED_NOTE: &str = "unloaded TE of the modified flanks: the smallest separation of the modified flanks with the driven member where the nominal flanks touch (point of least separation), metres along the line of action (positive: the driven member lags) and as the angle error in rad; zero for nominal flanks; modifications remove material along the flank normal, amounts in metres, rolls in rad";
+
 /// report.json of a face-gear drive.
 #[derive(Debug, Serialize)]
 struct FaceGearReport {
@@ -95,6 +133,7 @@ struct FaceGearReport {
     drive: FlankReport,
     coast: FlankReport,
     standard_drive: FlankReport,
+    unloaded_te_modified_flanks: ModifiedFlanksReport,
     pinion_pitch_radius_m: f64,
     shaper_pitch_radius_m: f64,
     top_land_z_m: f64,
@@ -113,6 +152,7 @@ struct SpurReport {
     working_pressure_angle_rad: f64,
     contact_ratio: f64,
     transmission_error_note: &'static str,
+    unloaded_te_modified_flanks: ModifiedFlanksReport,
     pinion: SpurGearReport,
     gear: SpurGearReport,
     files: Vec<String>,
@@ -170,8 +210,9 @@ fn run_face_gear(args: &GeometryArgs, d: &FaceGearDrive) -> Result<()> {
     let dir = &args.out;
     let mut files = Vec::new();
     let limits = d.limits().context("computing the design limits")?;
+    // The modified surfaces (the nominal ones when the design has no [modification]).
     let face = d
-        .face_tooth_surface(args.rows, args.points_per_segment)
+        .modified_face_tooth_surface(args.rows, args.points_per_segment)
         .context("generating the face-gear tooth surface")?;
     write_surface(
         dir,
@@ -181,8 +222,7 @@ fn run_face_gear(args: &GeometryArgs, d: &FaceGearDrive) -> Result<()> {
         &mut files,
     )?;
     let pin = d
-        .pinion
-        .tooth_surface(args.rows, args.points_per_segment)
+        .modified_pinion_tooth_surface(args.rows, args.points_per_segment)
         .context("generating the pinion tooth surface")?;
     write_surface(
         dir,
@@ -205,15 +245,24 @@ fn run_face_gear(args: &GeometryArgs, d: &FaceGearDrive) -> Result<()> {
         .tca(ToothSide::Left, args.positions, args.cycles, path_points)
         .context("TCA of the standard (aligned) drive")?;
 
-    write_tca_csv(&dir.join("tca.csv"), &[&drive, &coast])?;
+    let drive_modified = d
+        .unloaded_te(ToothSide::Left, args.positions, args.cycles)
+        .context("unloaded TE of the modified drive flanks")?;
+    let coast_modified = d
+        .unloaded_te(ToothSide::Right, args.positions, args.cycles)
+        .context("unloaded TE of the modified coast flanks")?;
+
+    write_tca_csv(
+        &dir.join("tca.csv"),
+        &[(&drive, &drive_modified), (&coast, &coast_modified)],
+    )?;
     files.push("tca.csv".to_string());
 
     plot_contact_path(d, &drive, &std_drive, &dir.join("contact_path"))?;
     plot_te(
         d,
-        &drive,
-        &coast,
-        &std_drive,
+        [&drive, &coast, &std_drive],
+        [&drive_modified, &coast_modified],
         args.cycles,
         &dir.join("transmission_error"),
     )?;
@@ -242,6 +291,13 @@ fn run_face_gear(args: &GeometryArgs, d: &FaceGearDrive) -> Result<()> {
         drive: FlankReport::from(&drive),
         coast: FlankReport::from(&coast),
         standard_drive: FlankReport::from(&std_drive),
+        unloaded_te_modified_flanks: ModifiedFlanksReport {
+            note: MODIFIED_NOTE,
+            pinion_modification: d.pinion_modification,
+            shaper_modification: (!d.shaper_modification.is_none()).then_some(d.shaper_modification),
+            drive: UnloadedTeReport::from(&drive_modified),
+            coast: Some(UnloadedTeReport::from(&coast_modified)),
+        },
         pinion_pitch_radius_m: d.pinion.pitch_radius_m(),
         shaper_pitch_radius_m: d.shaper.pitch_radius_m(),
         top_land_z_m: d.top_land_z_m(),
@@ -264,24 +320,29 @@ fn run_face_gear(args: &GeometryArgs, d: &FaceGearDrive) -> Result<()> {
         1e3 * drive.path_summary.radius_max_m,
         1e3 * std_drive.path_summary.radius_mean_m,
     );
+    println!(
+        "modified flanks: unloaded TE along the line of action {:.4} um peak to peak (drive), {:.4} um (coast)",
+        1e6 * drive_modified.peak_to_peak_m,
+        1e6 * coast_modified.peak_to_peak_m,
+    );
     println!("wrote {} files to {}", report.files.len(), dir.display());
     Ok(())
 }
 
-fn write_tca_csv(path: &Path, results: &[&TcaResult]) -> Result<()> {
+fn write_tca_csv(path: &Path, results: &[(&TcaResult, &UnloadedTe)]) -> Result<()> {
     let mut t = String::from(
-        "# facegear unloaded TCA: the contact carrying the mesh at each pinion angle\n# frame: S_f (origin O at the axes' intersection, z_f along the face-gear axis toward the pinion, x_f along the shaper axis away from O) and S_2 (face gear, tooth 0 of the carrying pair)\n# units: metres, radians; te_rad = phi2 - (N1/N2) phi1\n",
+        "# facegear unloaded TCA: the contact carrying the mesh at each pinion angle\n# frame: S_f (origin O at the axes' intersection, z_f along the face-gear axis toward the pinion, x_f along the shaper axis away from O) and S_2 (face gear, tooth 0 of the carrying pair)\n# units: metres, radians; te_rad = phi2 - (N1/N2) phi1 of the nominal flanks\n# unloaded_te_modified_m: the smallest separation of the modified flanks along the line of action (m, positive: the face gear lags), te_modified_rad the angle error with them in contact; modified_pair, modified_pinion_axial_m, modified_pinion_roll_rad, modified_face_radius_m: where that contact sits\n",
     );
-    t += "side,phi1_rad,phi2_rad,te_rad,pair,x_f_m,y_f_m,z_f_m,x_2_m,y_2_m,z_2_m,face_radius_m,pinion_axial_m,pinion_roll_rad,face_u_s_m,face_theta_s_rad\n";
-    for r in results {
-        for c in &r.points {
+    t += "side,phi1_rad,phi2_rad,te_rad,pair,x_f_m,y_f_m,z_f_m,x_2_m,y_2_m,z_2_m,face_radius_m,pinion_axial_m,pinion_roll_rad,face_u_s_m,face_theta_s_rad,unloaded_te_modified_m,te_modified_rad,modified_pair,modified_pinion_axial_m,modified_pinion_roll_rad,modified_face_radius_m\n";
+    for (r, m) in results {
+        for (c, u) in r.points.iter().zip(&m.points) {
             let side = if c.side == ToothSide::Left {
                 "left"
             } else {
                 "right"
             };
             t += &format!(
-                "{side},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                "{side},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                 c.phi1_rad,
                 c.phi2_rad,
                 c.transmission_error_rad,
@@ -296,7 +357,13 @@ fn write_tca_csv(path: &Path, results: &[&TcaResult]) -> Result<()> {
                 c.pinion_axial_m,
                 c.pinion_roll_rad,
                 c.face_u_s_m,
-                c.face_theta_s_rad
+                c.face_theta_s_rad,
+                u.unloaded_te_m,
+                u.transmission_error_rad,
+                u.pair,
+                u.pinion_axial_m,
+                u.pinion_roll_rad,
+                u.mate_radius_m
             );
         }
     }
@@ -364,15 +431,32 @@ fn te_points(r: &TcaResult) -> Vec<(f64, f64)> {
 
 fn plot_te(
     d: &FaceGearDrive,
-    drive: &TcaResult,
-    coast: &TcaResult,
-    standard: &TcaResult,
+    [drive, coast, standard]: [&TcaResult; 3],
+    [drive_mod, coast_mod]: [&UnloadedTe; 2],
     cycles: usize,
     stem: &Path,
 ) -> Result<()> {
+    // The modified flanks' Δφ2, about the nominal mean of their side (the relief's dip shows).
+    let modified = |m: &UnloadedTe, nominal: &TcaResult| -> Vec<(f64, f64)> {
+        m.points
+            .iter()
+            .map(|c| {
+                (
+                    c.phi1_rad.to_degrees(),
+                    1e6 * (c.transmission_error_rad - nominal.mean_transmission_error_rad),
+                )
+            })
+            .collect()
+    };
     let span = [drive, coast, standard]
         .iter()
         .map(|r| 1e6 * r.max_transmission_error_rad)
+        .chain(
+            [(drive_mod, drive), (coast_mod, coast)]
+                .iter()
+                .flat_map(|(m, n)| modified(m, n))
+                .map(|(_, y)| y.abs()),
+        )
         .fold(0.0, f64::max);
     // A flat error is shown on a ±1 µrad scale, not blown up to its rounding noise.
     let y = (1.2 * span).max(1.0);
@@ -381,7 +465,7 @@ fn plot_te(
         .last()
         .map(|c| c.phi1_rad.to_degrees())
         .unwrap_or(1.0);
-    Figure::new(
+    let mut fig = Figure::new(
         &format!(
             "Transmission error Δφ₂ − mean over {cycles} cycles (N1 = {}, N2 = {})",
             d.pinion.teeth, d.face_gear.teeth
@@ -391,10 +475,27 @@ fn plot_te(
     )
     .line("drive flank", te_points(drive))
     .line("coast flank", te_points(coast))
-    .line("standard, drive flank", te_points(standard))
-    .x_range(0.0, x_max.max(1e-6))
-    .y_range(-y, y)
-    .save(stem)?;
+    .line("standard, drive flank", te_points(standard));
+    if d.is_modified() {
+        fig = fig
+            .line(
+                &format!(
+                    "drive flank, modified: unloaded TE {:.3} µm p-p along the line of action",
+                    1e6 * drive_mod.peak_to_peak_m
+                ),
+                modified(drive_mod, drive),
+            )
+            .line(
+                &format!(
+                    "coast flank, modified: {:.3} µm p-p",
+                    1e6 * coast_mod.peak_to_peak_m
+                ),
+                modified(coast_mod, coast),
+            );
+    }
+    fig.x_range(0.0, x_max.max(1e-6))
+        .y_range(-y, y)
+        .save(stem)?;
     Ok(())
 }
 
@@ -471,7 +572,7 @@ fn plot_section(d: &FaceGearDrive, drive: &TcaResult, stem: &Path) -> Result<()>
 fn run_spur(args: &GeometryArgs, p: &SpurPair) -> Result<()> {
     let dir = &args.out;
     let mut files = Vec::new();
-    let ps = p.pinion.tooth_surface(args.rows, args.points_per_segment)?;
+    let ps = p.modified_pinion_tooth_surface(args.rows, args.points_per_segment)?;
     write_surface(
         dir,
         "pinion_tooth",
@@ -537,6 +638,16 @@ fn run_spur(args: &GeometryArgs, p: &SpurPair) -> Result<()> {
         form_radius_m: s.form_radius_m(),
         base_pitch_m: s.base_pitch_m(),
     };
+    let unloaded = p
+        .unloaded_te(args.positions, args.cycles)
+        .context("unloaded TE of the modified spur flanks")?;
+    write_spur_te_csv(&dir.join("unloaded_te.csv"), &unloaded)?;
+    plot_spur_te(p, &unloaded, &dir.join("transmission_error"))?;
+    files.extend([
+        "unloaded_te.csv".to_string(),
+        "transmission_error.png".to_string(),
+        "transmission_error.svg".to_string(),
+    ]);
     files.push("report.json".to_string());
     let report = SpurReport {
         kind: "spur",
@@ -546,18 +657,72 @@ fn run_spur(args: &GeometryArgs, p: &SpurPair) -> Result<()> {
         centre_distance_m: a,
         working_pressure_angle_rad: p.working_pressure_angle_rad()?,
         contact_ratio: p.contact_ratio()?,
-        transmission_error_note: "not computed for a spur pair: exact involutes at the zero-backlash centre distance are conjugate (the geometry tests check the posed pair touches on both flanks to 1e-10 m)",
+        transmission_error_note: "nominal involutes at the zero-backlash centre distance are conjugate (zero TE; the geometry tests check the posed pair touches on both flanks to 1e-10 m); a [modification.pinion] gives the unloaded TE below (drive flank: the pinion's left flanks)",
+        unloaded_te_modified_flanks: ModifiedFlanksReport {
+            note: MODIFIED_NOTE,
+            pinion_modification: p.pinion_modification,
+            shaper_modification: None,
+            drive: UnloadedTeReport::from(&unloaded),
+            coast: None,
+        },
         pinion: g(&p.pinion),
         gear: g(&p.gear),
         files,
     };
     crate::io::write_json_atomic(&dir.join("report.json"), &report)?;
     println!(
-        "spur pair: centre distance {:.3} mm, contact ratio {:.4}; wrote {} files to {}",
+        "spur pair: centre distance {:.3} mm, contact ratio {:.4}; unloaded TE of the modified flanks {:.4} um peak to peak; wrote {} files to {}",
         1e3 * a,
         report.contact_ratio,
+        1e6 * unloaded.peak_to_peak_m,
         report.files.len(),
         dir.display()
     );
+    Ok(())
+}
+
+fn write_spur_te_csv(path: &Path, te: &UnloadedTe) -> Result<()> {
+    let mut t = String::from(
+        "# facegear unloaded TE of the spur pair's modified flanks (drive: pinion left flanks), one row per pinion angle\n# unloaded_te_m: the smallest separation along the line of action with the gear at the conjugate angle (m, positive: the gear lags); te_rad = -unloaded_te_m / r_b2; pair: the pinion tooth of that contact; pinion_axial_m, pinion_roll_rad: where it sits; gear_radius_m: its radius on the gear\n",
+    );
+    t += "phi1_rad,unloaded_te_m,te_rad,pair,pinion_axial_m,pinion_roll_rad,gear_radius_m\n";
+    for c in &te.points {
+        t += &format!(
+            "{},{},{},{},{},{},{}\n",
+            c.phi1_rad,
+            c.unloaded_te_m,
+            c.transmission_error_rad,
+            c.pair,
+            c.pinion_axial_m,
+            c.pinion_roll_rad,
+            c.mate_radius_m
+        );
+    }
+    crate::io::write_atomic(path, t.as_bytes())
+}
+
+fn plot_spur_te(p: &SpurPair, te: &UnloadedTe, stem: &Path) -> Result<()> {
+    let pts: Vec<(f64, f64)> = te
+        .points
+        .iter()
+        .map(|c| (c.phi1_rad.to_degrees(), 1e6 * c.unloaded_te_m))
+        .collect();
+    let y = (1.2 * 1e6 * te.max_m).max(1.0);
+    let x_max = pts.last().map_or(1.0, |q| q.0).max(1e-6);
+    Figure::new(
+        &format!(
+            "Unloaded TE of the modified flanks along the line of action (N1 = {}, N2 = {})",
+            p.pinion.teeth, p.gear.teeth
+        ),
+        "pinion angle φ₁ (deg)",
+        "unloaded TE (µm)",
+    )
+    .line(
+        &format!("drive flank: {:.3} µm p-p", 1e6 * te.peak_to_peak_m),
+        pts,
+    )
+    .x_range(0.0, x_max)
+    .y_range(-0.1 * y, y)
+    .save(stem)?;
     Ok(())
 }

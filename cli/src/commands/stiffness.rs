@@ -214,6 +214,13 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
     let cfg = crate::config::ConfigFile::read(&args.config)?;
     let text = cfg.text();
     let cfg_name = args.config.display().to_string();
+    // The FE contact's initial gaps do not yet apply tooth modifications: refuse the section
+    // rather than give the nominal flanks' stiffness for a modified design.
+    if cfg.has_modification()? {
+        anyhow::bail!(
+            "{cfg_name}: [modification] is not yet applied by the FE contact (its initial gaps are the nominal flanks'); `facegear geometry` gives the unloaded TE of the modified flanks; remove the section to compute the nominal stiffness"
+        );
+    }
     let design =
         Design::from_toml_str(text, &cfg_name).with_context(|| format!("design in {cfg_name}"))?;
     let torque = cfg.positive("operating", "pinion_torque_n_m")?;
