@@ -53,7 +53,7 @@
 //!
 //! (− on the left, drive flank: the face gear lags; + on the right). For the spur pair the gear's
 //! involute is rotated instead: its normal distance to the modified pinion point is exact in
-//! closed form ([`SpurGearDesign::involute_normal_distance`]), and Δφ2 = −g_min/r_b2.
+//! closed form ([`crate::spur::SpurGearDesign::involute_normal_distance`]), and Δφ2 = −g_min/r_b2.
 //!
 //! Not modelled: the fan of normals at an edge (the face gear's top edge, the spur gear's tip
 //! corner against a relieved pinion root): the search covers the flanks up to their edges.
@@ -239,10 +239,10 @@ fn apply_to_involute_surface(s: &mut ToothSurface, m: &FlankModification, base_r
 
 impl SpurPair {
     /// The pinion's tooth surface with its modification applied (the nominal one when there
-    /// is none), as [`SpurGearDesign::tooth_surface`].
+    /// is none), as [`crate::spur::SpurGearDesign::tooth_surface`].
     ///
     /// # Errors
-    /// As [`SpurGearDesign::tooth_surface`].
+    /// As [`crate::spur::SpurGearDesign::tooth_surface`].
     pub fn modified_pinion_tooth_surface(
         &self,
         rows: usize,
@@ -261,8 +261,9 @@ impl SpurPair {
     /// tooth `pinion_tooth` at (z, t) to the loaded flank of the gear tooth facing it (its left
     /// flank in its own frame, which the pair's pose turns by π),
     /// pinion at `phi1_rad`, gear at `phi2_rad`: the exact closed form of
-    /// [`SpurGearDesign::involute_normal_distance`] (positive: apart). `None` where the foot of
-    /// that normal lies off the gear's involute (below its form point or above its tip).
+    /// [`crate::spur::SpurGearDesign::involute_normal_distance`] (positive: apart). `None`
+    /// where the foot of that normal lies off the gear's involute (below its form point or
+    /// above its tip).
     /// Returns (gap, gear radius of the foot).
     pub fn modified_gap_m(
         &self,
@@ -369,10 +370,10 @@ impl FaceGearDrive {
     }
 
     /// The pinion's tooth surface with its modification applied, as
-    /// [`SpurGearDesign::tooth_surface`] (its own frame S_1).
+    /// [`crate::spur::SpurGearDesign::tooth_surface`] (its own frame S_1).
     ///
     /// # Errors
-    /// As [`SpurGearDesign::tooth_surface`].
+    /// As [`crate::spur::SpurGearDesign::tooth_surface`].
     pub fn modified_pinion_tooth_surface(
         &self,
         rows: usize,
