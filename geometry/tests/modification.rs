@@ -526,3 +526,42 @@ fn modified_surfaces_move_the_flank_points_by_the_removal() {
     }
     assert!(moved > 3, "{moved}");
 }
+
+/// A typo, an unknown member, a shaper on a spur pair, or an out-of-range start: refused with
+/// the file, the key, the value and the valid range, never ignored.
+#[test]
+fn bad_modification_sections_are_refused_naming_the_key() {
+    let face = |extra: &str| {
+        let text = example("seed-helicopter.toml") + extra;
+        Design::from_toml_str(&text, "seed.toml")
+            .unwrap_err()
+            .to_string()
+    };
+    let e = face("\n[modification.pinion]\ntip_releif_m = 1e-5\n");
+    assert!(e.contains("seed.toml") && e.contains("tip_releif_m"), "{e}");
+    let e = face("\n[modification.gear]\ncrowning_m = 1e-6\n");
+    assert!(e.contains("gear"), "{e}");
+    // Start diameter above the seed pinion's tip diameter 2·33.75 mm.
+    let e =
+        face("\n[modification.pinion]\ntip_relief_m = 1e-5\ntip_relief_start_diameter_m = 0.07\n");
+    assert!(
+        e.contains("modification.pinion.tip_relief_start_diameter_m")
+            && e.contains("0.07")
+            && e.contains("6.75e-2"),
+        "{e}"
+    );
+    // 5 % of the 2.5 mm module is 125 µm.
+    let e = face("\n[modification.shaper]\ncrowning_m = 2e-4\n");
+    assert!(
+        e.contains("modification.shaper.crowning_m") && e.contains("1.25e-4"),
+        "{e}"
+    );
+    let text = example("spur-validation.toml") + "\n[modification.shaper]\ncrowning_m = 1e-6\n";
+    let e = Design::from_toml_str(&text, "spur.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("modification.shaper") && e.contains("spur"),
+        "{e}"
+    );
+}
