@@ -7,12 +7,17 @@
 //! 1. positions φ₁ = a + (m/N)·2π/N₁ (a: the start of the geometry's engagement interval, so
 //!    phase 0 is where a new pair enters); the face gear at the TCA's φ₂ of the first pair to
 //!    touch (`geometry`'s rule, as in [`crate::analytic::face_gear`]), then held;
-//! 2. pairs: pair k (pinion tooth k, face tooth k) is a candidate when its φ₁ + k·2π/N₁ lies
-//!    within `engagement_margin` pitches of the engagement interval;
+//! 2. pairs: pair k (pinion tooth k, face tooth k, at φ₁ + k·2π/N₁) is considered when it lies
+//!    inside the engagement interval, or is the next on either side, and further out for as
+//!    long as the outermost pair considered could touch under the load
+//!    (`face_gear_position.rs`): loaded teeth enter early at the pinion tip and leave late
+//!    over the face gear's top edge;
 //! 3. candidate points on the pinion flank (roll t, axial z): axial strips at spacing
-//!    Δz = b/`axial_points` through the TCA contact's z* (the grid follows the contact across
-//!    the face width); in each strip the roll t_min(z) of the smallest gap (scan + Brent's
-//!    method), and the strip is kept when that gap is below `gap_window_m`; in a kept strip
+//!    Δz = b/`axial_points` through the pair's TCA contact z* (the grid follows the contact
+//!    across the face width); in each strip the roll t_min(z) of the smallest gap (scan +
+//!    Brent's method), and the strip is a candidate when its clearance beyond the first contact
+//!    is inside the window that the loaded approach sizes
+//!    ([`crate::contact::candidate_window`], starting from `initial_window_m`); in a kept strip
 //!    `profile_points` points evenly in arc length s = r_b t²/2 over ± `window_half_widths`
 //!    Hertz half-widths about t_min (clipped at the form point; the pinion's tip edge is a
 //!    candidate when the window reaches it); a point whose foot lies on the face gear's top
@@ -20,7 +25,7 @@
 //! 4. the gap h_i = [`FaceGearDrive::gap_root`] (along the pinion normal; none above the top
 //!    land) and the rigid approach a_i = −σ·∂h_i/∂φ₁ in closed form (face gear held), σ = ±1
 //!    the sense of pinion rotation that closes the loaded flank (θ below is measured in that
-//!    sense); and the face gear's top edge every ≈ Δz of radius against each pinion flank
+//!    sense: σ = +1 when ∂h/∂φ₁ < 0); and the face gear's top edge every ≈ Δz of radius against each pinion flank
 //!    ([`FaceGearDrive::face_top_edge_gap_at`] from edge points found once per cycle, its a_i
 //!    by central difference, ε = 1e-6 rad), a near-field group of its own;
 //! 5. compliance: the pinion's coarse FE flank compliance ([`crate::contact::flank_fe`], the
@@ -29,7 +34,9 @@
 //!    height, which do not depend on the tooth's turn); both computed once, reused for every
 //!    position and every float, and interpolated with the half-space near field by
 //!    [`crate::contact::candidate_compliance`];
-//! 6. the exact contact solution ([`crate::contact::solve_contact`]) with Σ a_i p_i = T_p and
+//! 6. the exact contact solution ([`crate::contact::solve_contact`]) with Σ a_i p_i = T_p,
+//!    checked: no unit left out has a clearance below the loaded approach r_b1·(θ − θ₀)
+//!    ([`crate::stiffness_table::PositionResult::window`]), and
 //!
 //! ```text
 //! k_m = T_p / (r_b1² · (θ − θ₀)),   θ₀ = min_i h_i / a_i      (dynamics.md; face gear held)
@@ -39,19 +46,16 @@
 //! Sources: Conry & Seireg (1971); Vijayakar (1991); Litvin & Fuentes (2004) ch. 18–19 (face
 //! gears, TCA).
 
-use nalgebra::{DMatrix, DVector, Point3, Vector3};
+use nalgebra::{DMatrix, Vector3};
 use rayon::prelude::*;
-use std::f64::consts::PI;
 
 use crate::contact::half_space::love_rectangle_displacement;
-use crate::contact::{
-    candidate_compliance, solve_contact, BodyGridCompliance, CandidateOnGrids, ContactProblem,
-    ContactSettings, FlankCompliance,
-};
+use crate::contact::{BodyGridCompliance, ContactSettings, FlankCompliance};
 use crate::error::FemError;
+use crate::face_gear_position::{solve_position, PositionInputs, TopEdge};
 use crate::solve::{FactorizedBody, LoadPoint};
-use crate::stiffness_table::{ContactPointResult, FeRunStats, PositionResult, StiffnessTable};
-use geometry::{FaceGearDrive, GapRoot, ToothSide};
+use crate::stiffness_table::{FeRunStats, PositionResult, StiffnessTable};
+use geometry::{FaceGearDrive, ToothSide};
 
 /// The compliance of the face-gear sector at its flank facets, computed once.
 ///
@@ -263,17 +267,6 @@ pub fn face_gear_fe_compliance(
         .map(|b| (b.pinion_flank, b.face_flank, b.stats))
 }
 
-/// A flank candidate's foot within this height of the top land is on the top edge \[m\]:
-/// far above Newton's 1e-12 m, far below a profile patch (≈ 0.1 mm).
-const EDGE_TOLERANCE_M: f64 = 1e-9;
-
-/// The face gear's top edge of tooth 0 in S_2 at the sampled radii (radius, point), and their
-/// spacing, the same at every position.
-struct TopEdge<'a> {
-    points: &'a [(f64, Vector3<f64>)],
-    spacing_m: f64,
-}
-
 /// Settings of the face-gear position loop.
 #[derive(Debug, Clone, Copy)]
 pub struct FaceCycleSettings {
@@ -287,11 +280,11 @@ pub struct FaceCycleSettings {
     pub axial_points: usize,
     /// Half-width of the profile window in Hertz half-widths.
     pub window_half_widths: f64,
-    /// A strip is kept when its smallest unloaded gap is below this \[m\].
-    pub gap_window_m: f64,
-    /// Pairs within this many pinion pitches outside the engagement interval are candidates
-    /// (loaded teeth enter early and leave late).
-    pub engagement_margin: f64,
+    /// The first candidate window on the clearance along the line of action \[m\]
+    /// ([`crate::contact::candidate_window`]): it widens until nothing left out can touch, so
+    /// the answer does not depend on it; about twice the loaded approach saves a second solve
+    /// (60 µm: the seed's approach is 21–31 µm at 400 N·m).
+    pub initial_window_m: f64,
     /// Contact-solver settings.
     pub contact: ContactSettings,
 }
@@ -304,8 +297,7 @@ impl Default for FaceCycleSettings {
             profile_points: 11,
             axial_points: 36,
             window_half_widths: 3.0,
-            gap_window_m: 60e-6,
-            engagement_margin: 0.15,
+            initial_window_m: 60e-6,
             contact: ContactSettings {
                 max_additions_per_step: 64,
                 ..ContactSettings::default()
@@ -328,15 +320,6 @@ pub struct FacePositionResult {
     /// The face-gear angle φ₂ at which the position holds the face gear \[rad\]: the TCA angle of
     /// the first pair to touch (what places the face gear in S_f, e.g. for the VTK fields).
     pub face_gear_angle_rad: f64,
-}
-
-struct Cand {
-    gap_m: f64,
-    approach: f64,
-    grid: CandidateOnGrids,
-    point_m: Point3<f64>,
-    face_radius_m: f64,
-    pair: i32,
 }
 
 /// Solves the contact at every position (in parallel) of a face-gear drive with the FE
@@ -381,441 +364,24 @@ pub fn face_gear_mesh_cycle(
         points: &edge_points,
         spacing_m: dr,
     };
+    let inputs = PositionInputs {
+        drive,
+        pinion,
+        face,
+        lc_p: &lc_p,
+        lc_g: &lc_g,
+        engagement: (a, b),
+        edges: &edges,
+        settings,
+    };
     (0..settings.positions)
         .into_par_iter()
         .map(|m| {
-            let r = solve_position(
-                drive,
-                pinion,
-                face,
-                &lc_p,
-                &lc_g,
-                (a, b),
-                &edges,
-                settings,
-                m,
-            );
+            let r = solve_position(&inputs, m);
             progress();
             r
         })
         .collect()
-}
-
-/// Minimum of f on [lo₀, hi₀]: a 16-point scan brackets the smallest sample, then Brent's
-/// method (golden section with parabolic interpolation; R. P. Brent, *Algorithms for
-/// Minimization without Derivatives*, 1973, ch. 5) refines it to 1e-8·(hi₀ − lo₀), about √ε:
-/// a smooth minimum is not located more finely from its values. That takes 5 evaluations inside
-/// the range and 16 at an end (measured in the test), where golden section alone took 40.
-/// Returns (x, f(x)); when every sample is infinite (no gap anywhere) it returns the scan's
-/// first point.
-fn minimise(f: &dyn Fn(f64) -> f64, lo0: f64, hi0: f64) -> (f64, f64) {
-    let n = 16;
-    let step = (hi0 - lo0) / n as f64;
-    let (mut ib, mut fb) = (0usize, f64::INFINITY);
-    for i in 0..=n {
-        let v = f(lo0 + step * i as f64);
-        if v < fb {
-            (ib, fb) = (i, v);
-        }
-    }
-    let x0 = lo0 + step * ib as f64;
-    if !fb.is_finite() {
-        return (x0, fb);
-    }
-    let (mut a, mut b) = (
-        lo0 + step * (ib as f64 - 1.0).max(0.0),
-        lo0 + step * (ib as f64 + 1.0).min(n as f64),
-    );
-    let c_gold = 0.5 * (3.0 - 5f64.sqrt());
-    let tol = 1e-8 * (hi0 - lo0);
-    let (mut x, mut w, mut v) = (x0, x0, x0);
-    let (mut fx, mut fw, mut fv) = (fb, fb, fb);
-    let (mut d, mut e): (f64, f64) = (0.0, 0.0);
-    for _ in 0..100 {
-        let xm = 0.5 * (a + b);
-        if (x - xm).abs() <= 2.0 * tol - 0.5 * (b - a) {
-            break;
-        }
-        let mut golden = true;
-        if e.abs() > tol {
-            // The parabola through (x, fx), (w, fw), (v, fv); NaN from an infinite sample
-            // fails the tests below and falls back to a golden step.
-            let r = (x - w) * (fx - fv);
-            let mut q = (x - v) * (fx - fw);
-            let mut p = (x - v) * q - (x - w) * r;
-            q = 2.0 * (q - r);
-            if q > 0.0 {
-                p = -p;
-            } else {
-                q = -q;
-            }
-            let e_prev = e;
-            e = d;
-            if p.abs() < (0.5 * q * e_prev).abs() && p > q * (a - x) && p < q * (b - x) {
-                d = p / q;
-                let u = x + d;
-                if u - a < 2.0 * tol || b - u < 2.0 * tol {
-                    d = tol.copysign(xm - x);
-                }
-                golden = false;
-            }
-        }
-        if golden {
-            e = if x >= xm { a - x } else { b - x };
-            d = c_gold * e;
-        }
-        let u = if d.abs() >= tol {
-            x + d
-        } else {
-            x + tol.copysign(d)
-        };
-        let fu = f(u);
-        if fu <= fx {
-            if u >= x {
-                a = x;
-            } else {
-                b = x;
-            }
-            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
-        } else {
-            if u < x {
-                a = u;
-            } else {
-                b = u;
-            }
-            if fu <= fw || w == x {
-                (v, fv, w, fw) = (w, fw, u, fu);
-            } else if fu <= fv || v == x || v == w {
-                (v, fv) = (u, fu);
-            }
-        }
-    }
-    (x, fx)
-}
-
-#[allow(clippy::too_many_arguments)]
-fn solve_position(
-    drive: &FaceGearDrive,
-    pinion: &FlankCompliance,
-    face: &FaceFlankCompliance,
-    lc_p: &DMatrix<f64>,
-    lc_g: &DMatrix<f64>,
-    (ea, eb): (f64, f64),
-    edges: &TopEdge<'_>,
-    settings: &FaceCycleSettings,
-    m: usize,
-) -> Result<FacePositionResult, FemError> {
-    let side = LOADED_SIDE;
-    let p1 = &drive.pinion;
-    let n1 = f64::from(p1.teeth);
-    let n2 = f64::from(drive.face_gear.teeth);
-    let pitch1 = 2.0 * PI / n1;
-    let rb1 = p1.base_radius_m();
-    let (tf, ta) = (p1.form_roll_rad(), p1.tip_roll_rad());
-    let (s_form, s_tip) = (0.5 * rb1 * tf * tf, 0.5 * rb1 * ta * ta);
-    let face_b = p1.face_width_m;
-    let dz = face_b / settings.axial_points as f64;
-    let (r_in, r_out) = (
-        drive.face_gear.inner_radius_m,
-        drive.face_gear.outer_radius_m,
-    );
-    let z_top = drive.top_land_z_m();
-    let bad = |reason: String| FemError::InvalidContactProblem {
-        position: m,
-        reason,
-    };
-    let phase = m as f64 / settings.positions as f64;
-    let phi1 = ea + phase * pitch1;
-    let contact_ratio = (eb - ea) / pitch1;
-    let kmax = contact_ratio.ceil() as i32 + 1;
-    // Pairs near the engagement and their TCA contacts.
-    let mut pairs = Vec::new();
-    for k in 0..=kmax {
-        let phi1k = phi1 + pitch1 * f64::from(k);
-        let margin = settings.engagement_margin * pitch1;
-        if phi1k < ea - margin || phi1k > eb + margin {
-            continue;
-        }
-        let Ok(c) = drive.solve_contact(side, phi1k, None, None) else {
-            continue;
-        };
-        let inside = phi1k >= ea - 1e-12 && phi1k <= eb + 1e-12;
-        pairs.push((k, c, inside && c.active));
-    }
-    let phi2 = pairs
-        .iter()
-        .filter(|p| p.2)
-        .map(|p| p.1.phi2_rad - 2.0 * PI * f64::from(p.0) / n2)
-        .fold(
-            match side {
-                ToothSide::Right => f64::INFINITY,
-                ToothSide::Left => f64::NEG_INFINITY,
-            },
-            |acc, v| match side {
-                ToothSide::Right => acc.min(v),
-                ToothSide::Left => acc.max(v),
-            },
-        );
-    if !phi2.is_finite() {
-        return Err(bad(format!(
-            "no tooth pair in active contact at φ₁ = {phi1} rad"
-        )));
-    }
-    // Hertz half-width estimate: the pinion (ρ = r_p sin α) on a flat flank, the whole normal
-    // load on a quarter of the face width (the profile window only needs its order).
-    let e = drive.material.youngs_modulus_pa;
-    let nu = drive.material.poisson_ratio;
-    let e_star = e / (2.0 * (1.0 - nu * nu));
-    let force = settings.pinion_torque_n_m / rb1;
-    let rho = p1.pitch_radius_m() * p1.pressure_angle_rad.sin();
-    let hertz_b = (4.0 * force / (0.25 * face_b) * rho / (PI * e_star)).sqrt();
-    let w = settings.window_half_widths * hertz_b;
-    let du = 2.0 * w / (settings.profile_points - 1) as f64;
-    // φ₁ step of the top-edge candidates' central difference (the flank candidates take the
-    // geometry's closed-form rate dg/dφ₁).
-    let eps = 1e-6;
-    // Each query starts Newton from the root of the one before (the previous scan point or
-    // candidate), which skips the search for a start; the root does not depend on it.
-    let last = std::cell::Cell::new(None::<GapRoot>);
-    let root_at = |k: i32, ph1: f64, z: f64, t: f64| -> Option<GapRoot> {
-        let root = drive
-            .gap_root(side, -k, k, ph1, phi2, z, t, last.get())
-            .ok()
-            .flatten()
-            .filter(|r| r.gap_m.is_finite() && r.gap_rate_m_per_rad.is_finite());
-        if root.is_some() {
-            last.set(root);
-        }
-        root
-    };
-    let gap = |k: i32, ph1: f64, z: f64, t: f64| root_at(k, ph1, z, t).map(|r| r.gap_m);
-    // Face-gear point (R, z₂) mating with pinion point (z, t) of pair k, gap g.
-    let face_point = |k: i32, z: f64, t: f64, g: f64| -> (Point3<f64>, f64, f64) {
-        let (p, nrm) = drive.pinion_point_f(side, phi1 + pitch1 * f64::from(k), z, t);
-        let q = p + nrm * g;
-        (Point3::from(p), q.xy().norm(), q.z)
-    };
-    // Pair k's weights on both bodies' grids: pinion point (roll t, axial z), face point (R, z₂).
-    type Weights = Vec<(usize, f64)>;
-    let grid_weights =
-        |k: i32, t: f64, z: f64, r2: f64, z2: f64| -> Result<(Weights, Weights), FemError> {
-            let missing = |body: &str, teeth: &[i32]| {
-                bad(format!(
-                    "{body} tooth {k} is not in the compliance grid {teeth:?}"
-                ))
-            };
-            let pin_w = pinion
-                .weights(k, t, z)
-                .ok_or_else(|| missing("pinion", &pinion.teeth))?;
-            let face_w = face
-                .weights(k, r2, z2)
-                .ok_or_else(|| missing("face", &face.teeth))?;
-            Ok((pin_w, face_w))
-        };
-    let mut cands: Vec<Cand> = Vec::new();
-    let mut group = 0usize;
-    let mut row = 0usize;
-    let mut pair_tca: Vec<(i32, f64)> = Vec::new();
-    for &(k, c, _) in &pairs {
-        pair_tca.push((k, c.face_radius_m));
-        let z_star = c.pinion_axial_m.clamp(-0.5 * face_b, 0.5 * face_b);
-        let j_lo = ((-0.5 * face_b - z_star) / dz).ceil() as i64;
-        let j_hi = ((0.5 * face_b - z_star) / dz).floor() as i64;
-        for jz in j_lo..=j_hi {
-            let z = z_star + jz as f64 * dz;
-            let f = |t: f64| gap(k, phi1, z, t).unwrap_or(f64::INFINITY);
-            let (t_min, g_min) = minimise(&f, tf, ta);
-            if g_min.is_infinite() || g_min >= settings.gap_window_m {
-                continue;
-            }
-            let s_min = 0.5 * rb1 * t_min * t_min;
-            // The strip's profile points s = s₀ + i·Δu (a row of the lattice the near field
-            // exploits) and, when the window reaches it, the pinion tip s_tip (off the lattice).
-            let s0 = s_min - w;
-            let mut svals: Vec<(f64, Option<i64>)> = (0..settings.profile_points)
-                .map(|i| (s0 + i as f64 * du, Some(i as i64)))
-                .filter(|&(s, _)| s >= s_form && s < s_tip - 0.25 * du)
-                .collect();
-            if s_min + w >= s_tip - 0.25 * du {
-                svals.push((s_tip, None));
-            }
-            row += 1;
-            for &(s, lattice_index) in &svals {
-                let t = (2.0 * s / rb1).sqrt();
-                let Some(root) = root_at(k, phi1, z, t) else {
-                    continue;
-                };
-                let h = root.gap_m;
-                let (point, r2, z2) = face_point(k, z, t, h);
-                // A foot on the top edge itself (the strip's minimum often lies there: the gap
-                // ends at the edge) is the edge contact, which the top-edge candidates below
-                // carry; a flank candidate there would count that contact twice.
-                if r2 < r_in || r2 > r_out || z2 > z_top - EDGE_TOLERANCE_M {
-                    continue;
-                }
-                let (pin_w, face_w) = grid_weights(k, t, z, r2, z2)?;
-                cands.push(Cand {
-                    gap_m: h,
-                    // a = −∂h/∂φ₁ (the closed-form rate of the geometry).
-                    approach: -root.gap_rate_m_per_rad,
-                    grid: CandidateOnGrids {
-                        pinion_weights: pin_w,
-                        gear_weights: face_w,
-                        group,
-                        local_m: [s, z],
-                        patch_m: [du, dz],
-                        profile_row: lattice_index.map(|i| (row, i)),
-                    },
-                    point_m: point,
-                    face_radius_m: r2,
-                    pair: k,
-                });
-            }
-        }
-        group += 1;
-        // The face gear's top edge against this pinion tooth (loaded teeth touch outside the
-        // theoretical path: the face gear's tip on the pinion's lower flank), kept within the
-        // gap window and on the pinion's active flank; its own near-field group.
-        let dr = edges.spacing_m;
-        let mut edge_points = 0;
-        for &(radius, edge_s2) in edges.points {
-            let edge = |ph1: f64| {
-                drive
-                    .face_top_edge_gap_at(side, -k, k, ph1, phi2, edge_s2)
-                    .filter(|e| e.gap_m.is_finite())
-            };
-            let Some(e) = edge(phi1) else {
-                continue;
-            };
-            let (t1, z1) = (e.pinion_roll_rad, e.pinion_axial_m);
-            if e.gap_m >= settings.gap_window_m || t1 < tf || t1 > ta || z1.abs() > 0.5 * face_b {
-                continue;
-            }
-            let (Some(hp), Some(hm)) = (edge(phi1 + eps), edge(phi1 - eps)) else {
-                continue;
-            };
-            let (pin_w, face_w) = grid_weights(k, t1, z1, radius, e.edge_point_m.z)?;
-            cands.push(Cand {
-                gap_m: e.gap_m,
-                approach: (hm.gap_m - hp.gap_m) / (2.0 * eps),
-                grid: CandidateOnGrids {
-                    pinion_weights: pin_w,
-                    gear_weights: face_w,
-                    group,
-                    local_m: [0.5 * rb1 * t1 * t1, z1],
-                    patch_m: [du, dr],
-                    profile_row: None,
-                },
-                point_m: Point3::from(e.edge_point_m),
-                face_radius_m: radius,
-                pair: k,
-            });
-            edge_points += 1;
-        }
-        if edge_points > 0 {
-            group += 1;
-        }
-    }
-    if cands.is_empty() {
-        return Err(bad(format!(
-            "no candidate point within the gap window of {} m at φ₁ = {phi1} rad",
-            settings.gap_window_m
-        )));
-    }
-    // The loaded rotation turns the pinion the way that closes the loaded flank: σ = −1 when
-    // +φ₁ closes it, +1 when +φ₁ opens it (the right flank of the seed), taken at the candidate
-    // of smallest gap, so that a_i = −σ·∂h_i/∂φ₁ > 0 there.
-    let closest = cands
-        .iter()
-        .min_by(|x, y| x.gap_m.total_cmp(&y.gap_m))
-        .map_or(1.0, |c| c.approach);
-    if closest < 0.0 {
-        for c in &mut cands {
-            c.approach = -c.approach;
-        }
-    }
-    let problem = assemble(&cands, pinion, face, lc_p, lc_g, settings.pinion_torque_n_m);
-    let n = cands.len();
-    let sol = solve_contact(&problem, &settings.contact, m)?;
-    let theta0 = (0..n)
-        .filter(|&i| problem.approach_per_unit[i] > 0.0)
-        .map(|i| problem.initial_gap_m[i] / problem.approach_per_unit[i])
-        .fold(f64::INFINITY, f64::min);
-    let dtheta = sol.approach - theta0;
-    if dtheta.is_nan() || dtheta <= 0.0 {
-        return Err(bad(format!(
-            "loaded rotation {dtheta} rad beyond first contact is not positive"
-        )));
-    }
-    let mut tooth_force: Vec<(i32, f64)> = pairs.iter().map(|p| (p.0, 0.0)).collect();
-    let mut points = Vec::new();
-    let (mut max_p, mut fsum, mut frad): (f64, f64, f64) = (0.0, 0.0, 0.0);
-    let mut loaded = std::collections::BTreeSet::new();
-    for (i, c) in cands.iter().enumerate() {
-        let f = sol.force_n[i];
-        if let Some(e) = tooth_force.iter_mut().find(|t| t.0 == c.pair) {
-            e.1 += f;
-        }
-        if f > 0.0 {
-            let p = f / (c.grid.patch_m[0] * c.grid.patch_m[1]);
-            max_p = max_p.max(p);
-            loaded.insert(c.pair);
-            fsum += f;
-            frad += f * c.face_radius_m;
-            points.push(ContactPointResult {
-                point_m: c.point_m,
-                force_n: f,
-                pressure_pa: p,
-                pinion_tooth: c.pair,
-                grid: c.grid.clone(),
-            });
-        }
-    }
-    let tca_radius_m = tooth_force
-        .iter()
-        .filter_map(|&(k, f)| pair_tca.iter().find(|p| p.0 == k).map(|p| (f, p.1)))
-        .fold((0.0, 0.0), |acc, (f, r)| (acc.0 + f, acc.1 + f * r));
-    Ok(FacePositionResult {
-        base: PositionResult {
-            position: m,
-            mesh_phase: phase,
-            pinion_angle_rad: phi1,
-            k_mesh_n_per_m: settings.pinion_torque_n_m / (rb1 * rb1 * dtheta),
-            unloaded_te_m: rb1 * theta0,
-            loaded_te_m: rb1 * sol.approach,
-            tooth_force_n: tooth_force,
-            pairs_in_contact: loaded.len(),
-            max_pressure_pa: max_p,
-            candidates: n,
-            iterations: sol.iterations,
-            residuals: sol.residuals,
-            points,
-        },
-        load_centre_radius_m: frad / fsum,
-        tca_radius_m: tca_radius_m.1 / tca_radius_m.0,
-        strip_spacing_m: dz,
-        face_gear_angle_rad: phi2,
-    })
-}
-
-/// The contact problem of the candidates: [`candidate_compliance`] on both bodies' grids.
-fn assemble(
-    cands: &[Cand],
-    pinion: &FlankCompliance,
-    face: &FaceFlankCompliance,
-    lc_p: &DMatrix<f64>,
-    lc_g: &DMatrix<f64>,
-    torque_n_m: f64,
-) -> ContactProblem {
-    let n = cands.len();
-    let grids: Vec<CandidateOnGrids> = cands.iter().map(|c| c.grid.clone()).collect();
-    let c = candidate_compliance(&grids, pinion.on_grid(lc_p), face.on_grid(lc_g), true);
-    ContactProblem {
-        compliance_m_per_n: c,
-        initial_gap_m: DVector::from_iterator(n, cands.iter().map(|c| c.gap_m)),
-        approach_per_unit: DVector::from_iterator(n, cands.iter().map(|c| c.approach)),
-        load: torque_n_m,
-    }
 }
 
 /// The stiffness table of a solved face-gear cycle: the columns of
@@ -855,46 +421,6 @@ mod tests {
             }
             other => panic!("seed-helicopter.toml is not a face-gear drive: {other:?}"),
         }
-    }
-
-    #[test]
-    fn brent_finds_smooth_minima_in_few_evaluations() {
-        // Smooth functions on [0, 1] with the minimum between scan points, at a scan point and
-        // at an end, and one that is infinite (no gap) over part of the range: Brent must
-        // reach the minimum to its 1e-8 tolerance (so 1e-6 here) in at most 17 + 20 calls.
-        let cases: [(&dyn Fn(f64) -> f64, f64); 4] = [
-            (&|x: f64| (x - 0.3141).powi(2) + 2.0, 0.3141),
-            (&|x: f64| (x - 0.5).powi(4) + 0.1 * (x - 0.5).powi(2), 0.5),
-            (&|x: f64| (1.5 - x).powi(2), 1.0),
-            (
-                &|x: f64| {
-                    if x < 0.6 {
-                        f64::INFINITY
-                    } else {
-                        (x - 0.7234).powi(2)
-                    }
-                },
-                0.7234,
-            ),
-        ];
-        for (f, x_min) in cases {
-            let calls = std::cell::Cell::new(0);
-            let counted = |x: f64| {
-                calls.set(calls.get() + 1);
-                f(x)
-            };
-            let (x, v) = minimise(&counted, 0.0, 1.0);
-            assert!((x - x_min).abs() < 1e-6, "minimum at {x}, expected {x_min}");
-            assert!(
-                v <= f(x_min) + 1e-12,
-                "f(x) = {v} above the minimum {}",
-                f(x_min)
-            );
-            assert!(calls.get() <= 17 + 20, "{} evaluations", calls.get());
-        }
-        // All infinite: the scan's first point, infinite (the caller then drops the strip).
-        let (_, v) = minimise(&|_| f64::INFINITY, 0.0, 1.0);
-        assert!(v.is_infinite());
     }
 
     /// The seed drive with the FE compliance of both bodies (computed once, reused for both
@@ -980,8 +506,10 @@ mod tests {
         assert!(lc1 - lc0 > 0.5 * (tca1 - tca0), "{lc0} -> {lc1}");
         // Edge contact (issue item 7): over the 32 positions at 400 N·m the leaving pair ends
         // on the face gear's top edge, so some loaded points are edge points (at the top-land
-        // height, 1e-9 m), all of them at two-pair positions (the single pair runs on the
-        // flanks), and they carry a few per cent of the load there, not all of it.
+        // height, 1e-9 m), all of them at positions where another pair bears as well (two or,
+        // since the entering pair is a candidate before its theoretical start, three pairs;
+        // this asserted exactly two while the candidate window left the entering pair out), and
+        // they carry a few per cent of the load there, not all of it.
         let settings = FaceCycleSettings {
             pinion_torque_n_m: 400.0,
             ..FaceCycleSettings::default()
@@ -1004,7 +532,11 @@ mod tests {
                 .sum();
             if on_edge > 0.0 {
                 edge_positions += 1;
-                assert_eq!(b.pairs_in_contact, 2, "edge load at phase {}", b.mesh_phase);
+                assert!(
+                    b.pairs_in_contact >= 2,
+                    "edge load at phase {}",
+                    b.mesh_phase
+                );
                 assert!(on_edge < 0.5 * total, "edge {on_edge} N of {total} N");
             }
         }

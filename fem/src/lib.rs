@@ -77,6 +77,7 @@ pub mod contact;
 pub mod element;
 pub mod error;
 pub mod export;
+mod face_gear_position;
 pub mod face_gear_stiffness;
 pub mod fe_bodies;
 pub mod iso6336;

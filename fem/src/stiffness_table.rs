@@ -4,8 +4,12 @@
 //! At each position φ₁ = m·(2π/N₁)/N (m = 0..N, pinion turned counter-clockwise, driving with
 //! its left flank; the gear held at φ₂ = φ₁·N₁/N₂):
 //!
-//! 1. every pinion tooth k whose loaded flank comes within `gap_window_m` of a gear tooth j is a
-//!    pair; its closest point t₁* on the pinion involute is found on the flank;
+//! 1. every pinion tooth k within ±(⌈ε_α⌉ + 1) pitches against its nearest gear tooth j is a
+//!    unit, and so is every gear tooth's tip edge against it; the closest point t₁* of each
+//!    flank unit is found on the pinion involute; a unit is a candidate when its clearance
+//!    beyond the first contact lies inside the window that the loaded approach sizes
+//!    ([`crate::contact::candidate_window`], starting from `initial_window_m`; checked after
+//!    the solve: nothing left out can touch);
 //! 2. candidate points: a fine grid on the pinion flank, ± `window_half_widths` Hertz half-widths
 //!    around t₁* (clipped at the form point and at the tip edge, which is always a candidate) ×
 //!    `axial_points` strips over the face width; plus the gear's tip edge against the pinion
@@ -35,9 +39,10 @@
 use nalgebra::{DVector, Isometry3, Point3, Vector2};
 use rayon::prelude::*;
 
+use crate::contact::candidate_window::{solve_in_window, WindowCheck, WindowSolve, WindowUnit};
 use crate::contact::{
     candidate_compliance, solve_contact, CandidateOnGrids, ContactProblem, ContactResiduals,
-    ContactSettings, FlankCompliance,
+    ContactSettings, ContactSolution, FlankCompliance,
 };
 use crate::error::FemError;
 use geometry::spur::{SpurPair, ToothSide};
@@ -57,8 +62,10 @@ pub struct MeshCycleSettings {
     pub axial_points: usize,
     /// Half-width of the fine window in Hertz half-widths (of the whole load on one pair).
     pub window_half_widths: f64,
-    /// A tooth pair is a candidate when its unloaded gap is below this \[m\].
-    pub gap_window_m: f64,
+    /// The first candidate window on the clearance along the line of action \[m\]
+    /// ([`crate::contact::candidate_window`]): it widens until nothing left out can touch, so
+    /// the answer does not depend on it.
+    pub initial_window_m: f64,
     /// Apply the half-space near-field correction (default). `false` uses the interpolated
     /// coarse compliance alone: the comparison that shows why the correction is needed.
     pub near_field_correction: bool,
@@ -74,7 +81,7 @@ impl Default for MeshCycleSettings {
             profile_points: 21,
             axial_points: 16,
             window_half_widths: 3.0,
-            gap_window_m: 150e-6,
+            initial_window_m: 150e-6,
             near_field_correction: true,
             contact: ContactSettings {
                 max_additions_per_step: 64,
@@ -129,6 +136,10 @@ pub struct PositionResult {
     pub residuals: ContactResiduals,
     /// The loaded points.
     pub points: Vec<ContactPointResult>,
+    /// The candidate window and its check: no unit left out could touch.
+    pub window: WindowCheck,
+    /// The first and last pair (pinion tooth) considered.
+    pub pairs_considered: [i32; 2],
 }
 
 use crate::fe_bodies::GEAR_LOADED_FLANK;
@@ -219,7 +230,26 @@ impl<'a> Spur<'a> {
     }
 }
 
+/// A flank faces the point it is measured from when the signed distance along its normal is
+/// above −0.1 module: far beyond any unloaded overlap of conjugate involutes (none), far short of
+/// the −1.5 modules or so at which a point sits behind the next tooth's flank (the normal-distance
+/// formula is signed over the whole plane, so the nearest gear tooth is the one with the smallest
+/// distance that is not behind it).
+const FACING_OVERLAP_MODULES: f64 = 0.1;
+
+/// A unit of the candidate window: pinion tooth k's flank against gear tooth j (closest point
+/// t*), or gear tooth j's tip edge against pinion tooth k (foot roll t₁).
+struct SpurUnit {
+    pinion_tooth: i32,
+    gear_tooth: i32,
+    gap_m: f64,
+    approach_m_per_rad: f64,
+    tip_edge_roll_rad: Option<f64>,
+    closest_roll_rad: f64,
+}
+
 /// One candidate contact point.
+#[derive(Clone)]
 struct Candidate {
     gap_m: f64,
     approach_m_per_rad: f64,
@@ -380,8 +410,6 @@ fn solve_position(
         position: m,
         reason,
     };
-    let mut cands: Vec<Candidate> = Vec::new();
-    let mut group = 0usize;
     let kmax = pair
         .contact_ratio()
         .map_err(|e| FemError::Geometry(e.to_string()))?
@@ -395,6 +423,13 @@ fn solve_position(
             ))
         })
     };
+    let on_grids = |k: i32, j: i32| {
+        pinion.weights(k, tf1, 0.0).is_some() && gear.weights(j, tf2, 0.0).is_some()
+    };
+    // The units of the candidate window (crate::contact::candidate_window): each pinion tooth's
+    // flank against its nearest gear tooth, and each gear tooth's tip edge against each pinion
+    // flank, with their smallest gap and closing rate.
+    let mut units: Vec<SpurUnit> = Vec::new();
     for k in -kmax..=kmax {
         // (A) the pinion flank against the nearest gear tooth: coarse scan, then golden section.
         let samples = 60;
@@ -403,81 +438,46 @@ fn solve_position(
             let t = tf1 + (ta1 - tf1) * s as f64 / samples as f64;
             for j in -kmax - 2..=kmax + 2 {
                 if let Some((d, t2)) = spur.pinion_gap(at, k, t, j)? {
-                    let near = d.abs() < settings.gap_window_m;
-                    if near && t2 >= tf2 && t2 <= ta2 && best.is_none_or(|b| d < b.0) {
+                    let facing = d > -FACING_OVERLAP_MODULES * p1.module_m;
+                    if facing && t2 >= tf2 && t2 <= ta2 && best.is_none_or(|b| d < b.0) {
                         best = Some((d, t, j));
                     }
                 }
             }
         }
-        if let Some((d0, t0, j)) = best {
-            if d0 < settings.gap_window_m {
-                // Golden-section refinement of the closest point in pinion arc length.
-                let step = (ta1 - tf1) / samples as f64;
-                let (mut lo, mut hi) = ((t0 - step).max(tf1), (t0 + step).min(ta1));
-                let gap_at = |t: f64| -> Result<f64, FemError> {
-                    Ok(match spur.pinion_gap(at, k, t, j)? {
-                        Some((d, t2)) if t2 >= tf2 && t2 <= ta2 => d,
-                        _ => f64::INFINITY,
-                    })
-                };
-                let gr = 0.5 * (5f64.sqrt() - 1.0);
-                for _ in 0..60 {
-                    let a = hi - gr * (hi - lo);
-                    let c = lo + gr * (hi - lo);
-                    if gap_at(a)? < gap_at(c)? {
-                        hi = c;
-                    } else {
-                        lo = a;
-                    }
+        if let Some((_, t0, j)) = best {
+            // Golden-section refinement of the closest point in pinion arc length.
+            let step = (ta1 - tf1) / samples as f64;
+            let (mut lo, mut hi) = ((t0 - step).max(tf1), (t0 + step).min(ta1));
+            let gap_at = |t: f64| -> Result<f64, FemError> {
+                Ok(match spur.pinion_gap(at, k, t, j)? {
+                    Some((d, t2)) if t2 >= tf2 && t2 <= ta2 => d,
+                    _ => f64::INFINITY,
+                })
+            };
+            let gr = 0.5 * (5f64.sqrt() - 1.0);
+            for _ in 0..60 {
+                let a = hi - gr * (hi - lo);
+                let c = lo + gr * (hi - lo);
+                if gap_at(a)? < gap_at(c)? {
+                    hi = c;
+                } else {
+                    lo = a;
                 }
-                let tstar = 0.5 * (lo + hi);
-                let s_star = 0.5 * rb1 * tstar * tstar;
-                let w = settings.window_half_widths * hertz_b;
-                let du = 2.0 * w / (settings.profile_points - 1) as f64;
-                let s_tip = 0.5 * rb1 * ta1 * ta1;
-                let s_form = 0.5 * rb1 * tf1 * tf1;
-                let mut svals: Vec<f64> = (0..settings.profile_points)
-                    .map(|i| s_star - w + i as f64 * du)
-                    .filter(|&s| s >= s_form && s < s_tip - 0.25 * du)
-                    .collect();
-                if s_star + w >= s_tip - 0.25 * du {
-                    svals.push(s_tip); // the tip edge
-                }
-                for &s in &svals {
-                    let t = (2.0 * s / rb1).sqrt();
-                    let Some((h, t2)) = spur.pinion_gap(at, k, t, j)? else {
-                        continue;
-                    };
-                    if t2 < tf2 || t2 > ta2 {
-                        continue;
-                    }
-                    let hp = spur.pinion_gap(plus, k, t, j)?.map(|v| v.0);
-                    let hm = spur.pinion_gap(minus, k, t, j)?.map(|v| v.0);
-                    let (Some(hp), Some(hm)) = (hp, hm) else {
-                        continue;
-                    };
-                    let a = (hm - hp) / (2.0 * eps);
-                    let f = spur.frames(phi1, phi2)?;
-                    let x = spur.pinion_point(&f, k, t);
-                    for &z in &zs {
-                        cands.push(Candidate {
-                            gap_m: h,
-                            approach_m_per_rad: a,
-                            grid: CandidateOnGrids {
-                                pinion_weights: weights(pinion, k, t, z, "pinion")?,
-                                gear_weights: weights(gear, j, t2, z, "gear")?,
-                                group,
-                                local_m: [s, z],
-                                patch_m: [du, dz],
-                                profile_row: None,
-                            },
-                            point_m: Point3::new(x.x, x.y, z),
-                            pinion_tooth: k,
-                        });
-                    }
-                }
-                group += 1;
+            }
+            let tstar = 0.5 * (lo + hi);
+            let h = spur.pinion_gap(at, k, tstar, j)?.map(|v| v.0);
+            let hp = spur.pinion_gap(plus, k, tstar, j)?.map(|v| v.0);
+            let hm = spur.pinion_gap(minus, k, tstar, j)?.map(|v| v.0);
+            if let (Some(h), Some(hp), Some(hm)) = (h, hp, hm) {
+                units.push(SpurUnit {
+                    pinion_tooth: k,
+                    gear_tooth: j,
+                    gap_m: h,
+                    approach_m_per_rad: (hm - hp) / (2.0 * eps),
+                    tip_edge_roll_rad: None,
+                    closest_roll_rad: tstar,
+                });
             }
         }
         // (C) the gear tip edge against this pinion tooth.
@@ -485,7 +485,7 @@ fn solve_position(
             let Some((h, t1)) = spur.gear_tip_gap(at, k, j)? else {
                 continue;
             };
-            if t1 < tf1 || t1 > ta1 || h.abs() >= settings.gap_window_m {
+            if t1 < tf1 || t1 > ta1 || h <= -FACING_OVERLAP_MODULES * p1.module_m {
                 continue;
             }
             let hp = spur.gear_tip_gap(plus, k, j)?.map(|v| v.0);
@@ -493,15 +493,29 @@ fn solve_position(
             let (Some(hp), Some(hm)) = (hp, hm) else {
                 continue;
             };
-            let a = (hm - hp) / (2.0 * eps);
-            let f = spur.frames(phi1, phi2)?;
+            units.push(SpurUnit {
+                pinion_tooth: k,
+                gear_tooth: j,
+                gap_m: h,
+                approach_m_per_rad: (hm - hp) / (2.0 * eps),
+                tip_edge_roll_rad: Some(t1),
+                closest_roll_rad: t1,
+            });
+        }
+    }
+    // The candidate points of unit u (one near-field group per unit).
+    let w = settings.window_half_widths * hertz_b;
+    let du = 2.0 * w / (settings.profile_points - 1) as f64;
+    let unit_candidates = |group: usize, u: &SpurUnit| -> Result<Vec<Candidate>, FemError> {
+        let (k, j) = (u.pinion_tooth, u.gear_tooth);
+        let mut cands = Vec::new();
+        let f = spur.frames(phi1, phi2)?;
+        if let Some(t1) = u.tip_edge_roll_rad {
             let x = spur.gear_tip_point(&f, j);
-            let du =
-                2.0 * settings.window_half_widths * hertz_b / (settings.profile_points - 1) as f64;
             for &z in &zs {
                 cands.push(Candidate {
-                    gap_m: h,
-                    approach_m_per_rad: a,
+                    gap_m: u.gap_m,
+                    approach_m_per_rad: u.approach_m_per_rad,
                     grid: CandidateOnGrids {
                         pinion_weights: weights(pinion, k, t1, z, "pinion")?,
                         gear_weights: weights(gear, j, ta2, z, "gear")?,
@@ -514,30 +528,102 @@ fn solve_position(
                     pinion_tooth: k,
                 });
             }
-            group += 1;
+            return Ok(cands);
         }
-    }
-    if cands.is_empty() {
-        return Err(bad(format!(
-            "no tooth pair within the gap window of {} m at φ₁ = {phi1} rad",
-            settings.gap_window_m
-        )));
-    }
-    let problem = assemble(
-        &cands,
-        pinion,
-        gear,
-        lc_p,
-        lc_g,
-        settings.pinion_torque_n_m,
-        settings.near_field_correction,
-    );
+        // A fine grid about the closest point ± the profile window (clipped at the form point;
+        // the pinion tip edge when the window reaches it).
+        let tstar = u.closest_roll_rad;
+        let s_star = 0.5 * rb1 * tstar * tstar;
+        let s_tip = 0.5 * rb1 * ta1 * ta1;
+        let s_form = 0.5 * rb1 * tf1 * tf1;
+        let mut svals: Vec<f64> = (0..settings.profile_points)
+            .map(|i| s_star - w + i as f64 * du)
+            .filter(|&s| s >= s_form && s < s_tip - 0.25 * du)
+            .collect();
+        if s_star + w >= s_tip - 0.25 * du {
+            svals.push(s_tip); // the tip edge
+        }
+        for &s in &svals {
+            let t = (2.0 * s / rb1).sqrt();
+            let Some((h, t2)) = spur.pinion_gap(at, k, t, j)? else {
+                continue;
+            };
+            if t2 < tf2 || t2 > ta2 {
+                continue;
+            }
+            let hp = spur.pinion_gap(plus, k, t, j)?.map(|v| v.0);
+            let hm = spur.pinion_gap(minus, k, t, j)?.map(|v| v.0);
+            let (Some(hp), Some(hm)) = (hp, hm) else {
+                continue;
+            };
+            let a = (hm - hp) / (2.0 * eps);
+            let x = spur.pinion_point(&f, k, t);
+            for &z in &zs {
+                cands.push(Candidate {
+                    gap_m: h,
+                    approach_m_per_rad: a,
+                    grid: CandidateOnGrids {
+                        pinion_weights: weights(pinion, k, t, z, "pinion")?,
+                        gear_weights: weights(gear, j, t2, z, "gear")?,
+                        group,
+                        local_m: [s, z],
+                        patch_m: [du, dz],
+                        profile_row: None,
+                    },
+                    point_m: Point3::new(x.x, x.y, z),
+                    pinion_tooth: k,
+                });
+            }
+        }
+        Ok(cands)
+    };
+    let window_units: Vec<WindowUnit> = units
+        .iter()
+        .map(|u| WindowUnit {
+            gap_m: u.gap_m,
+            approach_m_per_rad: u.approach_m_per_rad,
+            eligible: on_grids(u.pinion_tooth, u.gear_tooth),
+        })
+        .collect();
+    let mut unit_cands: Vec<Option<Vec<Candidate>>> = vec![None; units.len()];
+    let solve =
+        |included: &[bool]| -> Result<WindowSolve<(ContactSolution, Vec<Candidate>)>, FemError> {
+            let mut cands = Vec::new();
+            for (i, _) in included.iter().enumerate().filter(|(_, &inc)| inc) {
+                if unit_cands[i].is_none() {
+                    unit_cands[i] = Some(unit_candidates(i, &units[i])?);
+                }
+                cands.extend(unit_cands[i].iter().flatten().cloned());
+            }
+            if cands.is_empty() {
+                return Err(bad(format!(
+                    "no tooth pair within the window at φ₁ = {phi1} rad"
+                )));
+            }
+            let problem = assemble(
+                &cands,
+                pinion,
+                gear,
+                lc_p,
+                lc_g,
+                settings.pinion_torque_n_m,
+                settings.near_field_correction,
+            );
+            let sol = solve_contact(&problem, &settings.contact, m)?;
+            let theta0 = (0..cands.len())
+                .filter(|&i| problem.approach_per_unit[i] > 0.0)
+                .map(|i| problem.initial_gap_m[i] / problem.approach_per_unit[i])
+                .fold(f64::INFINITY, f64::min);
+            Ok(WindowSolve {
+                theta0_rad: theta0,
+                theta_rad: sol.approach,
+                solution: (sol, cands),
+            })
+        };
+    let ((sol, cands), window) =
+        solve_in_window(&window_units, rb1, settings.initial_window_m, m, solve)?;
     let n = cands.len();
-    let sol = solve_contact(&problem, &settings.contact, m)?;
-    let theta0 = (0..n)
-        .filter(|&i| problem.approach_per_unit[i] > 0.0)
-        .map(|i| problem.initial_gap_m[i] / problem.approach_per_unit[i])
-        .fold(f64::INFINITY, f64::min);
+    let theta0 = window.first_contact_rad;
     let dtheta = sol.approach - theta0;
     if dtheta.is_nan() || dtheta <= 0.0 {
         return Err(bad(format!(
@@ -583,6 +669,8 @@ fn solve_position(
         iterations: sol.iterations,
         residuals: sol.residuals,
         points,
+        window,
+        pairs_considered: [-kmax, kmax],
     })
 }
 

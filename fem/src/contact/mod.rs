@@ -10,12 +10,15 @@
 //! | [`HertzLineContact`] | the Hertz reference for two cylinders |
 //! | [`FlankCompliance`] | a body's compliance on a coarse flank grid, interpolated with the near-field correction |
 //! | [`candidate_compliance`] | the compliance of a position's candidates from both bodies' grids, with the near field |
+//! | [`candidate_window`] | which flank units are candidates: the window sized from the loaded approach, checked after the solve |
 //!
 //! Conventions: forces in N along the contact normal, positive in compression; gaps in m,
 //! positive open; the approach δ moves the bodies together (δ > 0 closes every gap with a > 0).
 
 mod active_set;
+pub(crate) mod brent_minimum;
 mod candidate_compliance;
+pub mod candidate_window;
 pub mod cylinders;
 mod flank;
 pub mod flank_fe;

@@ -1,0 +1,629 @@
+//! One position of the face-gear FE cycle ([`crate::face_gear_stiffness`]): the tooth pairs that
+//! can bear, their candidate points, the exact contact solution and the check that nothing left
+//! out could have touched.
+//!
+//! Pair k is pinion tooth k with face tooth k at φ₁ + k·2π/N₁ (k = 0 enters at phase 0, k = −1
+//! is the next to enter, k = 1 the one before it). Each pair is cut into units
+//! ([`crate::contact::candidate_window`]): axial strips at spacing Δz through the pair's TCA
+//! point z* (or the closed-form contact where the TCA has no solution), each with its smallest
+//! unloaded gap over the whole active profile (pinion form to tip, so the pinion's tip edge is
+//! seen), and the face gear's top edge every ≈ Δz of radius against the pair's pinion flank. Which
+//! units are candidates is decided by the loaded deflection, never by the theoretical engagement
+//! interval:
+//!
+//! ```text
+//! strips and edges:  c_u = r_b1·(h_u/a_u − θ₀) < w, the window widened until c_u > Δ for all
+//!                    units left out (candidate_window::solve_in_window), Δ = r_b1·(θ − θ₀)
+//! pairs:             the pairs inside the engagement interval and one more on each side; while
+//!                    the outermost pair on a side has a unit with c_u ≤ Δ, the next pair on that
+//!                    side joins (and the position is solved again if one of its units can touch)
+//! ```
+//!
+//! so the considered pairs end on each side with a pair that cannot touch. A pair further out is
+//! a further pitch from its engagement; the tests check on the seed drive that its clearance is
+//! above Δ as well (`fem/tests/face_gear_contact_window.rs`). The face gear is held at the TCA
+//! angle φ₂ of the first pair to touch among the pairs inside the engagement interval
+//! (`geometry`'s rule, as in [`crate::analytic::face_gear`]).
+
+use nalgebra::{DMatrix, DVector, Point3, Vector3};
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+
+use crate::contact::brent_minimum::minimise;
+use crate::contact::candidate_window::{clearance_m, solve_in_window, WindowSolve, WindowUnit};
+use crate::contact::{
+    candidate_compliance, solve_contact, CandidateOnGrids, ContactProblem, ContactSolution,
+    FlankCompliance,
+};
+use crate::error::FemError;
+use crate::face_gear_stiffness::{
+    FaceCycleSettings, FaceFlankCompliance, FacePositionResult, LOADED_SIDE,
+};
+use crate::stiffness_table::{ContactPointResult, PositionResult};
+use geometry::{FaceGearDrive, GapRoot, ToothSide, TopEdgeGap};
+
+/// A flank candidate's foot within this height of the top land is on the top edge \[m\]:
+/// far above Newton's 1e-12 m, far below a profile patch (≈ 0.1 mm).
+const EDGE_TOLERANCE_M: f64 = 1e-9;
+
+/// φ₁ step of the top-edge candidates' central difference \[rad\] (the flank candidates take
+/// the geometry's closed-form rate dg/dφ₁).
+const EDGE_RATE_STEP_RAD: f64 = 1e-6;
+
+/// The face gear's top edge of tooth 0 in S_2 at the sampled radii (radius, point), and their
+/// spacing, the same at every position.
+pub(crate) struct TopEdge<'a> {
+    pub(crate) points: &'a [(f64, Vector3<f64>)],
+    pub(crate) spacing_m: f64,
+}
+
+/// The data of a position that do not change with the pairs considered.
+pub(crate) struct PositionInputs<'a> {
+    pub(crate) drive: &'a FaceGearDrive,
+    pub(crate) pinion: &'a FlankCompliance,
+    pub(crate) face: &'a FaceFlankCompliance,
+    pub(crate) lc_p: &'a DMatrix<f64>,
+    pub(crate) lc_g: &'a DMatrix<f64>,
+    pub(crate) engagement: (f64, f64),
+    pub(crate) edges: &'a TopEdge<'a>,
+    pub(crate) settings: &'a FaceCycleSettings,
+}
+
+/// What a unit is: an axial strip through z with its smallest gap at roll t, or a top-edge point.
+#[derive(Debug, Clone, Copy)]
+enum UnitKind {
+    Strip { axial_m: f64, roll_rad: f64 },
+    Edge { radius_m: f64, edge: TopEdgeGap },
+}
+
+/// One unit of a pair: its smallest gap, its closing rate (sign of the geometry's dg/dφ₁, before
+/// the loaded sense σ is applied) and where it is.
+#[derive(Debug, Clone, Copy)]
+struct Unit {
+    pair: i32,
+    gap_m: f64,
+    rate_m_per_rad: f64,
+    kind: UnitKind,
+    eligible: bool,
+}
+
+#[derive(Debug, Clone)]
+struct Cand {
+    gap_m: f64,
+    approach: f64,
+    grid: CandidateOnGrids,
+    point_m: Point3<f64>,
+    face_radius_m: f64,
+    pair: i32,
+}
+
+/// The position's fixed quantities, derived once.
+struct Frame<'a> {
+    inp: &'a PositionInputs<'a>,
+    m: usize,
+    side: ToothSide,
+    phi1: f64,
+    phi2: f64,
+    pitch1: f64,
+    rb1: f64,
+    tf: f64,
+    ta: f64,
+    dz: f64,
+    du: f64,
+    window_half_m: f64,
+    last: std::cell::Cell<Option<GapRoot>>,
+}
+
+impl Frame<'_> {
+    fn bad(&self, reason: String) -> FemError {
+        FemError::InvalidContactProblem {
+            position: self.m,
+            reason,
+        }
+    }
+
+    /// The gap root of pinion point (z, t) of pair k at the position; each query starts Newton
+    /// from the root of the one before (the root does not depend on it).
+    fn root_at(&self, k: i32, z: f64, t: f64) -> Option<GapRoot> {
+        let root = self
+            .inp
+            .drive
+            .gap_root(
+                self.side,
+                -k,
+                k,
+                self.phi1,
+                self.phi2,
+                z,
+                t,
+                self.last.get(),
+            )
+            .ok()
+            .flatten()
+            .filter(|r| r.gap_m.is_finite() && r.gap_rate_m_per_rad.is_finite());
+        if root.is_some() {
+            self.last.set(root);
+        }
+        root
+    }
+
+    fn in_grids(&self, k: i32) -> bool {
+        let n2 = self.inp.drive.face_gear.teeth as i32;
+        self.inp.pinion.teeth.contains(&k)
+            && self
+                .inp
+                .face
+                .teeth
+                .iter()
+                .any(|t| t.rem_euclid(n2) == k.rem_euclid(n2))
+    }
+
+    /// The strip reference z* of pair k: its TCA contact, else the closed form (exact aligned),
+    /// else mid face; and the TCA contact's face radius when it has one.
+    fn pair_reference(&self, k: i32) -> (f64, Option<f64>) {
+        let drive = self.inp.drive;
+        let phi1k = self.phi1 + self.pitch1 * f64::from(k);
+        let half = 0.5 * drive.pinion.face_width_m;
+        match drive.solve_contact(self.side, phi1k, None, None) {
+            Ok(c) => (c.pinion_axial_m.clamp(-half, half), Some(c.face_radius_m)),
+            Err(_) => (
+                drive
+                    .parallel_axis_contact(self.side, phi1k)
+                    .map_or(0.0, |x| x[0])
+                    .clamp(-half, half),
+                None,
+            ),
+        }
+    }
+
+    /// Every unit of pair k: its strips (smallest gap over the active profile, scan + Brent) and
+    /// its top-edge points on the pinion's active flank.
+    fn pair_units(&self, k: i32, z_star: f64) -> Vec<Unit> {
+        let drive = self.inp.drive;
+        let face_b = drive.pinion.face_width_m;
+        let eligible = self.in_grids(k);
+        let mut units = Vec::new();
+        let j_lo = ((-0.5 * face_b - z_star) / self.dz).ceil() as i64;
+        let j_hi = ((0.5 * face_b - z_star) / self.dz).floor() as i64;
+        for jz in j_lo..=j_hi {
+            let z = z_star + jz as f64 * self.dz;
+            let f = |t: f64| self.root_at(k, z, t).map_or(f64::INFINITY, |r| r.gap_m);
+            let (t_min, g_min) = minimise(&f, self.tf, self.ta);
+            if g_min.is_infinite() {
+                continue;
+            }
+            let Some(root) = self.root_at(k, z, t_min) else {
+                continue;
+            };
+            units.push(Unit {
+                pair: k,
+                gap_m: root.gap_m,
+                rate_m_per_rad: root.gap_rate_m_per_rad,
+                kind: UnitKind::Strip {
+                    axial_m: z,
+                    roll_rad: t_min,
+                },
+                eligible,
+            });
+        }
+        let eps = EDGE_RATE_STEP_RAD;
+        for &(radius, edge_s2) in self.inp.edges.points {
+            let edge = |ph1: f64| {
+                drive
+                    .face_top_edge_gap_at(self.side, -k, k, ph1, self.phi2, edge_s2)
+                    .filter(|e| e.gap_m.is_finite())
+            };
+            let Some(e) = edge(self.phi1) else {
+                continue;
+            };
+            let (t1, z1) = (e.pinion_roll_rad, e.pinion_axial_m);
+            if t1 < self.tf || t1 > self.ta || z1.abs() > 0.5 * face_b {
+                continue;
+            }
+            let (Some(hp), Some(hm)) = (edge(self.phi1 + eps), edge(self.phi1 - eps)) else {
+                continue;
+            };
+            units.push(Unit {
+                pair: k,
+                gap_m: e.gap_m,
+                // dg/dφ₁ by central difference (its negative is the closing rate for σ = +1).
+                rate_m_per_rad: (hp.gap_m - hm.gap_m) / (2.0 * eps),
+                kind: UnitKind::Edge {
+                    radius_m: radius,
+                    edge: e,
+                },
+                eligible,
+            });
+        }
+        units
+    }
+
+    /// Pair k's weights on both bodies' grids: pinion point (roll t, axial z), face point (R, z₂).
+    #[allow(clippy::type_complexity)]
+    fn grid_weights(
+        &self,
+        k: i32,
+        t: f64,
+        z: f64,
+        r2: f64,
+        z2: f64,
+    ) -> Result<(Vec<(usize, f64)>, Vec<(usize, f64)>), FemError> {
+        let missing = |body: &str, teeth: &[i32]| {
+            self.bad(format!(
+                "{body} tooth {k} is not in the compliance grid {teeth:?}"
+            ))
+        };
+        let pin_w = self
+            .inp
+            .pinion
+            .weights(k, t, z)
+            .ok_or_else(|| missing("pinion", &self.inp.pinion.teeth))?;
+        let face_w = self
+            .inp
+            .face
+            .weights(k, r2, z2)
+            .ok_or_else(|| missing("face", &self.inp.face.teeth))?;
+        Ok((pin_w, face_w))
+    }
+
+    /// The candidate points of a unit: a strip's `profile_points` points evenly in arc length
+    /// s = r_b t²/2 over ± the profile window about its minimum (clipped at the form point; the
+    /// pinion tip s_tip when the window reaches it; a foot on the face gear's top edge is left to
+    /// the edge units), or the edge point itself. `row` numbers the strip's lattice row, `sigma`
+    /// the loaded sense (a = −σ·∂h/∂φ₁).
+    fn unit_candidates(&self, u: &Unit, row: usize, sigma: f64) -> Result<Vec<Cand>, FemError> {
+        let drive = self.inp.drive;
+        let settings = self.inp.settings;
+        let (r_in, r_out) = (
+            drive.face_gear.inner_radius_m,
+            drive.face_gear.outer_radius_m,
+        );
+        let z_top = drive.top_land_z_m();
+        let rb1 = self.rb1;
+        let k = u.pair;
+        // One near-field group per pair's flank strips, one per pair's edge points.
+        let flank_group = 2 * (k + 1000) as usize;
+        let mut out = Vec::new();
+        match u.kind {
+            UnitKind::Strip {
+                axial_m: z,
+                roll_rad,
+            } => {
+                let (s_form, s_tip) =
+                    (0.5 * rb1 * self.tf * self.tf, 0.5 * rb1 * self.ta * self.ta);
+                let (w, du) = (self.window_half_m, self.du);
+                let s_min = 0.5 * rb1 * roll_rad * roll_rad;
+                let s0 = s_min - w;
+                let mut svals: Vec<(f64, Option<i64>)> = (0..settings.profile_points)
+                    .map(|i| (s0 + i as f64 * du, Some(i as i64)))
+                    .filter(|&(s, _)| s >= s_form && s < s_tip - 0.25 * du)
+                    .collect();
+                if s_min + w >= s_tip - 0.25 * du {
+                    svals.push((s_tip, None));
+                }
+                for &(s, lattice_index) in &svals {
+                    let t = (2.0 * s / rb1).sqrt();
+                    let Some(root) = self.root_at(k, z, t) else {
+                        continue;
+                    };
+                    let h = root.gap_m;
+                    let (p, nrm) = drive.pinion_point_f(
+                        self.side,
+                        self.phi1 + self.pitch1 * f64::from(k),
+                        z,
+                        t,
+                    );
+                    let q = p + nrm * h;
+                    let (r2, z2) = (q.xy().norm(), q.z);
+                    if r2 < r_in || r2 > r_out || z2 > z_top - EDGE_TOLERANCE_M {
+                        continue;
+                    }
+                    let (pin_w, face_w) = self.grid_weights(k, t, z, r2, z2)?;
+                    out.push(Cand {
+                        gap_m: h,
+                        approach: -sigma * root.gap_rate_m_per_rad,
+                        grid: CandidateOnGrids {
+                            pinion_weights: pin_w,
+                            gear_weights: face_w,
+                            group: flank_group,
+                            local_m: [s, z],
+                            patch_m: [du, self.dz],
+                            profile_row: lattice_index.map(|i| (row, i)),
+                        },
+                        point_m: Point3::from(p),
+                        face_radius_m: r2,
+                        pair: k,
+                    });
+                }
+            }
+            UnitKind::Edge { radius_m, edge } => {
+                let (t1, z1) = (edge.pinion_roll_rad, edge.pinion_axial_m);
+                let (pin_w, face_w) =
+                    self.grid_weights(k, t1, z1, radius_m, edge.edge_point_m.z)?;
+                out.push(Cand {
+                    gap_m: u.gap_m,
+                    approach: -sigma * u.rate_m_per_rad,
+                    grid: CandidateOnGrids {
+                        pinion_weights: pin_w,
+                        gear_weights: face_w,
+                        group: flank_group + 1,
+                        local_m: [0.5 * rb1 * t1 * t1, z1],
+                        patch_m: [self.du, self.inp.edges.spacing_m],
+                        profile_row: None,
+                    },
+                    point_m: Point3::from(edge.edge_point_m),
+                    face_radius_m: radius_m,
+                    pair: k,
+                });
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// The contact problem of the candidates: [`candidate_compliance`] on both bodies' grids.
+fn assemble(cands: &[Cand], inp: &PositionInputs<'_>, torque_n_m: f64) -> ContactProblem {
+    let n = cands.len();
+    let grids: Vec<CandidateOnGrids> = cands.iter().map(|c| c.grid.clone()).collect();
+    let c = candidate_compliance(
+        &grids,
+        inp.pinion.on_grid(inp.lc_p),
+        inp.face.on_grid(inp.lc_g),
+        true,
+    );
+    ContactProblem {
+        compliance_m_per_n: c,
+        initial_gap_m: DVector::from_iterator(n, cands.iter().map(|c| c.gap_m)),
+        approach_per_unit: DVector::from_iterator(n, cands.iter().map(|c| c.approach)),
+        load: torque_n_m,
+    }
+}
+
+/// The face-gear angle φ₂ of the position: the TCA angle of the first pair to touch among the
+/// pairs in active contact inside the engagement interval.
+fn held_face_angle(inp: &PositionInputs<'_>, phi1: f64, pitch1: f64) -> Option<(f64, Vec<i32>)> {
+    let drive = inp.drive;
+    let side = LOADED_SIDE;
+    let (ea, eb) = inp.engagement;
+    let n2 = f64::from(drive.face_gear.teeth);
+    let span = ((eb - ea) / pitch1).ceil() as i32 + 1;
+    let mut phi2: Option<f64> = None;
+    let mut inside = Vec::new();
+    for k in -span..=span {
+        let phi1k = phi1 + pitch1 * f64::from(k);
+        if phi1k < ea - 1e-12 || phi1k > eb + 1e-12 {
+            continue;
+        }
+        inside.push(k);
+        let Ok(c) = drive.solve_contact(side, phi1k, None, None) else {
+            continue;
+        };
+        if !c.active {
+            continue;
+        }
+        let v = c.phi2_rad - 2.0 * PI * f64::from(k) / n2;
+        phi2 = Some(match (phi2, side) {
+            (None, _) => v,
+            (Some(p), ToothSide::Right) => p.min(v),
+            (Some(p), ToothSide::Left) => p.max(v),
+        });
+    }
+    phi2.map(|p| (p, inside))
+}
+
+/// Solves position m of the cycle (see the module doc).
+pub(crate) fn solve_position(
+    inp: &PositionInputs<'_>,
+    m: usize,
+) -> Result<FacePositionResult, FemError> {
+    let drive = inp.drive;
+    let settings = inp.settings;
+    let side = LOADED_SIDE;
+    let p1 = &drive.pinion;
+    let pitch1 = 2.0 * PI / f64::from(p1.teeth);
+    let rb1 = p1.base_radius_m();
+    let face_b = p1.face_width_m;
+    let phase = m as f64 / settings.positions as f64;
+    let phi1 = inp.engagement.0 + phase * pitch1;
+    let Some((phi2, inside)) = held_face_angle(inp, phi1, pitch1) else {
+        return Err(FemError::InvalidContactProblem {
+            position: m,
+            reason: format!("no tooth pair in active contact at φ₁ = {phi1} rad"),
+        });
+    };
+    // Hertz half-width estimate: the pinion (ρ = r_p sin α) on a flat flank, the whole normal
+    // load on a quarter of the face width (the profile window only needs its order).
+    let e = drive.material.youngs_modulus_pa;
+    let nu = drive.material.poisson_ratio;
+    let e_star = e / (2.0 * (1.0 - nu * nu));
+    let force = settings.pinion_torque_n_m / rb1;
+    let rho = p1.pitch_radius_m() * p1.pressure_angle_rad.sin();
+    let hertz_b = (4.0 * force / (0.25 * face_b) * rho / (PI * e_star)).sqrt();
+    let w = settings.window_half_widths * hertz_b;
+    let fr = Frame {
+        inp,
+        m,
+        side,
+        phi1,
+        phi2,
+        pitch1,
+        rb1,
+        tf: p1.form_roll_rad(),
+        ta: p1.tip_roll_rad(),
+        dz: face_b / settings.axial_points as f64,
+        du: 2.0 * w / (settings.profile_points - 1) as f64,
+        window_half_m: w,
+        last: std::cell::Cell::new(None),
+    };
+    // The pairs inside the engagement interval and one more on each side.
+    let (mut lo, mut hi) = match (inside.first(), inside.last()) {
+        (Some(&a), Some(&b)) => (a - 1, b + 1),
+        _ => return Err(fr.bad("no pair inside the engagement interval".into())),
+    };
+    let mut units: Vec<Unit> = Vec::new();
+    let mut pair_tca: BTreeMap<i32, f64> = BTreeMap::new();
+    let mut add_pair = |k: i32, units: &mut Vec<Unit>| {
+        let (z_star, tca) = fr.pair_reference(k);
+        if let Some(r) = tca {
+            pair_tca.insert(k, r);
+        }
+        units.extend(fr.pair_units(k, z_star));
+    };
+    for k in lo..=hi {
+        add_pair(k, &mut units);
+    }
+    // The loaded sense σ (θ below is measured in it): −1 when +φ₁ closes the loaded flank, +1
+    // when +φ₁ opens it (the right flank of the seed), taken at the unit of smallest gap so
+    // that a = −σ·∂h/∂φ₁ > 0 there.
+    let sigma = match units
+        .iter()
+        .filter(|u| inside.contains(&u.pair))
+        .min_by(|x, y| x.gap_m.total_cmp(&y.gap_m))
+    {
+        Some(u) if u.rate_m_per_rad > 0.0 => -1.0,
+        Some(_) => 1.0,
+        None => return Err(fr.bad("no flank unit on the pairs in contact".into())),
+    };
+    // Candidates of each unit, built when the unit first joins the window.
+    let mut unit_cands: Vec<Option<Vec<Cand>>> = Vec::new();
+    let mut solved = None;
+    for _ in 0..=p1.teeth {
+        unit_cands.resize(units.len(), None);
+        let window_units: Vec<WindowUnit> = units
+            .iter()
+            .map(|u| WindowUnit {
+                gap_m: u.gap_m,
+                approach_m_per_rad: -sigma * u.rate_m_per_rad,
+                eligible: u.eligible,
+            })
+            .collect();
+        let solve =
+            |included: &[bool]| -> Result<WindowSolve<(ContactSolution, Vec<Cand>)>, FemError> {
+                let mut cands = Vec::new();
+                for (i, _) in included.iter().enumerate().filter(|(_, &inc)| inc) {
+                    if unit_cands[i].is_none() {
+                        unit_cands[i] = Some(fr.unit_candidates(&units[i], i, sigma)?);
+                    }
+                    cands.extend(unit_cands[i].iter().flatten().cloned());
+                }
+                if cands.is_empty() {
+                    return Err(fr.bad(format!(
+                        "no candidate point within the window at φ₁ = {phi1} rad"
+                    )));
+                }
+                let problem = assemble(&cands, inp, settings.pinion_torque_n_m);
+                let sol = solve_contact(&problem, &settings.contact, m)?;
+                let theta0 = (0..cands.len())
+                    .filter(|&i| problem.approach_per_unit[i] > 0.0)
+                    .map(|i| problem.initial_gap_m[i] / problem.approach_per_unit[i])
+                    .fold(f64::INFINITY, f64::min);
+                Ok(WindowSolve {
+                    theta0_rad: theta0,
+                    theta_rad: sol.approach,
+                    solution: (sol, cands),
+                })
+            };
+        let ((sol, cands), check) =
+            solve_in_window(&window_units, rb1, settings.initial_window_m, m, solve)?;
+        // The outermost pair on each side must be one that cannot touch; else the next pair
+        // joins, and the position is solved again if one of its units can touch.
+        let pair_clearance = |units: &[Unit], k: i32| {
+            units
+                .iter()
+                .filter(|u| u.pair == k)
+                .map(|u| {
+                    clearance_m(
+                        u.gap_m,
+                        -sigma * u.rate_m_per_rad,
+                        check.first_contact_rad,
+                        rb1,
+                    )
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
+        let mut resolve = false;
+        while pair_clearance(&units, lo) <= check.loaded_approach_m {
+            lo -= 1;
+            add_pair(lo, &mut units);
+            if pair_clearance(&units, lo) <= check.loaded_approach_m {
+                resolve = true;
+                break;
+            }
+        }
+        while pair_clearance(&units, hi) <= check.loaded_approach_m {
+            hi += 1;
+            add_pair(hi, &mut units);
+            if pair_clearance(&units, hi) <= check.loaded_approach_m {
+                resolve = true;
+                break;
+            }
+        }
+        if !resolve {
+            solved = Some((sol, cands, check));
+            break;
+        }
+    }
+    let Some((sol, cands, check)) = solved else {
+        return Err(fr.bad(format!(
+            "the pairs that can touch did not close within {} pairs",
+            p1.teeth
+        )));
+    };
+    let theta0 = check.first_contact_rad;
+    let dtheta = sol.approach - theta0;
+    if dtheta.is_nan() || dtheta <= 0.0 {
+        return Err(fr.bad(format!(
+            "loaded rotation {dtheta} rad beyond first contact is not positive"
+        )));
+    }
+    // The pairs with candidates, each with its normal force.
+    let mut tooth_force: BTreeMap<i32, f64> = BTreeMap::new();
+    let mut points = Vec::new();
+    let (mut max_p, mut fsum, mut frad): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let mut loaded = std::collections::BTreeSet::new();
+    for (i, c) in cands.iter().enumerate() {
+        let f = sol.force_n[i];
+        *tooth_force.entry(c.pair).or_insert(0.0) += f;
+        if f > 0.0 {
+            let p = f / (c.grid.patch_m[0] * c.grid.patch_m[1]);
+            max_p = max_p.max(p);
+            loaded.insert(c.pair);
+            fsum += f;
+            frad += f * c.face_radius_m;
+            points.push(ContactPointResult {
+                point_m: c.point_m,
+                force_n: f,
+                pressure_pa: p,
+                pinion_tooth: c.pair,
+                grid: c.grid.clone(),
+            });
+        }
+    }
+    let tca = tooth_force
+        .iter()
+        .filter_map(|(k, &f)| pair_tca.get(k).map(|&r| (f, r)))
+        .fold((0.0, 0.0), |acc, (f, r)| (acc.0 + f, acc.1 + f * r));
+    Ok(FacePositionResult {
+        base: PositionResult {
+            position: m,
+            mesh_phase: phase,
+            pinion_angle_rad: phi1,
+            k_mesh_n_per_m: settings.pinion_torque_n_m / (rb1 * rb1 * dtheta),
+            unloaded_te_m: rb1 * theta0,
+            loaded_te_m: rb1 * sol.approach,
+            tooth_force_n: tooth_force.into_iter().collect(),
+            pairs_in_contact: loaded.len(),
+            max_pressure_pa: max_p,
+            candidates: cands.len(),
+            iterations: sol.iterations,
+            residuals: sol.residuals,
+            points,
+            window: check,
+            pairs_considered: [lo, hi],
+        },
+        load_centre_radius_m: frad / fsum,
+        tca_radius_m: tca.1 / tca.0,
+        strip_spacing_m: fr.dz,
+        face_gear_angle_rad: phi2,
+    })
+}
