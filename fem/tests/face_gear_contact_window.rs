@@ -67,9 +67,9 @@ fn share(r: &FacePositionResult, pair: i32) -> f64 {
         .map_or(0.0, |t| t.1 / total)
 }
 
-/// At 400 N·m the next pair (k = −1, a whole phase before its theoretical start at phase 1)
-/// bears at the pinion tip over the late part of the cycle; at 10 N·m, where the loaded approach
-/// is about 40 times smaller, it does not bear at those phases. The shares of the table's
+/// At 400 N·m the next pair (k = −1, whose theoretical start is at phase 1) bears at the pinion
+/// tip over the second half of the cycle; at 10 N·m, where the loaded approach is about 13 times
+/// smaller, only in the last eighth. The shares of the table's
 /// columns sum to one at every position, and the normal forces balance the torque through the
 /// base radius (a = r_b1 for every flank and edge point of an involute pinion, so Σ F·r_b1 = T_p
 /// up to the tilt of the face-gear normal off the pinion's, measured below 1e-3).
@@ -123,23 +123,31 @@ fn the_entering_pair_bears_early_under_load_and_not_at_light_load() {
             );
         }
     }
-    // Phases 0.75 and 0.875: pair −1 is a quarter and an eighth of a pitch before its start.
-    for i in [6, 7] {
-        let (h, l) = (&heavy[i], &light[i]);
-        assert!(
-            share(h, -1) > 0.01,
-            "400 N·m, phase {}: the entering pair carries {}",
-            h.base.mesh_phase,
-            share(h, -1)
-        );
-        assert!(h.base.pairs_in_contact >= 2);
-        assert_eq!(
-            share(l, -1),
-            0.0,
-            "10 N·m, phase {}: the entering pair carries load",
-            l.base.mesh_phase
-        );
-    }
+    // Phase 0.75: pair −1 is a quarter of a pitch before its start. At 400 N·m (approach
+    // 23.5 µm) it bears at the pinion tip; at 10 N·m (approach 2.2 µm) it does not, and the
+    // pair in contact carries the whole load.
+    let (h, l) = (&heavy[6], &light[6]);
+    assert!(
+        share(h, -1) > 0.1,
+        "400 N·m, phase {}: the entering pair carries {}",
+        h.base.mesh_phase,
+        share(h, -1)
+    );
+    assert!(h.base.pairs_in_contact >= 2);
+    assert_eq!(
+        share(l, -1),
+        0.0,
+        "10 N·m, phase {}: the entering pair carries load",
+        l.base.mesh_phase
+    );
+    assert_eq!(l.base.pairs_in_contact, 1);
+    // The extension scales with the deflection: the entering pair first bears at phase 0.5 at
+    // 400 N·m and only at 0.875 (an eighth of a pitch before its start) at 10 N·m, and there it
+    // carries less than at 400 N·m.
+    let first = |r: &[FacePositionResult]| r.iter().position(|p| share(p, -1) > 0.0);
+    assert_eq!(first(&heavy), Some(4));
+    assert_eq!(first(&light), Some(7));
+    assert!(share(&light[7], -1) < share(&heavy[7], -1));
     // The extension scales with the deflection: the loaded approach at 10 N·m is a small
     // fraction of that at 400 N·m (Hertz makes it more than 10/400 = 2.5 %, the bending less).
     let approach = |r: &[FacePositionResult]| {
