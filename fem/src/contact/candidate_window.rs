@@ -27,9 +27,10 @@
 //! is a setting (a guess of about twice the loaded approach saves the second solve); the answer
 //! does not depend on it.
 //!
-//! Sources: the extension of the contact beyond the theoretical path by the loaded deflection is
-//! the extended-tooth-contact argument of Munro (1967) and of Vijayakar (1991), where the
-//! candidate surface is a band around the unloaded contact sized from the expected deflection.
+//! Sources: Vijayakar (1991), whose contact search keeps the surface points within a separation
+//! tolerance of the unloaded contact; the rigid completeness criterion and the widening loop
+//! above are this crate's, and the tests check them (a 1-D spring model here, the seed drive in
+//! `fem/tests/face_gear_contact_window.rs`).
 
 use crate::error::FemError;
 
