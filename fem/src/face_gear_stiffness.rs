@@ -112,7 +112,7 @@ impl FaceFlankCompliance {
         Some(out)
     }
 
-    /// This body's share of [`candidate_compliance`], with `coarse_half_space` from
+    /// This body's share of [`crate::contact::candidate_compliance`], with `coarse_half_space` from
     /// [`FaceFlankCompliance::coarse_half_space`].
     pub fn on_grid<'a>(&'a self, coarse_half_space: &'a DMatrix<f64>) -> BodyGridCompliance<'a> {
         BodyGridCompliance {
