@@ -21,8 +21,8 @@ use std::time::Instant;
 
 use approx::assert_relative_eq;
 use dynamics::{
-    classify_run, simulate, DynamicsParams, IntegratorSettings, Model, Motion, RunLabel, RunOutput,
-    StiffnessTable, NSTATE,
+    run_regime, DynamicsParams, IntegratorSettings, Model, Motion, RegimeSettings, RunLabel,
+    RunOutput, StiffnessTable, NSTATE,
 };
 use fem::analytic::{face_gear_mesh_stiffness, FaceGearOptions, FaceMeshStiffness};
 use fem::iso6336::Iso6336Pair;
@@ -311,11 +311,17 @@ fn spur_fe_chain_on_a_coarse_mesh() {
         name: "speed-rpm".into(),
         value: params.pinion_speed_rpm,
     };
-    let run = match simulate(&model, &settings, &[0.0; NSTATE], &label) {
+    let labelled = match run_regime(
+        &model,
+        &settings,
+        &RegimeSettings::default(),
+        &[0.0; NSTATE],
+        &label,
+    ) {
         Ok(r) => r,
         Err(e) => panic!("{e}"),
     };
-    let class = classify_run(&run, model.mesh_frequency_hz);
+    let (run, class) = (labelled.output, labelled.regime);
     let st = run.statistics;
     let (lam_bar, predicted, bound, f_mean) = static_deflection_check(&model, &run);
     eprintln!(
@@ -323,8 +329,8 @@ fn spur_fe_chain_on_a_coarse_mesh() {
          ({:+.3} %), Cauchy–Schwarz bound {:.2e} m, ⟨F⟩ {:.1} N vs F_s {:.1} N, contact loss {}",
         params.pinion_speed_rpm,
         class.motion,
-        class.recurrence_distance,
-        class.tolerance,
+        class.recurrence_distance_m,
+        class.tolerance_m,
         lam_bar,
         predicted,
         100.0 * (lam_bar / predicted - 1.0),
@@ -371,9 +377,9 @@ fn spur_fe_chain_on_a_coarse_mesh() {
     // The whole waveform repeats after n T_m to the classifier's tolerance (1e-3 of the set's
     // size in the (λ, λ'/ω_m) plane), here applied to λ alone.
     assert!(
-        d <= class.tolerance,
+        d <= class.tolerance_m,
         "recurrence {d:e} > tol {:e}",
-        class.tolerance
+        class.tolerance_m
     );
     // A P1 orbit has a zero-measure Poincaré set: every recorded point within tol of the first.
     let pts = run.poincare.plane_points(model.mesh_frequency_hz);
@@ -381,7 +387,7 @@ fn spur_fe_chain_on_a_coarse_mesh() {
         .iter()
         .map(|p| ((p[0] - pts[0][0]).powi(2) + (p[1] - pts[0][1]).powi(2)).sqrt())
         .fold(0.0, f64::max);
-    assert!(spread <= class.tolerance, "Poincaré spread {spread:e}");
+    assert!(spread <= class.tolerance_m, "Poincaré spread {spread:e}");
     // Damped, periodically forced and in contact: a stable orbit (negative exponent).
     if let Some(l) = run.lyapunov {
         assert!(l.per_period < 0.0, "λ₁T = {}", l.per_period);
@@ -550,18 +556,24 @@ fn face_gear_chain_standard_and_floated() {
         name: "speed-rpm".into(),
         value: params.pinion_speed_rpm,
     };
-    let run = match simulate(&model, &settings, &[0.0; NSTATE], &label) {
+    let labelled = match run_regime(
+        &model,
+        &settings,
+        &RegimeSettings::default(),
+        &[0.0; NSTATE],
+        &label,
+    ) {
         Ok(r) => r,
         Err(e) => panic!("{e}"),
     };
-    let class = classify_run(&run, model.mesh_frequency_hz);
+    let (run, class) = (labelled.output, labelled.regime);
     let st = run.statistics;
     eprintln!(
         "floated dynamics 6000 rpm: {} (recurrence {:.2e}, tol {:.2e}, λ₁T {:?}), λ̄ {:.4e} m, \
          λ rms {:.4e} m, contact loss {:.3}, back contact {:.3}, dynamic factor {:?}",
         class.motion,
-        class.recurrence_distance,
-        class.tolerance,
+        class.recurrence_distance_m,
+        class.tolerance_m,
         run.lyapunov.map(|l| l.per_period),
         st.lambda_mean_m,
         st.lambda_rms_m,
@@ -575,14 +587,14 @@ fn face_gear_chain_standard_and_floated() {
             eprintln!("P{n} waveform recurrence {d:.2e} m over a peak-to-peak {p2p:.2e} m");
             // As in test 1: the whole waveform repeats after n T_m to the classifier's tolerance.
             assert!(
-                d <= class.tolerance,
+                d <= class.tolerance_m,
                 "recurrence {d:e} > tol {:e}",
-                class.tolerance
+                class.tolerance_m
             );
             // And not after fewer periods (the classifier reports the smallest n).
             for m in 1..n as usize {
                 let (dm, _) = waveform_recurrence(&run, m, settings.steps_per_period);
-                assert!(dm > class.tolerance, "also periodic with period {m}");
+                assert!(dm > class.tolerance_m, "also periodic with period {m}");
             }
             if st.contact_loss_fraction == 0.0 && st.back_contact_fraction == 0.0 {
                 let (lam_bar, predicted, bound, f_mean) = static_deflection_check(&model, &run);
@@ -601,7 +613,7 @@ fn face_gear_chain_standard_and_floated() {
             // Independent check: no period up to 32 in the waveform, and the exponent's sign.
             for m in 1..=32usize {
                 let (dm, _) = waveform_recurrence(&run, m, settings.steps_per_period);
-                assert!(dm > class.tolerance, "periodic with period {m}");
+                assert!(dm > class.tolerance_m, "periodic with period {m}");
             }
             let Some(l) = run.lyapunov else {
                 panic!("no exponent")

@@ -15,11 +15,12 @@ use std::collections::BTreeMap;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::classify::{classify_run, Motion};
+use crate::classify::Motion;
 use crate::error::{DynamicsError, Result};
 use crate::model::{Model, State, NSTATE};
 use crate::params::DynamicsParams;
-use crate::simulation::{simulate, IntegratorSettings, LyapunovEstimate, RunLabel, RunStatistics};
+use crate::regime::{run_regime, Regime, RegimeSettings};
+use crate::simulation::{IntegratorSettings, LyapunovEstimate, RunLabel, RunStatistics};
 use crate::stiffness_table::StiffnessTable;
 
 /// The swept parameter.
@@ -179,6 +180,8 @@ pub struct SweepPoint {
     pub final_state: Option<State>,
     /// The error message of a failed run.
     pub error: Option<String>,
+    /// The label's numbers (None if failed).
+    pub regime: Option<Regime>,
 }
 
 /// What every value of a sweep shares.
@@ -188,6 +191,7 @@ struct SweepContext<'a> {
     table_source: &'a str,
     spec: &'a SweepSpec,
     settings: &'a IntegratorSettings,
+    regime: &'a RegimeSettings,
 }
 
 fn run_value(cx: &SweepContext<'_>, index: usize, value: f64, initial: &State) -> SweepPoint {
@@ -199,20 +203,19 @@ fn run_value(cx: &SweepContext<'_>, index: usize, value: f64, initial: &State) -
             name: spec.param.name().into(),
             value,
         };
-        let out = simulate(&model, settings, initial, &label)?;
-        let class = classify_run(&out, model.mesh_frequency_hz);
-        Ok::<_, DynamicsError>((out, class))
+        run_regime(&model, settings, cx.regime, initial, &label)
     })();
     match run {
-        Ok((out, class)) => SweepPoint {
+        Ok(r) => SweepPoint {
             index,
             value,
-            motion: class.motion,
-            lyapunov: out.lyapunov,
-            statistics: Some(out.statistics),
-            poincare_lambda_m: out.poincare.lambda_m,
-            final_state: Some(out.final_state),
+            motion: r.regime.motion,
+            lyapunov: r.output.lyapunov,
+            statistics: Some(r.output.statistics),
+            poincare_lambda_m: r.output.poincare.lambda_m,
+            final_state: Some(r.output.final_state),
             error: None,
+            regime: Some(r.regime),
         },
         Err(e) => SweepPoint {
             index,
@@ -223,6 +226,7 @@ fn run_value(cx: &SweepContext<'_>, index: usize, value: f64, initial: &State) -
             poincare_lambda_m: Vec::new(),
             final_state: None,
             error: Some(e.to_string()),
+            regime: None,
         },
     }
 }
@@ -235,12 +239,16 @@ fn run_value(cx: &SweepContext<'_>, index: usize, value: f64, initial: &State) -
 /// # Errors
 /// Invalid sweep values or integrator settings (before anything runs). A failing value is not
 /// an error: it is handed to `on_point` with [`Motion::Failed`].
+// The inputs are the sweep's independent parts (model, table, values, integration, labels,
+// what is done, where results go); bundling two of them would only rename the list.
+#[allow(clippy::too_many_arguments)]
 pub fn run_sweep<F>(
     params: &DynamicsParams,
     table: &StiffnessTable,
     table_source: &str,
     spec: &SweepSpec,
     settings: &IntegratorSettings,
+    regime: &RegimeSettings,
     done: &BTreeMap<usize, Option<State>>,
     on_point: F,
 ) -> Result<usize>
@@ -262,6 +270,7 @@ where
         table_source,
         spec,
         settings,
+        regime,
     };
     if spec.continuation {
         let order = spec.shard_indices();

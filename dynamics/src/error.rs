@@ -252,6 +252,23 @@ pub enum DynamicsError {
         param_value: f64,
     },
 
+    /// RK4 was asked for fewer steps per mesh period than its stability needs.
+    #[error("rk4: {steps} steps per mesh period at {param} = {param_value} is beyond RK4's stability limit: the highest natural frequency ω_max = {omega_max_rad_per_s:.1} rad/s needs h ≤ {step_limit_s:.3e} s, i.e. at least {needed} steps per period (pass --steps-per-period {needed} or more, or leave it out to choose automatically)")]
+    StepsTooFew {
+        /// The steps per period asked for.
+        steps: usize,
+        /// The steps per period needed.
+        needed: usize,
+        /// ω_max, rad/s.
+        omega_max_rad_per_s: f64,
+        /// The largest step allowed, s.
+        step_limit_s: f64,
+        /// The name of the operating parameter identifying the run.
+        param: String,
+        /// That parameter's value.
+        param_value: f64,
+    },
+
     /// A sweep shard specification is invalid.
     #[error("invalid shard `{spec}`: {reason}")]
     Shard {

@@ -14,7 +14,10 @@
 //! | [`IntegratorSettings`], [`simulate`] | one run: rk4 (fixed step) or dopri5 (adaptive, events) |
 //! | [`RunOutput`], [`PoincareSection`], [`RunStatistics`] | what a run produces |
 //! | [`amplitude_spectrum`] | Hann-windowed FFT amplitude spectrum, Hz and mesh orders |
-//! | [`classify()`], [`classify_run`], [`Motion`] | `P<n>`, quasi-periodic, chaotic |
+//! | [`classify()`], [`Motion`] | `P<n>`, quasi-periodic, chaotic from the points, λ₁ and K |
+//! | [`run_regime`], [`Regime`] | a labelled run: windows that agree, accuracy check, the numbers |
+//! | [`zero_one_test()`] | the Gottwald–Melbourne 0–1 test for chaos |
+//! | [`step_choice`] | the RK4 steps per period that stability needs |
 //! | [`run_sweep`], [`SweepSpec`], [`Shard`] | parallel / continuation sweeps, shards, resume |
 //! | [`samples`] | reference problems with exact answers (Lorenz, linear oscillators, Hénon) |
 //!
@@ -57,6 +60,8 @@
 //!   (1990) 49–75 (backlash function, the time-varying mesh and its regimes).
 //! - J. R. Dormand, P. J. Prince, "A family of embedded Runge–Kutta formulae", J. Comput. Appl.
 //!   Math. 6 (1980) 19–26.
+//! - G. A. Gottwald, I. Melbourne, "On the implementation of the 0–1 test for chaos", SIAM J.
+//!   Appl. Dyn. Syst. 8 (2009) 129–145.
 //! - E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*, 2nd ed.,
 //!   Springer 1993 (RK4, step-size control, dense output of `dopri5`, II.4–II.6).
 //! - G. Benettin, L. Galgani, A. Giorgilli, J.-M. Strelcyn, "Lyapunov characteristic exponents
@@ -80,19 +85,24 @@ pub mod model;
 pub mod output;
 pub mod params;
 pub mod poincare;
+pub mod regime;
 pub mod samples;
 pub mod simulation;
 pub mod spectrum;
+pub mod step_choice;
 pub mod stiffness_table;
+pub mod zero_one_test;
 
 pub use bifurcation::{run_sweep, Shard, SweepParam, SweepPoint, SweepSpec};
-pub use classify::{classify, classify_run, Classification, ClassifySettings, Motion};
+pub use classify::{classify, Classification, ClassifySettings, Evidence, Motion};
 pub use error::{DynamicsError, Result, RowLocation};
 pub use integrate::Integrator;
 pub use mesh_excitation::PeriodicLinear;
 pub use model::{ContactMode, Model, State, NSTATE, STATE_NAMES};
 pub use params::DynamicsParams;
 pub use poincare::PoincareSection;
+pub use regime::{run_regime, AccuracyCheck, Regime, RegimeRun, RegimeSettings};
 pub use simulation::{simulate, IntegratorSettings, RunLabel, RunOutput, RunStatistics};
 pub use spectrum::{amplitude_spectrum, Spectrum};
 pub use stiffness_table::StiffnessTable;
+pub use zero_one_test::zero_one_test;

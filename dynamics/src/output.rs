@@ -3,11 +3,13 @@
 use serde::{Deserialize, Serialize};
 
 use crate::classify::Motion;
+use crate::regime::AccuracyCheck;
 
 /// The summary of one run (`summary.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunSummary {
-    /// The motion class (`P1`, `P2`, …, `quasi-periodic`, `chaotic`, `unresolved`).
+    /// The motion class (`P1`, `P2`, …, `quasi-periodic`, `chaotic`, `unresolved`,
+    /// `unconverged`), see [`crate::regime`].
     pub motion: String,
     /// Largest Lyapunov exponent, 1/s.
     pub lyapunov_per_s: Option<f64>,
@@ -43,14 +45,33 @@ pub struct RunSummary {
     pub integrator: String,
     /// Steps (rk4) or output samples (dopri5) per mesh period.
     pub steps_per_period: usize,
-    /// Transient periods.
+    /// Transient periods asked for.
     pub transient_periods: usize,
+    /// Mesh periods integrated before the final record window (the transient as extended
+    /// until two successive windows agreed, or to the limit).
+    pub transient_periods_used: usize,
+    /// The limit of the transient's extension.
+    pub max_transient_periods: usize,
     /// Recorded periods.
     pub record_periods: usize,
     /// max_k ‖x_{k+n} − x_k‖ of the Poincaré points in the (λ, λ'/ω_m) plane, m.
     pub poincare_recurrence_distance_m: f64,
-    /// The tolerance of the periodicity test, m.
+    /// The tolerance of the periodicity test τ = max(ρ·A, ε), m.
     pub poincare_tolerance_m: f64,
+    /// A: the orbit's amplitude in the (λ, λ'/ω_m) plane, m.
+    pub orbit_amplitude_m: f64,
+    /// ε: the integrator's one-period error (against the refined integrator), m.
+    pub accuracy_floor_m: f64,
+    /// The spread of the Poincaré set (largest distance from its centroid), m.
+    pub poincare_radius_m: f64,
+    /// The 0–1 test value K (Gottwald–Melbourne; ≈ 0 regular, ≈ 1 chaotic), if defined.
+    pub zero_one_k: Option<f64>,
+    /// The final window's class before the accuracy check.
+    pub window_motion: String,
+    /// Whether the last two record windows agreed.
+    pub windows_agree: bool,
+    /// The refined re-run of the final window.
+    pub accuracy_check: AccuracyCheck,
     /// Frequency resolution of the spectrum, Hz.
     pub spectrum_resolution_hz: f64,
     /// The spectrum's window.
@@ -80,6 +101,33 @@ pub struct RegimeRow {
     pub contact_loss_fraction: Option<f64>,
     /// The error of a failed value (empty otherwise).
     pub error: String,
+    /// Mesh periods before the final record window.
+    #[serde(default)]
+    pub transient_periods_used: Option<usize>,
+    /// RK4 steps per period used (dopri5: samples per period).
+    #[serde(default)]
+    pub steps_per_period: Option<usize>,
+    /// max_k ‖x_{k+n} − x_k‖ of the final window, m.
+    #[serde(default)]
+    pub recurrence_distance_m: Option<f64>,
+    /// τ = max(ρ·A, ε), m.
+    #[serde(default)]
+    pub tolerance_m: Option<f64>,
+    /// ε, the integrator's one-period error, m.
+    #[serde(default)]
+    pub accuracy_floor_m: Option<f64>,
+    /// The 0–1 test value K.
+    #[serde(default)]
+    pub zero_one_k: Option<f64>,
+    /// The class the refined integrator gives (the accuracy check).
+    #[serde(default)]
+    pub refined_motion: Option<String>,
+    /// For P-n: the largest shift of the points under refinement, m.
+    #[serde(default)]
+    pub accuracy_point_shift_m: Option<f64>,
+    /// Whether the accuracy check passed.
+    #[serde(default)]
+    pub accuracy_passed: Option<bool>,
 }
 
 impl RegimeRow {

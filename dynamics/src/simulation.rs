@@ -44,6 +44,10 @@ pub struct IntegratorSettings {
     pub rtol: f64,
     /// dopri5 absolute tolerance of the positions, m (velocities: this times ω_m).
     pub atol_m: f64,
+    /// Whether a labelled run ([`crate::regime::run_regime`]) may raise RK4's steps per period
+    /// to its stability need; if not, too few steps are refused with the number needed.
+    #[serde(default)]
+    pub auto_steps: bool,
 }
 
 impl Default for IntegratorSettings {
@@ -58,6 +62,7 @@ impl Default for IntegratorSettings {
             record_timeseries: false,
             rtol: 1e-9,
             atol_m: 1e-15,
+            auto_steps: true,
         }
     }
 }
@@ -129,6 +134,21 @@ pub struct RunStatistics {
     pub max_mesh_force_n: f64,
     /// Largest mesh force over the static mesh force T_p/(R_p cos γ); `None` if T_p = 0.
     pub dynamic_factor: Option<f64>,
+    /// Smallest and largest λ, m.
+    pub lambda_range_m: [f64; 2],
+    /// Smallest and largest λ', m/s.
+    pub lambda_rate_range_m_per_s: [f64; 2],
+}
+
+impl RunStatistics {
+    /// The orbit's size A in the (λ, λ'/ω_m) plane of the Poincaré section: half the larger
+    /// peak-to-peak extent of λ and λ'/ω_m, m (a harmonic λ = a sin ω_m t gives A = a).
+    pub fn orbit_amplitude_m(&self, mesh_frequency_hz: f64) -> f64 {
+        let w = std::f64::consts::TAU * mesh_frequency_hz;
+        let dl = self.lambda_range_m[1] - self.lambda_range_m[0];
+        let dv = (self.lambda_rate_range_m_per_s[1] - self.lambda_rate_range_m_per_s[0]) / w;
+        0.5 * dl.max(dv)
+    }
 }
 
 /// The largest Lyapunov exponent of a run.
@@ -173,6 +193,8 @@ struct Accumulator {
     loss: u64,
     back: u64,
     max_f: f64,
+    lam_range: [f64; 2],
+    rate_range: [f64; 2],
     b: f64,
 }
 
@@ -185,12 +207,16 @@ impl Accumulator {
             loss: 0,
             back: 0,
             max_f: f64::NEG_INFINITY,
+            lam_range: [f64::INFINITY, f64::NEG_INFINITY],
+            rate_range: [f64::INFINITY, f64::NEG_INFINITY],
             b,
         }
     }
     #[inline(always)]
-    fn add(&mut self, lam: f64, f: f64) {
+    fn add(&mut self, lam: f64, dlam: f64, f: f64) {
         self.n += 1;
+        self.lam_range = [self.lam_range[0].min(lam), self.lam_range[1].max(lam)];
+        self.rate_range = [self.rate_range[0].min(dlam), self.rate_range[1].max(dlam)];
         self.sum += lam;
         self.sum2 += lam * lam;
         if lam.abs() <= self.b {
@@ -217,6 +243,8 @@ impl Accumulator {
             } else {
                 None
             },
+            lambda_range_m: self.lam_range,
+            lambda_rate_range_m_per_s: self.rate_range,
         }
     }
 }
@@ -392,7 +420,7 @@ fn simulate_rk4(
                 rk.step(&mut x, i)
             };
             if recording {
-                acc.add(st.lambda_m, st.mesh_force_n);
+                acc.add(st.lambda_m, st.lambda_rate_m_per_s, st.mesh_force_n);
                 if let Some(ts) = ts.as_mut() {
                     ts.t_s.push(t0 + i as f64 * h);
                     ts.states.push(x_before);
@@ -573,7 +601,7 @@ fn simulate_dopri5(
             let ex = model.excitation_at(t0);
             let (lam, dlam) = model.mesh_deflection(&x, &ex);
             let f = model.mesh_force_in_mode(model.mode_of(lam), lam, dlam, ex.k_mesh_n_per_m);
-            acc.add(lam, f);
+            acc.add(lam, dlam, f);
             if let Some(ts) = ts.as_mut() {
                 push_sample(ts, t0, &x, lam, dlam, f);
             }
@@ -582,7 +610,7 @@ fn simulate_dopri5(
             let ex = model.excitation_at(t);
             let (lam, dlam) = model.mesh_deflection(y, &ex);
             let f = model.mesh_force_in_mode(mode, lam, dlam, ex.k_mesh_n_per_m);
-            acc.add(lam, f);
+            acc.add(lam, dlam, f);
             if let Some(ts) = ts.as_mut() {
                 push_sample(ts, t, y, lam, dlam, f);
             }

@@ -7,7 +7,18 @@ use std::collections::BTreeMap;
 use std::sync::Mutex;
 
 use common::*;
-use dynamics::{run_sweep, IntegratorSettings, Motion, Shard, SweepParam, SweepPoint, SweepSpec};
+use dynamics::{
+    run_sweep, IntegratorSettings, Motion, RegimeSettings, Shard, SweepParam, SweepPoint, SweepSpec,
+};
+
+/// The label checks with the transient limit at its minimum (two windows): these tests are
+/// about shards, resume and continuation, not about long transients, and stay fast.
+fn regime() -> RegimeSettings {
+    RegimeSettings {
+        max_transient_periods: 0,
+        ..RegimeSettings::default()
+    }
+}
 
 fn settings() -> IntegratorSettings {
     IntegratorSettings {
@@ -36,6 +47,7 @@ fn sweep(spec: &SweepSpec, done: &BTreeMap<usize, Option<dynamics::State>>) -> V
         "synthetic",
         spec,
         &settings(),
+        &regime(),
         done,
         |p| out.lock().expect("lock").push(p),
     )
@@ -85,8 +97,9 @@ fn resumed_continuation_equals_the_uninterrupted_one() {
 
 #[test]
 fn a_failing_value_is_recorded_and_the_sweep_goes_on() {
-    // 8 RK4 steps per period: unstable (ω_max h > 2.8) at low speed where h = T_m/8 is long,
-    // stable at high speed.
+    // 8 RK4 steps per period, asked for (no automatic raise): beyond RK4's stability limit
+    // (ω_max h > 1.39, half of 2.78) at low speed where h = T_m/8 is long, refused with the
+    // number needed; within it at high speed.
     let s = SweepSpec {
         param: SweepParam::SpeedRpm,
         from: 2000.0,
@@ -97,6 +110,7 @@ fn a_failing_value_is_recorded_and_the_sweep_goes_on() {
     };
     let set = IntegratorSettings {
         steps_per_period: 8,
+        auto_steps: false,
         transient_periods: 50,
         record_periods: 20,
         ..IntegratorSettings::default()
@@ -108,6 +122,7 @@ fn a_failing_value_is_recorded_and_the_sweep_goes_on() {
         "synthetic",
         &s,
         &set,
+        &regime(),
         &BTreeMap::new(),
         |p| out.lock().expect("lock").push(p),
     )
@@ -117,7 +132,7 @@ fn a_failing_value_is_recorded_and_the_sweep_goes_on() {
     assert_eq!(v[0].motion, Motion::Failed);
     let msg = v[0].error.clone().expect("message");
     assert!(
-        msg.contains("t = ") && msg.contains("speed-rpm = 2000"),
+        msg.contains("speed-rpm = 2000") && msg.contains("at least 40 steps per period"),
         "{msg}"
     );
     assert_ne!(

@@ -125,26 +125,24 @@ pub fn run(args: BenchArgs) -> Result<()> {
         "bench",
         &spec,
         &settings,
+        &dynamics::RegimeSettings::default(),
         &Default::default(),
         |_| {
             count.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         },
     )?;
     let wall = t.elapsed().as_secs_f64();
-    let per_value = (args.transient_periods + args.record_periods) * args.steps_per_period;
     println!(
-        "speed sweep {}..{} rpm, {} values × ({} transient + {} recorded periods) × {} steps/period, Lyapunov over {} + {} periods: {:.2} s wall on {} threads ({:.2} million steps/s in all)",
+        "speed sweep {}..{} rpm, {} labelled values (≥ {} transient periods, two record windows of {} periods that must agree, the transient extended up to {} periods, and the accuracy re-run at 2× steps), {} steps/period: {:.2} s wall on {} threads",
         args.from_rpm,
         args.to_rpm,
         count.into_inner(),
         args.transient_periods,
         args.record_periods,
+        dynamics::RegimeSettings::default().max_transient_periods,
         args.steps_per_period,
-        settings.lyapunov_align_periods,
-        args.record_periods,
         wall,
         threads,
-        (args.sweep_values * per_value) as f64 / wall / 1e6
     );
     Ok(())
 }

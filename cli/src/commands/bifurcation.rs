@@ -18,7 +18,8 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use dynamics::output::RegimeRow;
 use dynamics::{
-    run_sweep, IntegratorSettings, Motion, Shard, SweepParam, SweepPoint, SweepSpec, NSTATE,
+    run_sweep, IntegratorSettings, Motion, RegimeSettings, Shard, SweepParam, SweepPoint,
+    SweepSpec, NSTATE,
 };
 use serde::{Deserialize, Serialize};
 
@@ -95,6 +96,9 @@ pub struct SweepRecord {
     /// `--speed-rpm` of a support-stiffness sweep, or null for the config's speed.
     #[serde(default)]
     pub speed_rpm: Option<f64>,
+    /// How labels were checked; null in stores written before labels were checked (refused).
+    #[serde(default)]
+    pub regime: Option<RegimeSettings>,
 }
 
 impl SweepRecord {
@@ -107,6 +111,7 @@ impl SweepRecord {
             && self.continuation == other.continuation
             && self.settings == other.settings
             && self.speed_rpm == other.speed_rpm
+            && self.regime == other.regime
     }
 }
 
@@ -206,7 +211,7 @@ fn state_header() -> String {
     h.join(",")
 }
 
-const REGIMES_HEADER: &str = "param,motion,lyapunov_per_s,lyapunov_per_mesh_period,lambda_rms_m,max_mesh_force_n,contact_loss_fraction,error";
+const REGIMES_HEADER: &str = "param,motion,lyapunov_per_s,lyapunov_per_mesh_period,lambda_rms_m,max_mesh_force_n,contact_loss_fraction,error,transient_periods_used,steps_per_period,recurrence_distance_m,tolerance_m,accuracy_floor_m,zero_one_k,refined_motion,accuracy_point_shift_m,accuracy_passed";
 
 fn regime_line(r: &RegimeRow) -> Result<String> {
     let mut w = csv::WriterBuilder::new()
@@ -366,6 +371,18 @@ fn regime_row(p: &SweepPoint) -> RegimeRow {
         max_mesh_force_n: p.statistics.map(|s| s.max_mesh_force_n),
         contact_loss_fraction: p.statistics.map(|s| s.contact_loss_fraction),
         error: p.error.clone().unwrap_or_default(),
+        transient_periods_used: p.regime.as_ref().map(|r| r.transient_periods_used),
+        steps_per_period: p.regime.as_ref().map(|r| r.steps_per_period),
+        recurrence_distance_m: p.regime.as_ref().map(|r| r.recurrence_distance_m),
+        tolerance_m: p.regime.as_ref().map(|r| r.tolerance_m),
+        accuracy_floor_m: p.regime.as_ref().map(|r| r.accuracy_floor_m),
+        zero_one_k: p.regime.as_ref().and_then(|r| r.zero_one_k),
+        refined_motion: p
+            .regime
+            .as_ref()
+            .map(|r| r.accuracy.refined_motion.to_string()),
+        accuracy_point_shift_m: p.regime.as_ref().and_then(|r| r.accuracy.point_shift_m),
+        accuracy_passed: p.regime.as_ref().map(|r| r.accuracy.passed),
     }
 }
 
@@ -405,6 +422,7 @@ pub fn run(args: BifurcationArgs) -> Result<()> {
         shard: args.shard.clone(),
         settings: settings.clone(),
         speed_rpm: args.speed_rpm,
+        regime: Some(args.integration.regime()),
     };
     let dir = &args.out;
     crate::io::ensure_dir(dir)?;
@@ -412,6 +430,12 @@ pub fn run(args: BifurcationArgs) -> Result<()> {
     let mut kept = SweepData::default();
     if args.resume && dir.join(SWEEP).exists() {
         let old = read_record(dir)?;
+        if old.regime.is_none() {
+            bail!(
+                "{}: written before labels were checked (no `regime` in it): its labels cannot be mixed with checked ones; use another --out",
+                dir.join(SWEEP).display()
+            );
+        }
         if !old.same_sweep(&record) || old.shard != record.shard {
             bail!(
                 "{}: holds a different sweep ({} {}..{} in {} values, shard {:?}); use another --out or drop --resume",
@@ -473,6 +497,7 @@ pub fn run(args: BifurcationArgs) -> Result<()> {
         &source,
         &spec,
         &settings,
+        &args.integration.regime(),
         &done,
         |p: SweepPoint| {
             let mut bif = String::new();

@@ -6,8 +6,8 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use dynamics::{
-    amplitude_spectrum, classify_run, simulate, DynamicsParams, Integrator, IntegratorSettings,
-    Model, RunLabel, StiffnessTable, NSTATE, STATE_NAMES,
+    amplitude_spectrum, run_regime, DynamicsParams, Integrator, IntegratorSettings, Model,
+    RegimeSettings, RunLabel, StiffnessTable, NSTATE, STATE_NAMES,
 };
 
 use crate::plot::Figure;
@@ -27,12 +27,18 @@ pub struct IntegrationArgs {
     /// Integrator.
     #[arg(long, value_enum, default_value = "rk4")]
     pub integrator: IntegratorArg,
-    /// RK4 steps per mesh period (dopri5: output samples per period).
-    #[arg(long, default_value_t = 128)]
-    pub steps_per_period: usize,
+    /// RK4 steps per mesh period (dopri5: output samples per period). Left out: 128, raised
+    /// where RK4's stability needs more (low speeds); given: refused if too few, with the
+    /// number needed.
+    #[arg(long)]
+    pub steps_per_period: Option<usize>,
     /// Mesh periods integrated before recording.
     #[arg(long, default_value_t = 300)]
     pub transient_periods: usize,
+    /// The transient is extended window by window up to this many periods until two
+    /// successive record windows agree (non-periodic labels are only given at this limit).
+    #[arg(long, default_value_t = 10_000)]
+    pub max_transient_periods: usize,
     /// Mesh periods recorded (Poincaré points, statistics, spectrum, Lyapunov).
     #[arg(long, default_value_t = 100)]
     pub record_periods: usize,
@@ -49,7 +55,8 @@ impl IntegrationArgs {
                 IntegratorArg::Rk4 => Integrator::Rk4,
                 IntegratorArg::Dopri5 => Integrator::Dopri5,
             },
-            steps_per_period: self.steps_per_period,
+            steps_per_period: self.steps_per_period.unwrap_or(DEFAULT_STEPS_PER_PERIOD),
+            auto_steps: self.steps_per_period.is_none(),
             transient_periods: self.transient_periods,
             record_periods: self.record_periods,
             record_timeseries,
@@ -57,7 +64,18 @@ impl IntegrationArgs {
             ..IntegratorSettings::default()
         }
     }
+
+    /// The label checks.
+    pub fn regime(&self) -> RegimeSettings {
+        RegimeSettings {
+            max_transient_periods: self.max_transient_periods,
+            ..RegimeSettings::default()
+        }
+    }
 }
+
+/// RK4 steps per mesh period when `--steps-per-period` is left out.
+pub const DEFAULT_STEPS_PER_PERIOD: usize = 128;
 
 /// Arguments of `facegear dynamics`.
 #[derive(Debug, Clone, Args)]
@@ -110,9 +128,15 @@ pub fn run(args: DynamicsArgs) -> Result<()> {
         value: params.pinion_speed_rpm,
     };
     let started = Instant::now();
-    let out = simulate(&model, &settings, &[0.0; NSTATE], &label)?;
+    let labelled = run_regime(
+        &model,
+        &settings,
+        &args.integration.regime(),
+        &[0.0; NSTATE],
+        &label,
+    )?;
     let wall = started.elapsed().as_secs_f64();
-    let class = classify_run(&out, model.mesh_frequency_hz);
+    let (out, regime) = (labelled.output, labelled.regime);
     let ts = out
         .timeseries
         .as_ref()
@@ -146,7 +170,7 @@ pub fn run(args: DynamicsArgs) -> Result<()> {
     });
     crate::io::write_atomic(&dir.join("poincare.csv"), &csv_text(&header, rows)?)?;
 
-    let dt = model.mesh_period_s() / settings.steps_per_period as f64;
+    let dt = model.mesh_period_s() / regime.steps_per_period as f64;
     let sp = amplitude_spectrum(&ts.lambda_m, dt, model.mesh_frequency_hz);
     let header: Vec<String> = ["frequency_hz", "mesh_order", "amplitude_m"]
         .iter()
@@ -158,7 +182,7 @@ pub fn run(args: DynamicsArgs) -> Result<()> {
 
     let st = out.statistics;
     let summary = dynamics::output::RunSummary {
-        motion: class.motion.to_string(),
+        motion: regime.motion.to_string(),
         lyapunov_per_s: out.lyapunov.map(|l| l.per_s),
         lyapunov_per_mesh_period: out.lyapunov.map(|l| l.per_period),
         lambda_mean_m: st.lambda_mean_m,
@@ -175,11 +199,20 @@ pub fn run(args: DynamicsArgs) -> Result<()> {
         mesh_damping_n_s_per_m: model.mesh_damping_n_s_per_m,
         half_backlash_m: model.half_backlash_m,
         integrator: settings.integrator.name().into(),
-        steps_per_period: settings.steps_per_period,
+        steps_per_period: regime.steps_per_period,
         transient_periods: settings.transient_periods,
+        transient_periods_used: regime.transient_periods_used,
+        max_transient_periods: args.integration.max_transient_periods,
         record_periods: settings.record_periods,
-        poincare_recurrence_distance_m: class.recurrence_distance,
-        poincare_tolerance_m: class.tolerance,
+        poincare_recurrence_distance_m: regime.recurrence_distance_m,
+        poincare_tolerance_m: regime.tolerance_m,
+        orbit_amplitude_m: regime.orbit_amplitude_m,
+        accuracy_floor_m: regime.accuracy_floor_m,
+        poincare_radius_m: regime.poincare_radius_m,
+        zero_one_k: regime.zero_one_k,
+        window_motion: regime.window_motion.to_string(),
+        windows_agree: regime.windows_agree,
+        accuracy_check: regime.accuracy.clone(),
         spectrum_resolution_hz: sp.resolution_hz,
         spectrum_window: sp.window.clone(),
         steps: out.steps,
@@ -193,7 +226,7 @@ pub fn run(args: DynamicsArgs) -> Result<()> {
         "{} rpm, f_m = {:.1} Hz: {}",
         params.pinion_speed_rpm, model.mesh_frequency_hz, summary.motion
     );
-    let show = ts.t_s.len().min(10 * settings.steps_per_period);
+    let show = ts.t_s.len().min(10 * regime.steps_per_period);
     let first = ts.t_s.len() - show;
     let t0 = ts.t_s[first];
     let b_um = model.half_backlash_m * um;
@@ -266,12 +299,18 @@ pub fn run(args: DynamicsArgs) -> Result<()> {
     .save(&dir.join("spectrum"))?;
 
     println!(
-        "{} rpm: {} (λ₁ = {} 1/s), λ rms {:.3} µm, contact loss {:.1} %, max mesh force {:.0} N (dynamic factor {}); wrote {}",
+        "{} rpm: {} (λ₁ = {} 1/s, 0–1 test K = {}, after {} transient periods, accuracy check {}: {}), λ rms {:.3} µm, contact loss {:.1} %, max mesh force {:.0} N (dynamic factor {}); wrote {}",
         params.pinion_speed_rpm,
         summary.motion,
         summary
             .lyapunov_per_s
             .map_or("n/a".to_string(), |v| format!("{v:.1}")),
+        summary
+            .zero_one_k
+            .map_or("n/a".to_string(), |v| format!("{v:.2}")),
+        summary.transient_periods_used,
+        summary.accuracy_check.refined,
+        summary.accuracy_check.refined_motion,
         st.lambda_rms_m * um,
         100.0 * st.contact_loss_fraction,
         st.max_mesh_force_n,

@@ -1,0 +1,464 @@
+//! The labelled run: a motion class that is backed by numbers and checked before it is given.
+//!
+//! 1. **Steps.** RK4 runs with at least S_min steps per period ([`crate::step_choice`]): raised
+//!    automatically when `auto_steps` is set, refused with the number to pass otherwise.
+//! 2. **Transient and windows.** After `transient_periods`, record windows of `record_periods`
+//!    follow one another (each after `lyapunov_align_periods` unrecorded periods in which its
+//!    tangent vector aligns). Each window is classified ([`crate::classify()`]) with its own
+//!    evidence: the orbit's amplitude A, the accuracy floor ε, λ₁ and the 0–1 test value K of
+//!    its Poincaré λ series. The label is given when two successive windows agree: the same
+//!    class, and for P-n the same n points within τ (up to the cyclic shift,
+//!    [`crate::classify::cycle_distance`]). Otherwise the transient is extended window by
+//!    window up to `max_transient_periods`; if no two successive windows agreed by then, the
+//!    label is `unconverged`. A periodic label is given as soon as two windows agree (a periodic
+//!    attractor, once reached, is kept); a chaotic or quasi-periodic one only when the last two
+//!    windows at the limit agree, since a chaotic transient looks like a chaotic attractor over
+//!    any shorter time. Two `unresolved` windows do not agree (no attractor is identified).
+//! 3. **Accuracy floor ε.** One period from the start state of the window, once with the run's
+//!    integrator and once refined (RK4 at 2S steps, dopri5 at rtol/100): ε₁ is the distance of
+//!    the two end points in the (λ, λ'/ω_m) plane. dopri5's floor is ε₁; RK4's is its rounding
+//!    (see `recurrence_floor`: its fixed-step map repeats exactly, its truncation error is a
+//!    bias that the accuracy check tests).
+//! 4. **Accuracy check.** The final window is integrated again from its start state with the
+//!    refined integrator and classified alike. The label stands if the class is the same and,
+//!    for P-n, the n points agree within τ; otherwise the label is `unconverged` and both
+//!    classes are reported.
+//!
+//! Floquet multipliers of a P-n label come from the periodic orbit found by shooting (a
+//! separate module); they are not part of this record.
+
+use serde::{Deserialize, Serialize};
+
+use crate::classify::{classify, cycle_distance, Classification, ClassifySettings, Evidence};
+use crate::classify::{set_radius, Motion};
+use crate::error::{DynamicsError, Result};
+use crate::integrate::Integrator;
+use crate::model::{Model, State};
+use crate::simulation::{simulate, IntegratorSettings, LyapunovEstimate, RunLabel, RunOutput};
+use crate::step_choice::{
+    highest_natural_frequency_rad_per_s, rk4_min_steps_per_period, rk4_step_limit_s,
+};
+use crate::zero_one_test::{zero_one_test, MIN_SAMPLES};
+
+/// Smallest dopri5 rtol of the refined check (rounding sets in below).
+const DOPRI5_MIN_RTOL: f64 = 1e-13;
+
+/// How labels are checked.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RegimeSettings {
+    /// The classification's tolerances.
+    pub classify: ClassifySettings,
+    /// The transient is extended, window by window, up to this many periods (at least two
+    /// windows are always run).
+    pub max_transient_periods: usize,
+    /// The accuracy check passes a P-n when its points move by at most this share of the
+    /// orbit's amplitude A under refinement.
+    pub accuracy_relative_tolerance: f64,
+}
+
+impl Default for RegimeSettings {
+    fn default() -> Self {
+        Self {
+            classify: ClassifySettings::default(),
+            max_transient_periods: 10_000,
+            accuracy_relative_tolerance: 1e-2,
+        }
+    }
+}
+
+/// The result of the refined re-run of the final window.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AccuracyCheck {
+    /// The refined integrator, e.g. `rk4 256 steps/period` or `dopri5 rtol 1e-11`.
+    pub refined: String,
+    /// The class the refined run gives.
+    pub refined_motion: Motion,
+    /// For P-n in both: the largest distance between the two runs' n points, m.
+    pub point_shift_m: Option<f64>,
+    /// The largest shift that passes: max(accuracy_relative_tolerance · A, ε), m.
+    pub shift_tolerance_m: f64,
+    /// Whether the class (and the points of a P-n) survived.
+    pub passed: bool,
+}
+
+/// A label with the numbers behind it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Regime {
+    /// The label.
+    pub motion: Motion,
+    /// The class of the final window before the accuracy check.
+    pub window_motion: Motion,
+    /// max_k ‖x_{k+n} − x_k‖ of the final window (n = 1 if not periodic), m.
+    pub recurrence_distance_m: f64,
+    /// τ = max(ρ·A, ε), m.
+    pub tolerance_m: f64,
+    /// A, the orbit's amplitude in the (λ, λ'/ω_m) plane, m.
+    pub orbit_amplitude_m: f64,
+    /// ε, the recurrence floor of the integrator, m.
+    pub accuracy_floor_m: f64,
+    /// ε₁, the one-period error of the run's integrator against the refined one, m.
+    pub one_period_error_m: f64,
+    /// The spread of the Poincaré set (largest distance from its centroid), m.
+    pub poincare_radius_m: f64,
+    /// λ₁ of the final window.
+    pub lyapunov: Option<LyapunovEstimate>,
+    /// The 0–1 test value K of the final window's Poincaré λ series.
+    pub zero_one_k: Option<f64>,
+    /// Mesh periods integrated before the final window's record.
+    pub transient_periods_used: usize,
+    /// Whether two successive windows agreed before the transient limit.
+    pub windows_agree: bool,
+    /// RK4 steps per period used (dopri5: output samples per period).
+    pub steps_per_period: usize,
+    /// The refined re-run of the final window.
+    pub accuracy: AccuracyCheck,
+}
+
+/// The final window's output and its label.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RegimeRun {
+    /// The final window (its time series, if asked for, has t shifted to the true time).
+    pub output: RunOutput,
+    /// The label.
+    pub regime: Regime,
+}
+
+/// One classified record window.
+struct Window {
+    out: RunOutput,
+    class: Classification,
+    floor: f64,
+    one_period_error: f64,
+    amplitude: f64,
+    k: Option<f64>,
+}
+
+/// ε, the recurrence floor, m. dopri5's steps are placed anew every period, so its period map
+/// varies by its one-period error ε₁: ε = ε₁. RK4's fixed steps make its period map the same
+/// function every period, so its periodic orbits repeat to rounding: ε = 100 · S · u ·
+/// (max|λ| + max|λ'|/ω_m), the accumulated rounding of S steps with a factor 100 of margin
+/// (u = 2.2e-16; converged P1 orbits measured repeat to 2e-19 to 3e-18 m at S = 128 against
+/// ε ≈ 6e-16 m). RK4's one-period truncation error ε₁ is a bias of that map, common to
+/// every period: it is not a floor of the recurrence but what the accuracy check tests.
+fn recurrence_floor(model: &Model, s: &IntegratorSettings, out: &RunOutput, error: f64) -> f64 {
+    match s.integrator {
+        Integrator::Dopri5 => error,
+        Integrator::Rk4 => {
+            let w = std::f64::consts::TAU * model.mesh_frequency_hz;
+            let st = &out.statistics;
+            let scale = st.lambda_range_m[0].abs().max(st.lambda_range_m[1].abs())
+                + st.lambda_rate_range_m_per_s[0]
+                    .abs()
+                    .max(st.lambda_rate_range_m_per_s[1].abs())
+                    / w;
+            100.0 * s.steps_per_period as f64 * f64::EPSILON * scale
+        }
+    }
+}
+
+/// The settings with S raised to RK4's stability need (or the refusal).
+fn with_enough_steps(
+    model: &Model,
+    settings: &IntegratorSettings,
+    label: &RunLabel,
+) -> Result<IntegratorSettings> {
+    let mut s = settings.clone();
+    if s.integrator == Integrator::Rk4 {
+        let needed = rk4_min_steps_per_period(model);
+        if s.steps_per_period < needed {
+            if !s.auto_steps {
+                return Err(DynamicsError::StepsTooFew {
+                    steps: s.steps_per_period,
+                    needed,
+                    omega_max_rad_per_s: highest_natural_frequency_rad_per_s(model),
+                    step_limit_s: rk4_step_limit_s(model),
+                    param: label.name.clone(),
+                    param_value: label.value,
+                });
+            }
+            s.steps_per_period = needed;
+        }
+    }
+    Ok(s)
+}
+
+/// The refined settings of the accuracy floor and check, and their name.
+fn refined(s: &IntegratorSettings) -> (IntegratorSettings, String) {
+    let mut r = s.clone();
+    let name = match s.integrator {
+        Integrator::Rk4 => {
+            r.steps_per_period = 2 * s.steps_per_period;
+            format!("rk4 {} steps/period", r.steps_per_period)
+        }
+        Integrator::Dopri5 => {
+            r.rtol = (s.rtol / 100.0).max(DOPRI5_MIN_RTOL);
+            r.atol_m = s.atol_m / 100.0;
+            format!("dopri5 rtol {:e}", r.rtol)
+        }
+    };
+    (r, name)
+}
+
+fn plane_point(model: &Model, out: &RunOutput) -> Option<[f64; 2]> {
+    out.poincare
+        .plane_points(model.mesh_frequency_hz)
+        .last()
+        .copied()
+}
+
+/// ε₁: one period from `start` with the run's and the refined integrator, the distance of the
+/// end points in the (λ, λ'/ω_m) plane, m.
+fn one_period_error(
+    model: &Model,
+    s: &IntegratorSettings,
+    fine: &IntegratorSettings,
+    start: &State,
+    label: &RunLabel,
+) -> Result<f64> {
+    let one = |st: &IntegratorSettings| {
+        let st = IntegratorSettings {
+            transient_periods: 0,
+            record_periods: 1,
+            lyapunov: false,
+            record_timeseries: false,
+            ..st.clone()
+        };
+        simulate(model, &st, start, label)
+    };
+    let a = plane_point(model, &one(s)?);
+    let b = plane_point(model, &one(fine)?);
+    Ok(match (a, b) {
+        (Some(a), Some(b)) => ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt(),
+        _ => 0.0,
+    })
+}
+
+/// Classifies one finished window with its floor; K is computed on `earlier` (the λ series of
+/// the previous window, if any) followed by this window's Poincaré λ.
+fn classify_window(
+    model: &Model,
+    rs: &RegimeSettings,
+    out: RunOutput,
+    floor: f64,
+    earlier: &[f64],
+) -> Window {
+    let amplitude = out.statistics.orbit_amplitude_m(model.mesh_frequency_hz);
+    let series: Vec<f64> = earlier
+        .iter()
+        .chain(&out.poincare.lambda_m)
+        .copied()
+        .collect();
+    let k = if series.len() >= MIN_SAMPLES {
+        zero_one_test(&series).ok().flatten()
+    } else {
+        None
+    };
+    classify_points(model, rs, out, floor, amplitude, k)
+}
+
+fn classify_points(
+    model: &Model,
+    rs: &RegimeSettings,
+    out: RunOutput,
+    floor: f64,
+    amplitude: f64,
+    k: Option<f64>,
+) -> Window {
+    let pts = out.poincare.plane_points(model.mesh_frequency_hz);
+    let evidence = Evidence {
+        attractor_size: amplitude,
+        // Rounding of λ (a difference of coordinates of the size of the static deflection).
+        accuracy_floor: floor,
+        lyapunov_per_period: out.lyapunov.map(|l| l.per_period),
+        zero_one_k: k,
+    };
+    let class = classify(&pts, &evidence, &rs.classify);
+    Window {
+        out,
+        class,
+        floor: evidence.accuracy_floor,
+        one_period_error: 0.0,
+        amplitude,
+        k,
+    }
+}
+
+/// Integrates and classifies one window (align + record periods) from `start`.
+fn window(
+    model: &Model,
+    s: &IntegratorSettings,
+    fine: &IntegratorSettings,
+    rs: &RegimeSettings,
+    start: &State,
+    label: &RunLabel,
+    earlier: &[f64],
+) -> Result<Window> {
+    let w = IntegratorSettings {
+        transient_periods: s.lyapunov_align_periods,
+        ..s.clone()
+    };
+    let out = simulate(model, &w, start, label)?;
+    let error = one_period_error(model, s, fine, start, label)?;
+    let floor = recurrence_floor(model, s, &out, error);
+    let mut w = classify_window(model, rs, out, floor, earlier);
+    w.one_period_error = error;
+    Ok(w)
+}
+
+/// The refined re-run of the last two windows from the start of the first of them, without
+/// the gap between them: align, then 2R + align recorded periods. Its last R Poincaré points
+/// fall at the same times as the final window's; K is computed on all of them.
+fn refined_window(
+    model: &Model,
+    s: &IntegratorSettings,
+    fine: &IntegratorSettings,
+    rs: &RegimeSettings,
+    start: &State,
+    label: &RunLabel,
+    floor: f64,
+) -> Result<Window> {
+    let r = s.record_periods;
+    let w = IntegratorSettings {
+        transient_periods: s.lyapunov_align_periods,
+        record_periods: 2 * r + s.lyapunov_align_periods,
+        record_timeseries: false,
+        ..fine.clone()
+    };
+    let mut out = simulate(model, &w, start, label)?;
+    let amplitude = out.statistics.orbit_amplitude_m(model.mesh_frequency_hz);
+    let k = zero_one_test(&out.poincare.lambda_m).ok().flatten();
+    let p = &mut out.poincare;
+    let cut = p.len() - r;
+    p.period_index.drain(..cut);
+    p.states.drain(..cut);
+    p.lambda_m.drain(..cut);
+    p.lambda_rate_m_per_s.drain(..cut);
+    Ok(classify_points(model, rs, out, floor, amplitude, k))
+}
+
+/// Whether two classified windows show the same attractor.
+fn agree(model: &Model, a: &Window, b: &Window) -> bool {
+    match (a.class.motion, b.class.motion) {
+        (Motion::Periodic(n), Motion::Periodic(m)) if n == m => {
+            let pa = a.out.poincare.plane_points(model.mesh_frequency_hz);
+            let pb = b.out.poincare.plane_points(model.mesh_frequency_hz);
+            cycle_distance(&pa, &pb, n as usize) <= a.class.tolerance.max(b.class.tolerance)
+        }
+        // Neither class identifies an attractor: two such windows do not agree.
+        (Motion::Unresolved, _) | (_, Motion::Unresolved) => false,
+        (Motion::Periodic(_), _) | (_, Motion::Periodic(_)) => false,
+        (x, y) => x == y,
+    }
+}
+
+/// Runs the model from `initial` and labels its motion (see the module doc).
+///
+/// # Errors
+/// [`DynamicsError::StepsTooFew`] for too few RK4 steps without `auto_steps`; those of
+/// [`simulate`].
+pub fn run_regime(
+    model: &Model,
+    settings: &IntegratorSettings,
+    rs: &RegimeSettings,
+    initial: &State,
+    label: &RunLabel,
+) -> Result<RegimeRun> {
+    settings.validate()?;
+    let s = with_enough_steps(model, settings, label)?;
+    let (fine, fine_name) = refined(&s);
+    let window_len = s.lyapunov_align_periods + s.record_periods;
+    // The transient before the first window (its last align periods are the window's own).
+    let mut start = *initial;
+    let mut used = s.transient_periods.saturating_sub(s.lyapunov_align_periods);
+    if used > 0 {
+        let tr = IntegratorSettings {
+            transient_periods: used - 1,
+            record_periods: 1,
+            lyapunov: false,
+            record_timeseries: false,
+            ..s.clone()
+        };
+        start = simulate(model, &tr, &start, label)?.final_state;
+    }
+    // At least two windows, however small the limit.
+    let limit = rs
+        .max_transient_periods
+        .max(s.transient_periods + window_len);
+    let mut prev = window(model, &s, &fine, rs, &start, label, &[])?;
+    let mut prev_start = start;
+    let mut agreed;
+    let (last, before_last_start) = loop {
+        let next_start = prev.out.final_state;
+        let w = window(
+            model,
+            &s,
+            &fine,
+            rs,
+            &next_start,
+            label,
+            &prev.out.poincare.lambda_m,
+        )?;
+        used += window_len;
+        agreed = agree(model, &prev, &w);
+        // A periodic attractor, once reached, is kept: two agreeing windows label it. A
+        // non-periodic one is only labelled at the limit: a chaotic transient looks like a
+        // chaotic attractor over any shorter time (7078.5 rpm on the bundled synthetic table:
+        // chaotic for 6000 periods, then P1).
+        let periodic = matches!(w.class.motion, Motion::Periodic(_));
+        let room = used + window_len + s.lyapunov_align_periods <= limit;
+        if (agreed && periodic) || !room {
+            break (w, prev_start);
+        }
+        prev = w;
+        prev_start = next_start;
+    };
+    let transient_periods_used = used + s.lyapunov_align_periods;
+
+    // The accuracy check: the last two windows again, refined, from the same state.
+    let fine_w = refined_window(model, &s, &fine, rs, &before_last_start, label, last.floor)?;
+    let point_shift_m = match (last.class.motion, fine_w.class.motion) {
+        (Motion::Periodic(n), Motion::Periodic(m)) if n == m => Some(cycle_distance(
+            &last.out.poincare.plane_points(model.mesh_frequency_hz),
+            &fine_w.out.poincare.plane_points(model.mesh_frequency_hz),
+            n as usize,
+        )),
+        _ => None,
+    };
+    let shift_tolerance_m = rs.accuracy_relative_tolerance * last.amplitude;
+    let passed = fine_w.class.motion == last.class.motion
+        && point_shift_m.is_none_or(|d| d <= shift_tolerance_m.max(last.floor));
+    let motion = if agreed && passed {
+        last.class.motion
+    } else {
+        Motion::Unconverged
+    };
+    let mut output = last.out;
+    if let Some(ts) = output.timeseries.as_mut() {
+        let shift =
+            (transient_periods_used - s.lyapunov_align_periods) as f64 * model.mesh_period_s();
+        ts.t_s.iter_mut().for_each(|t| *t += shift);
+    }
+    let regime = Regime {
+        motion,
+        window_motion: last.class.motion,
+        recurrence_distance_m: last.class.recurrence_distance,
+        tolerance_m: last.class.tolerance,
+        orbit_amplitude_m: last.amplitude,
+        accuracy_floor_m: last.floor,
+        one_period_error_m: last.one_period_error,
+        poincare_radius_m: set_radius(&output.poincare.plane_points(model.mesh_frequency_hz)),
+        lyapunov: output.lyapunov,
+        zero_one_k: last.k,
+        transient_periods_used,
+        windows_agree: agreed,
+        steps_per_period: s.steps_per_period,
+        accuracy: AccuracyCheck {
+            refined: fine_name,
+            refined_motion: fine_w.class.motion,
+            point_shift_m,
+            shift_tolerance_m: shift_tolerance_m.max(last.floor),
+            passed,
+        },
+    };
+    Ok(RegimeRun { output, regime })
+}
