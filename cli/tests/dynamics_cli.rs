@@ -446,3 +446,41 @@ fn a_support_sweep_at_speed_rpm_equals_one_on_a_config_with_that_speed() {
         "{e}"
     );
 }
+
+#[test]
+fn a_store_written_before_labels_were_checked_is_refused_on_resume() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let (cfg, tab) = (config(), table());
+    let out = tmp.path().join("old");
+    let args = sweep_args_n(p(&out), "3", "40", &[], p(&cfg), p(&tab));
+    ok(&args);
+    // The store as an earlier facegear wrote it: sweep.json without `regime`, regimes.csv
+    // with the eight columns of then.
+    let path = out.join("sweep.json");
+    let mut record: serde_json::Value =
+        serde_json::from_str(&read(&out, "sweep.json")).expect("sweep.json parses");
+    record.as_object_mut().expect("an object").remove("regime");
+    std::fs::write(&path, record.to_string()).expect("write sweep.json");
+    let mut resume = args.clone();
+    resume.push("--resume");
+    let res = facegear(&resume);
+    assert!(!res.status.success(), "an old store must not be resumed");
+    let err = String::from_utf8_lossy(&res.stderr);
+    assert!(
+        err.contains("sweep.json") && err.contains("before labels were checked"),
+        "{err}"
+    );
+    // The new regimes.csv columns carry the numbers behind each label.
+    let reg = read(&out, "regimes.csv");
+    let header = reg.lines().next().expect("header");
+    for col in [
+        "transient_periods_used",
+        "recurrence_distance_m",
+        "tolerance_m",
+        "zero_one_k",
+        "refined_motion",
+        "accuracy_passed",
+    ] {
+        assert!(header.split(',').any(|c| c == col), "{col} in {header}");
+    }
+}
