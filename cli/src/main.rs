@@ -2,11 +2,16 @@
 
 mod commands;
 mod config;
+mod design_check;
 mod float_study;
 mod html_report;
 mod io;
+mod out_dir;
 mod plot;
 mod progress;
+mod resources;
+mod sweep_check;
+mod sweep_folder;
 
 use clap::{Parser, Subcommand};
 

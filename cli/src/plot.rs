@@ -171,25 +171,58 @@ impl Figure {
             crate::io::ensure_dir(dir)?;
         }
         let tmp_png = crate::io::temp_sibling(&png);
-        {
+        let drawn = (|| {
             let root = BitMapBackend::new(&tmp_png, self.size_px).into_drawing_area();
             self.draw(&root)
                 .map_err(|e| anyhow!("drawing {}: {e}", png.display()))?;
             root.present()
                 .map_err(|e| anyhow!("writing {}: {e:?}", png.display()))?;
+            drop(root);
+            std::fs::rename(&tmp_png, &png)
+                .map_err(|e| anyhow!("renaming {} to {}: {e}", tmp_png.display(), png.display()))
+        })();
+        if drawn.is_err() {
+            let _ = std::fs::remove_file(&tmp_png);
         }
-        std::fs::rename(&tmp_png, &png)
-            .map_err(|e| anyhow!("renaming {} to {}: {e}", tmp_png.display(), png.display()))?;
+        drawn?;
         let mut text = String::new();
         {
+            // The SVG holds one element per dot: thin the dot clouds to one dot per cell of the
+            // dot's size (a 20 000-value sweep's 2 million Poincaré points draw the same picture
+            // from the dots of the cells they cover), so the file stays bounded.
+            let thinned = self.with_dots_thinned();
             let root = SVGBackend::with_string(&mut text, self.size_px).into_drawing_area();
-            self.draw(&root)
+            thinned
+                .draw(&root)
                 .map_err(|e| anyhow!("drawing {}: {e}", svg.display()))?;
             root.present()
                 .map_err(|e| anyhow!("rendering {}: {e:?}", svg.display()))?;
         }
         crate::io::write_atomic(&svg, text.as_bytes())?;
         Ok([png, svg])
+    }
+
+    /// A copy whose dot series keep one point per cell of the dot's diameter (≥ 1 px) of the
+    /// picture, the first in order; lines are kept whole.
+    fn with_dots_thinned(&self) -> Figure {
+        let ((x0, x1), (y0, y1)) = self.data_range();
+        let (w, h) = (f64::from(self.size_px.0), f64::from(self.size_px.1));
+        let mut fig = self.clone();
+        for s in &mut fig.series {
+            let Mark::Dots(r) = s.mark else { continue };
+            let cell = f64::from((2 * r).max(1));
+            let (sx, sy) = (w / cell / (x1 - x0), h / cell / (y1 - y0));
+            if !(sx.is_finite() && sy.is_finite()) {
+                continue;
+            }
+            let mut seen = std::collections::HashSet::new();
+            s.points.retain(|&(x, y)| {
+                x.is_finite()
+                    && y.is_finite()
+                    && seen.insert((((x - x0) * sx) as i64, ((y - y0) * sy) as i64))
+            });
+        }
+        fig
     }
 
     fn data_range(&self) -> ((f64, f64), (f64, f64)) {
@@ -335,6 +368,34 @@ mod tests {
         assert_eq!(&png_bytes[1..4], b"PNG");
         let svg_text = std::fs::read_to_string(&svg).expect("svg");
         assert!(svg_text.contains("sine") && svg_text.contains("P1"));
+        std::fs::remove_dir_all(&dir).expect("clean up");
+    }
+
+    #[test]
+    fn the_svg_of_two_million_dots_stays_small() {
+        // A 20 000-value sweep with 100 Poincaré points each (issue 13 measured a 184 MB SVG).
+        // The points fill the plot densely (a chaotic band), the worst case for thinning.
+        let dir = std::env::temp_dir().join(format!("facegear-plot-big-{}", std::process::id()));
+        let mut pts = Vec::with_capacity(2_000_000);
+        let mut x = 0.1234_f64;
+        for i in 0..20_000 {
+            for _ in 0..100 {
+                x = 3.99 * x * (1.0 - x); // logistic map: spread over (0, 1)
+                pts.push((i as f64, x));
+            }
+        }
+        let [_, svg] = Figure::new("big", "value", "λ")
+            .series(Series {
+                label: None,
+                points: pts,
+                mark: Mark::Dots(1),
+                color: 7,
+            })
+            .save(&dir.join("big"))
+            .expect("saved");
+        let bytes = std::fs::metadata(&svg).expect("svg").len();
+        // Bound: one dot per 2 × 2 px cell of the 1000 × 620 picture, 155 000 dots of ≈ 70 bytes.
+        assert!(bytes < 12_000_000, "SVG of {bytes} bytes");
         std::fs::remove_dir_all(&dir).expect("clean up");
     }
 

@@ -184,6 +184,8 @@ impl StiffnessTable {
     /// not a number, fewer than 2 rows, and every check of [`StiffnessTable::validate`]; each
     /// names `source_name` and the line and data row.
     pub fn from_csv_str(text: &str, source_name: &str) -> Result<Self> {
+        // A UTF-8 byte-order mark (spreadsheet exports) is not part of the first line.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let file = || source_name.to_string();
         let mut metadata = Vec::new();
         for line in text.lines() {
@@ -401,11 +403,14 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     // The folder is created as needed: `stiffness --out new/folder/T.csv` just works.
     std::fs::create_dir_all(&dir).map_err(io_err)?;
     let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let mut f = std::fs::File::create(&tmp).map_err(io_err)?;
-    f.write_all(bytes).map_err(io_err)?;
-    f.sync_all().map_err(io_err)?;
-    drop(f);
-    std::fs::rename(&tmp, path).map_err(io_err)
+    let written = std::fs::File::create(&tmp)
+        .and_then(|mut f| f.write_all(bytes).and_then(|_| f.sync_all()))
+        .and_then(|_| std::fs::rename(&tmp, path));
+    if written.is_err() {
+        // A full disk or a failed rename leaves no hidden temporary behind.
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written.map_err(io_err)
 }
 
 #[cfg(test)]

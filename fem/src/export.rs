@@ -129,8 +129,11 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), FemError> {
         .map(|n| n.to_string_lossy().to_string())
         .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-    std::fs::write(&tmp, text).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
+    let written = std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, path));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp); // no hidden temporary left behind
+    }
+    written.map_err(io)
 }
 
 /// Writes a VTK file (see [`vtk_string`]) atomically.

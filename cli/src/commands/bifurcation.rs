@@ -47,13 +47,13 @@ pub struct BifurcationArgs {
     #[arg(long, value_enum)]
     pub param: ParamArg,
     /// First value (rpm or N/m).
-    #[arg(long)]
+    #[arg(allow_negative_numbers = true, long)]
     pub from: f64,
     /// Last value (rpm or N/m).
-    #[arg(long)]
+    #[arg(allow_negative_numbers = true, long)]
     pub to: f64,
     /// Number of values, both ends included.
-    #[arg(long)]
+    #[arg(allow_negative_numbers = true, long)]
     pub steps: usize,
     /// Start each value from the previous value's final state (sequential, in sweep order).
     #[arg(long)]
@@ -61,12 +61,16 @@ pub struct BifurcationArgs {
     /// Run only shard I/N (0-based I): the values i with i mod N = I.
     #[arg(long)]
     pub shard: Option<String>,
-    /// Skip the values already in --out (an interrupted run goes on where it stopped).
-    #[arg(long)]
+    /// Skip the values already in --out (an interrupted run goes on where it stopped); every
+    /// kept row is checked first and the values it cannot trust are run again.
+    #[arg(long, conflicts_with = "force")]
     pub resume: bool,
+    /// Replace the sweep that --out holds (without it, a folder holding a sweep is refused).
+    #[arg(long)]
+    pub force: bool,
     /// Pinion speed of a support-stiffness sweep, rpm (overrides the config's `[operating]`
     /// pinion_speed_rpm; not allowed with `--param speed-rpm`).
-    #[arg(long)]
+    #[arg(allow_negative_numbers = true, long)]
     pub speed_rpm: Option<f64>,
     #[command(flatten)]
     pub integration: IntegrationArgs,
@@ -110,10 +114,10 @@ impl SweepRecord {
     }
 }
 
-const REGIMES: &str = "regimes.csv";
-const BIFURCATION: &str = "bifurcation.csv";
-const FINAL_STATES: &str = "final_states.csv";
-const SWEEP: &str = "sweep.json";
+pub(crate) const REGIMES: &str = "regimes.csv";
+pub(crate) const BIFURCATION: &str = "bifurcation.csv";
+pub(crate) const FINAL_STATES: &str = "final_states.csv";
+pub(crate) const SWEEP: &str = "sweep.json";
 
 /// A sweep's data in memory.
 #[derive(Debug, Default)]
@@ -200,7 +204,7 @@ pub fn read_sweep(dir: &Path) -> Result<SweepData> {
     Ok(data)
 }
 
-fn state_header() -> String {
+pub(crate) fn state_header() -> String {
     let mut h = vec!["param".to_string()];
     h.extend(dynamics::STATE_NAMES.iter().map(|s| s.to_string()));
     h.join(",")
@@ -348,7 +352,7 @@ pub fn record_param(r: &SweepRecord) -> Result<SweepParam> {
     }
 }
 
-fn index_of(values: &[f64], v: f64) -> Option<usize> {
+pub(crate) fn index_of(values: &[f64], v: f64) -> Option<usize> {
     values.iter().position(|&x| x == v).or_else(|| {
         values
             .iter()
@@ -407,47 +411,18 @@ pub fn run(args: BifurcationArgs) -> Result<()> {
         speed_rpm: args.speed_rpm,
     };
     let dir = &args.out;
-    crate::io::ensure_dir(dir)?;
-    let mut done: BTreeMap<usize, Option<[f64; NSTATE]>> = BTreeMap::new();
-    let mut kept = SweepData::default();
-    if args.resume && dir.join(SWEEP).exists() {
-        let old = read_record(dir)?;
-        if !old.same_sweep(&record) || old.shard != record.shard {
-            bail!(
-                "{}: holds a different sweep ({} {}..{} in {} values, shard {:?}); use another --out or drop --resume",
-                dir.join(SWEEP).display(),
-                old.param, old.from, old.to, old.steps, old.shard
-            );
-        }
-        let data = read_sweep(dir)?;
-        for r in &data.regimes {
-            if let Some(i) = index_of(&values, r.param) {
-                let state = data
-                    .final_states
-                    .iter()
-                    .find(|(p, _)| *p == r.param)
-                    .map(|(_, s)| *s);
-                done.insert(i, state);
-            }
-        }
-        let done_values: Vec<f64> = done.keys().map(|&i| values[i]).collect();
-        let is_done = |p: f64| done_values.contains(&p);
-        kept.regimes = data
-            .regimes
-            .into_iter()
-            .filter(|r| is_done(r.param))
-            .collect();
-        kept.bifurcation = data
-            .bifurcation
-            .into_iter()
-            .filter(|r| is_done(r.0))
-            .collect();
-        kept.final_states = data
-            .final_states
-            .into_iter()
-            .filter(|r| is_done(r.0))
-            .collect();
-    }
+    // The folder is this run's until it returns (a second run into it is refused).
+    let _lock = crate::out_dir::OutDirLock::acquire(dir)?;
+    let checked = crate::sweep_folder::claim(
+        dir,
+        &record,
+        &values,
+        &spec.shard_indices(),
+        args.resume,
+        args.force,
+    )?;
+    let done = checked.done;
+    let mut kept = checked.kept;
     crate::io::write_json_atomic(&dir.join(SWEEP), &record)?;
     // Start the append files from what is kept (drops rows of a value cut by a kill).
     write_sorted(dir, &mut kept, param)?;

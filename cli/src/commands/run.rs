@@ -34,14 +34,14 @@ pub struct RunArgs {
     #[arg(long, value_enum, default_value = "fe")]
     pub method: StiffnessMethod,
     /// Mesh positions of the stiffness tables (default: the config's [fem] positions).
-    #[arg(long)]
+    #[arg(allow_negative_numbers = true, long)]
     pub positions: Option<usize>,
     /// Values per bifurcation sweep (default: [run] sweep_steps, else 300).
-    #[arg(long)]
+    #[arg(allow_negative_numbers = true, long)]
     pub sweep_steps: Option<usize>,
     /// Pinion torque, N·m, instead of the config's `[operating]` pinion_torque_n_m (a part-load
     /// study); the run then uses a copy of the config, `config-run.toml`, in the output folder.
-    #[arg(long)]
+    #[arg(allow_negative_numbers = true, long)]
     pub pinion_torque_n_m: Option<f64>,
     #[command(flatten)]
     pub integration: IntegrationArgs,
@@ -175,7 +175,7 @@ pub fn run(mut args: RunArgs) -> Result<()> {
     let support_to = config.positive_or("run", "support_stiffness_to_n_per_m", 2e9)?;
     let support_speed = config.positive_or("run", "support_sweep_speed_rpm", 3000.0)?;
     let out = &args.out;
-    crate::io::ensure_dir(out)?;
+    let _lock = crate::out_dir::OutDirLock::acquire(out)?;
     let t0 = std::time::Instant::now();
 
     eprintln!("[1/4] geometry");
@@ -250,6 +250,8 @@ pub fn run(mut args: RunArgs) -> Result<()> {
                 continuation: false,
                 shard: None,
                 resume: false,
+                // `run` owns its output folder (locked above) and replaces its own stages.
+                force: true,
                 speed_rpm,
                 integration: args.integration.clone(),
                 out: dir.clone(),
