@@ -20,6 +20,11 @@ impl ConfigFile {
     /// The file cannot be read or is not TOML.
     pub fn read(path: &Path) -> Result<Self> {
         let text = crate::io::read_text(path)?;
+        // A UTF-8 byte-order mark (editors on Windows) is not part of the TOML.
+        let text = text
+            .strip_prefix('\u{feff}')
+            .map(str::to_string)
+            .unwrap_or(text);
         let value: toml::Value =
             toml::from_str(&text).with_context(|| format!("parsing {} as TOML", path.display()))?;
         Ok(Self {

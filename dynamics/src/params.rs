@@ -160,6 +160,8 @@ impl DynamicsParams {
     /// (non-positive mass, inertia, radius, stiffness, speed or tooth count; negative backlash
     /// or damping ratio; mesh angle outside [0°, 90°); any non-finite number).
     pub fn from_toml_str(text: &str, file: &str) -> Result<Self> {
+        // A UTF-8 byte-order mark (editors on Windows) is not part of the TOML.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let root: toml::Table =
             text.parse()
                 .map_err(|e: toml::de::Error| DynamicsError::ConfigSyntax {

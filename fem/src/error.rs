@@ -245,4 +245,16 @@ pub enum FemError {
         /// The span in cycles.
         span_cycles: f64,
     },
+    /// The row one cycle after the first (phase 1.0) is not the first row's value again.
+    #[error("{file}: line {line}: the row one mesh cycle after the first has k_mesh_n_per_m = {value}, the first row {first}; a periodic curve's repeat must agree within 0.1 % (drop the row or correct it)")]
+    RepeatMismatch {
+        /// The file.
+        file: String,
+        /// 1-based line of the repeating row.
+        line: usize,
+        /// Its stiffness, N/m.
+        value: f64,
+        /// The first row's stiffness, N/m.
+        first: f64,
+    },
 }

@@ -111,6 +111,8 @@ impl ReferenceCurve {
         let mut metadata = Vec::new();
         let mut header: Option<(usize, Vec<String>)> = None;
         let mut rows: Vec<(usize, Vec<String>)> = Vec::new();
+        // A UTF-8 byte-order mark (spreadsheet exports) is not part of the first line.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         for (i, raw) in text.lines().enumerate() {
             let line = raw.trim();
             if line.is_empty() {
@@ -224,7 +226,17 @@ impl ReferenceCurve {
             });
         }
         if span > 1.0 - 1e-9 {
-            // The last row repeats the first one cycle later.
+            // The last row repeats the first one cycle later: it must be the same value (to the
+            // 0.1 % a digitized curve carries), else one of them is wrong.
+            let (first, last) = (ks[0], ks[ks.len() - 1]);
+            if (last - first).abs() > 1e-3 * first.abs().max(last.abs()) {
+                return Err(FemError::RepeatMismatch {
+                    file: f(),
+                    line: rows[rows.len() - 1].0,
+                    value: last,
+                    first,
+                });
+            }
             phases.pop();
             ks.pop();
         }
@@ -622,6 +634,87 @@ mod tests {
             s.push_str(&format!("{a},{b}\n"));
         }
         s
+    }
+
+    mod fuzz {
+        use super::*;
+        use proptest::prelude::*;
+
+        /// A valid reference file: the base of the mutations below.
+        fn valid() -> String {
+            let (p, k) = curve(24, two_level);
+            csv(&p, &k)
+        }
+
+        proptest! {
+            // 2000 + 2000 cases, about a second in release mode.
+            #![proptest_config(ProptestConfig::with_cases(2000))]
+
+            /// Arbitrary bytes: an error or a curve, never a panic; a curve that is read is
+            /// one that `compare` accepts (phases in [0, 1), increasing; k finite and > 0).
+            #[test]
+            fn arbitrary_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+                let text = String::from_utf8_lossy(&bytes);
+                if let Ok(r) = ReferenceCurve::from_csv_str(&text, "fuzz.csv", 25) {
+                    prop_assert!(r.mesh_phase.windows(2).all(|w| w[0] < w[1]));
+                    prop_assert!(r.mesh_phase.iter().all(|p| (0.0..1.0).contains(p)));
+                    prop_assert!(r.k_mesh_n_per_m.iter().all(|k| k.is_finite() && *k > 0.0));
+                }
+            }
+
+            /// A valid file with one byte replaced, inserted or deleted: an error naming the
+            /// file, or a curve with the invariants above.
+            #[test]
+            fn mutated_valid_files_never_panic(at in 0usize..2000, byte in any::<u8>(), op in 0u8..3) {
+                let mut bytes = valid().into_bytes();
+                let i = at % bytes.len();
+                match op {
+                    0 => bytes[i] = byte,
+                    1 => bytes.insert(i, byte),
+                    _ => {
+                        bytes.remove(i);
+                    }
+                }
+                let text = String::from_utf8_lossy(&bytes);
+                match ReferenceCurve::from_csv_str(&text, "mutated.csv", 25) {
+                    Ok(r) => {
+                        prop_assert!(r.mesh_phase.windows(2).all(|w| w[0] < w[1]));
+                        prop_assert!(r.mesh_phase.iter().all(|p| (0.0..1.0).contains(p)));
+                        prop_assert!(r.k_mesh_n_per_m.iter().all(|k| k.is_finite() && *k > 0.0));
+                    }
+                    Err(e) => prop_assert!(e.to_string().contains("mutated.csv"), "{}", e),
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_bom_and_crlf_line_ends_read_as_the_plain_file() {
+        let (p, k) = curve(50, two_level);
+        let plain = csv(&p, &k);
+        let windows = format!("\u{feff}{}", plain.replace('\n', "\r\n"));
+        let a = ReferenceCurve::from_csv_str(&plain, "a.csv", 25).expect("plain");
+        let b = ReferenceCurve::from_csv_str(&windows, "b.csv", 25).expect("BOM + CRLF");
+        assert_eq!(a.source, b.source);
+        assert_eq!(a.mesh_phase, b.mesh_phase);
+        assert_eq!(a.k_mesh_n_per_m, b.k_mesh_n_per_m);
+    }
+
+    #[test]
+    fn a_row_at_phase_one_must_repeat_the_first() {
+        let (mut p, mut k) = curve(50, two_level);
+        p.push(1.0);
+        k.push(k[0]);
+        let r = ReferenceCurve::from_csv_str(&csv(&p, &k), "r.csv", 25).expect("a true repeat");
+        assert_eq!(r.mesh_phase.len(), 50, "the repeat is dropped");
+        *k.last_mut().expect("row") = 1.5 * k[0];
+        let e = ReferenceCurve::from_csv_str(&csv(&p, &k), "r.csv", 25).expect_err("no repeat");
+        // 1 metadata line + header + 50 rows: the repeat is line 53.
+        assert!(
+            matches!(e, FemError::RepeatMismatch { line: 53, .. }),
+            "{e}"
+        );
+        assert!(e.to_string().contains("r.csv: line 53"), "{e}");
     }
 
     #[test]

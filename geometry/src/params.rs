@@ -204,6 +204,8 @@ impl Design {
     /// [`GeometryError::Parse`] (syntax, wrong type, unknown key), [`GeometryError::MissingSection`],
     /// and, wrapped in [`GeometryError::InFile`], every range or limit error of the design.
     pub fn from_toml_str(text: &str, file: &str) -> Result<Self> {
+        // A UTF-8 byte-order mark (editors on Windows) is not part of the TOML.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let parsed: DesignFile = toml::from_str(text).map_err(|e| GeometryError::Parse {
             file: file.to_string(),
             message: e.to_string(),

@@ -25,22 +25,22 @@ pub struct BenchArgs {
     )]
     pub table: PathBuf,
     /// Values of the timed speed sweep.
-    #[arg(long, default_value_t = 600)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 600)]
     pub sweep_values: usize,
     /// First speed of the sweep, rpm.
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 1000.0)]
     pub from_rpm: f64,
     /// Last speed of the sweep, rpm.
-    #[arg(long, default_value_t = 12000.0)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 12000.0)]
     pub to_rpm: f64,
     /// Steps per mesh period.
-    #[arg(long, default_value_t = 128)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 128)]
     pub steps_per_period: usize,
     /// Transient periods of each sweep value.
-    #[arg(long, default_value_t = 300)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 300)]
     pub transient_periods: usize,
     /// Recorded periods of each sweep value.
-    #[arg(long, default_value_t = 100)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 100)]
     pub record_periods: usize,
 }
 

@@ -28,16 +28,16 @@ pub struct IntegrationArgs {
     #[arg(long, value_enum, default_value = "rk4")]
     pub integrator: IntegratorArg,
     /// RK4 steps per mesh period (dopri5: output samples per period).
-    #[arg(long, default_value_t = 128)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 128)]
     pub steps_per_period: usize,
     /// Mesh periods integrated before recording.
-    #[arg(long, default_value_t = 300)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 300)]
     pub transient_periods: usize,
     /// Mesh periods recorded (Poincaré points, statistics, spectrum, Lyapunov).
-    #[arg(long, default_value_t = 100)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 100)]
     pub record_periods: usize,
     /// dopri5 relative tolerance.
-    #[arg(long, default_value_t = 1e-9)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 1e-9)]
     pub rtol: f64,
 }
 
@@ -69,7 +69,7 @@ pub struct DynamicsArgs {
     #[arg(long)]
     pub table: PathBuf,
     /// Pinion speed, rpm (overrides the config's operating.pinion_speed_rpm).
-    #[arg(long)]
+    #[arg(allow_negative_numbers = true, long)]
     pub speed_rpm: Option<f64>,
     #[command(flatten)]
     pub integration: IntegrationArgs,
@@ -105,6 +105,14 @@ pub fn run(args: DynamicsArgs) -> Result<()> {
     let source = args.table.display().to_string();
     let model = Model::new(&params, &table, &source)?;
     let settings = args.integration.settings(true);
+    settings.validate()?;
+    crate::resources::check_timeseries(
+        settings.steps_per_period,
+        settings.record_periods,
+        crate::resources::total_memory_bytes(),
+    )?;
+    // The folder is this run's until it returns (a second run into it is refused).
+    let _lock = crate::out_dir::OutDirLock::acquire(&args.out)?;
     let label = RunLabel {
         name: "speed-rpm".into(),
         value: params.pinion_speed_rpm,
@@ -117,7 +125,6 @@ pub fn run(args: DynamicsArgs) -> Result<()> {
         .timeseries
         .as_ref()
         .context("the run kept no time series (internal error)")?;
-    crate::io::ensure_dir(&args.out)?;
     let dir = &args.out;
 
     let mut header = vec!["t_s".to_string()];

@@ -27,10 +27,10 @@ pub struct FloatEquilibriumArgs {
     #[arg(long)]
     pub config: PathBuf,
     /// Floats at which the mesh stiffness is computed, spread evenly over ±max_float_m (≥ 3).
-    #[arg(long, default_value_t = 9)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 9)]
     pub samples: usize,
     /// Mesh positions per stiffness evaluation.
-    #[arg(long, default_value_t = 32)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 32)]
     pub positions: usize,
     /// Also write a copy of the config with `[misalignment]` float_offset_m set to the solution,
     /// ready for `facegear stiffness --config`.
@@ -74,6 +74,11 @@ pub fn run(args: FloatEquilibriumArgs) -> Result<()> {
     let upper = config.positive(sec, "upper_path_torsional_stiffness_n_m_per_rad")?;
     let lower = config.positive(sec, "lower_path_torsional_stiffness_n_m_per_rad")?;
     let max_float_m = config.positive_or(sec, "max_float_m", 3e-4)?;
+    crate::design_check::check_float_range(
+        &drive,
+        max_float_m,
+        &args.config.display().to_string(),
+    )?;
     let mean_radius = (drive.face_gear.inner_radius_m + drive.face_gear.outer_radius_m) / 2.0;
     let gear_radius = config.positive_or("dynamics", "gear_mean_contact_radius_m", mean_radius)?;
     let bore = config.positive_or("fem", "bore_radius_ratio", 0.5)?;
@@ -121,7 +126,8 @@ pub fn run(args: FloatEquilibriumArgs) -> Result<()> {
         .solve(interp, max_float_m)
         .with_context(|| format!("float equilibrium of {}", args.config.display()))?;
 
-    crate::io::ensure_dir(&args.out)?;
+    // The folder is this run's until it returns (a second run into it is refused).
+    let _lock = crate::out_dir::OutDirLock::acquire(&args.out)?;
     let mut csv = String::from(
         "# float-equilibrium samples: the lower mesh at float z (the upper mesh sees -z)\n\
          # units: float_offset_m m, k_mean_n_per_m N/m\n# method: analytic slices (fem::analytic::face_gear)\n\

@@ -39,16 +39,16 @@ pub struct GeometryArgs {
     #[arg(long)]
     pub out: PathBuf,
     /// Sections of each tooth surface across the face width.
-    #[arg(long, default_value_t = 21)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 21)]
     pub rows: usize,
     /// Points per profile segment (root, fillet, flank, top land) of each section.
-    #[arg(long, default_value_t = 16)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 16)]
     pub points_per_segment: usize,
     /// TCA positions per mesh cycle (one angular pitch of the pinion).
-    #[arg(long, default_value_t = 32)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 32)]
     pub positions: usize,
     /// Mesh cycles of the TCA.
-    #[arg(long, default_value_t = 2)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 2)]
     pub cycles: usize,
 }
 
@@ -137,7 +137,20 @@ struct SpurGearReport {
 pub fn run(args: GeometryArgs) -> Result<()> {
     let design = Design::from_file(&args.config)
         .with_context(|| format!("loading the design {}", args.config.display()))?;
-    crate::io::ensure_dir(&args.out)?;
+    if let Design::FaceGear(d) = &design {
+        // Before any file is written: a float off the face fails the TCA below.
+        crate::design_check::check_float(
+            d,
+            d.misalignment.float_offset_m,
+            &format!(
+                "{}: [misalignment] float_offset_m = {:e} m",
+                args.config.display(),
+                d.misalignment.float_offset_m
+            ),
+        )?;
+    }
+    // The folder is this run's until it returns (a second run into it is refused).
+    let _lock = crate::out_dir::OutDirLock::acquire(&args.out)?;
     match design {
         Design::FaceGear(d) => run_face_gear(&args, &d),
         Design::Spur(p) => run_spur(&args, &p),

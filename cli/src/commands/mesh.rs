@@ -139,6 +139,11 @@ struct Built {
 /// # Errors
 /// Unreadable or invalid config, a mesh that cannot be built, an unwritable output file.
 pub fn run(args: MeshArgs) -> Result<()> {
+    if args.solve && args.format != MeshFormat::Vtk {
+        anyhow::bail!(
+            "--solve writes the displacement field into the VTK file; with --format inp it would be ignored (use --format vtk, or solve the .inp with CalculiX: ccx -i STEM)"
+        );
+    }
     let text = read_text(&args.config)?;
     let file = args.config.display().to_string();
     let design = Design::from_toml_str(&text, &file)?;

@@ -45,7 +45,7 @@ pub struct StiffnessArgs {
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub float_mm: Vec<f64>,
     /// Positions over one mesh cycle (default: `[fem] positions`, else 20).
-    #[arg(long)]
+    #[arg(allow_negative_numbers = true, long)]
     pub positions: Option<usize>,
     /// Method.
     #[arg(long, value_enum, default_value = "fe")]
@@ -217,12 +217,33 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
     let design =
         Design::from_toml_str(text, &cfg_name).with_context(|| format!("design in {cfg_name}"))?;
     let torque = cfg.positive("operating", "pinion_torque_n_m")?;
+    // Every flag is checked before the compliance (minutes of FE on a fine mesh).
     let positions = match args.positions {
+        Some(p) if p < 2 => bail!("--positions {p}: at least 2 positions per mesh cycle (e.g. 20)"),
         Some(p) => p,
         None => cfg.count("fem", "positions", 2)?.unwrap_or(20),
     };
     if let Some(bad) = args.float_mm.iter().find(|v| !v.is_finite()) {
         bail!("--float-mm {bad} is not a finite number");
+    }
+    match &design {
+        Design::Spur(_) if !args.float_mm.is_empty() => bail!(
+            "--float-mm applies to face-gear designs; {cfg_name} is a spur pair, which has no pinion float"
+        ),
+        Design::FaceGear(drive) => {
+            for &f_mm in &args.float_mm {
+                crate::design_check::check_float(drive, f_mm * 1e-3, &format!("--float-mm {f_mm}"))?;
+            }
+            if args.float_mm.is_empty() {
+                let f = drive.misalignment.float_offset_m;
+                crate::design_check::check_float(
+                    drive,
+                    f,
+                    &format!("{cfg_name}: [misalignment] float_offset_m = {f:e} m"),
+                )?;
+            }
+        }
+        Design::Spur(_) => {}
     }
     let version = env!("CARGO_PKG_VERSION");
     let mut meta = vec![
@@ -237,9 +258,6 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
     ];
     match (&design, args.method) {
         (Design::Spur(pair), StiffnessMethod::Fe) => {
-            if args.float_mm.iter().any(|&f| f != 0.0) {
-                bail!("--float-mm applies to face-gear designs; {cfg_name} is a spur pair");
-            }
             let mesh = MeshSettings::from_toml_str(text)
                 .with_context(|| format!("[fem] of {cfg_name}"))?;
             let t0 = std::time::Instant::now();

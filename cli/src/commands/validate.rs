@@ -46,7 +46,7 @@ pub struct ValidateArgs {
     #[arg(long)]
     pub reference: Option<PathBuf>,
     /// Tolerance on every relative error, percent.
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 20.0)]
     pub tolerance_pct: f64,
     /// How the design's stiffness is computed (ignored with `--computed`).
     #[arg(long, value_enum, default_value = "analytic")]
@@ -57,11 +57,11 @@ pub struct ValidateArgs {
     pub computed: Option<PathBuf>,
     /// Positions over one mesh cycle (default: 200 analytic spur, 32 face gear, [fem] positions
     /// or 20 for FE).
-    #[arg(long)]
+    #[arg(allow_negative_numbers = true, long)]
     pub positions: Option<usize>,
     /// Float offset of the pinion for a face-gear design, mm (overrides
     /// `[misalignment]` float_offset_m).
-    #[arg(long)]
+    #[arg(allow_negative_numbers = true, long)]
     pub float_mm: Option<f64>,
     /// Output folder.
     #[arg(long)]
@@ -292,6 +292,76 @@ fn pct(x: f64) -> String {
     format!("{:+.2} %", 100.0 * x)
 }
 
+/// The checks of `validate`'s flags and files that need no computation: the tolerance, the
+/// reference (read and parsed), something to compare with, and no flag that would be ignored.
+/// Returns the parsed reference.
+fn check_inputs(args: &ValidateArgs, design: &Design) -> Result<Option<ReferenceCurve>> {
+    let t = args.tolerance_pct;
+    if !(t.is_finite() && t >= 0.0) {
+        bail!("--tolerance-pct {t}: must be a finite percentage ≥ 0 (e.g. 10)");
+    }
+    let spur = matches!(design, Design::Spur(_));
+    if let Some(mm) = args.float_mm {
+        if spur {
+            bail!(
+                "--float-mm {mm}: {} is a spur pair, which has no pinion float (the flag applies to face-gear designs)",
+                args.config.display()
+            );
+        }
+        if let Some(c) = &args.computed {
+            bail!(
+                "--float-mm {mm} with --computed {}: the table's float is fixed by how it was computed; pass one or the other",
+                c.display()
+            );
+        }
+    }
+    if let (Some(n), Some(c)) = (args.positions, &args.computed) {
+        bail!(
+            "--positions {n} with --computed {}: the table's positions are fixed by how it was computed; pass one or the other",
+            c.display()
+        );
+    }
+    if let Some(n) = args.positions {
+        if n < 2 {
+            bail!("--positions {n}: at least 2 positions per mesh cycle");
+        }
+    }
+    let reference = match &args.reference {
+        Some(path) => Some(ReferenceCurve::from_path(path, pinion_teeth(design))?),
+        None => None,
+    };
+    if reference.is_none() && !spur {
+        bail!(
+            "{} is a face-gear design, which has no ISO 6336 check: pass a published curve with --reference R.csv (nothing would be compared)",
+            args.config.display()
+        );
+    }
+    if let Some(path) = &args.computed {
+        let table = StiffnessTable::from_csv_path(path)
+            .with_context(|| format!("reading the computed table {}", path.display()))?;
+        // A table written by `facegear stiffness` names its design: a spur pair's table is not
+        // a face gear's curve, nor the other way round.
+        let kind = |d: &Design| match d {
+            Design::Spur(_) => "spur pair",
+            Design::FaceGear(_) => "face-gear design",
+        };
+        if let Some(d) = table.metadata_value("design") {
+            if let Ok(of_table) = Design::from_file(Path::new(d)) {
+                if kind(&of_table) != kind(design) {
+                    bail!(
+                        "--computed {}: the table was computed for the {} {d}, but {} is a {}",
+                        path.display(),
+                        kind(&of_table),
+                        args.config.display(),
+                        kind(design)
+                    );
+                }
+            }
+        }
+    }
+    Ok(reference)
+}
+
 /// Runs `facegear validate`.
 ///
 /// # Errors
@@ -301,7 +371,10 @@ pub fn run(args: ValidateArgs) -> Result<()> {
     let design = Design::from_file(&args.config)
         .with_context(|| format!("reading the design {}", args.config.display()))?;
     let extras = read_extras(&args.config)?;
-    crate::io::ensure_dir(&args.out)?;
+    // Every input is checked before anything is computed or written.
+    let reference = check_inputs(&args, &design)?;
+    // The folder is this run's until it returns (a second run into it is refused).
+    let _lock = crate::out_dir::OutDirLock::acquire(&args.out)?;
     let computed = compute(&args, &design, &extras)?;
     let table = &computed.table;
     let own = CurveMetrics::of_samples(
@@ -315,16 +388,13 @@ pub fn run(args: ValidateArgs) -> Result<()> {
             .context("writing computed_k_mesh.csv")?;
     }
 
-    let comparison = match &args.reference {
-        Some(path) => {
-            let reference = ReferenceCurve::from_path(path, pinion_teeth(&design))?;
-            Some(compare(
-                &table.mesh_phase,
-                &table.k_mesh_n_per_m,
-                &reference,
-                args.tolerance_pct,
-            )?)
-        }
+    let comparison = match &reference {
+        Some(reference) => Some(compare(
+            &table.mesh_phase,
+            &table.k_mesh_n_per_m,
+            reference,
+            args.tolerance_pct,
+        )?),
         None => None,
     };
     let iso = match &design {
