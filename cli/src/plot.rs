@@ -394,8 +394,9 @@ mod tests {
             .save(&dir.join("big"))
             .expect("saved");
         let bytes = std::fs::metadata(&svg).expect("svg").len();
-        // Bound: one dot per 2 × 2 px cell of the 1000 × 620 picture, 155 000 dots of ≈ 70 bytes.
-        assert!(bytes < 12_000_000, "SVG of {bytes} bytes");
+        // Bound: one dot per 2 × 2 px cell of the 1000 × 620 picture, 155 000 dots of ≈ 95
+        // bytes each (`<circle cx=".." cy=".." r="1" opacity=.. fill=.. stroke=.. …/>`), 14.7 MB.
+        assert!(bytes < 16_000_000, "SVG of {bytes} bytes");
         std::fs::remove_dir_all(&dir).expect("clean up");
     }
 

@@ -4,7 +4,8 @@
 //! uninterrupted run of the same sweep, byte for byte.
 //!
 //! The sweeps are small (9 values, 150 + 50 periods, well under a second) except where two runs
-//! must overlap in time (12 values with 40 000 transient periods, about 0.3 s per value).
+//! must overlap in time (9 values × 10 000 transient periods) and where a run is killed
+//! mid-sweep (12 values × 40 000 transient periods, about 0.3 s per value).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -119,10 +120,12 @@ fn replace_line(path: &Path, line_no: usize, with: &str) -> String {
 fn two_runs_into_one_folder_one_succeeds_the_other_is_refused() {
     let tmp = tempfile::tempdir().expect("temp dir");
     let (whole, shared) = (tmp.path().join("whole"), tmp.path().join("shared"));
-    ok(&sweep(&whole, 12, 40_000, &[]));
+    // 9 values × 10 000 transient periods: a few tenths of a second, far longer than the
+    // milliseconds between the two starts and the lock.
+    ok(&sweep(&whole, 9, 10_000, &[]));
     let spawn = || {
         Command::new(bin())
-            .args(sweep(&shared, 12, 40_000, &[]))
+            .args(sweep(&shared, 9, 10_000, &[]))
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
@@ -145,7 +148,6 @@ fn two_runs_into_one_folder_one_succeeds_the_other_is_refused() {
         "{e}"
     );
     same_sweep(&whole, &shared);
-    // While one holds the folder, a --resume is refused just the same.
 }
 
 #[test]
