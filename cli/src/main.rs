@@ -3,12 +3,17 @@
 mod axis_ticks;
 mod commands;
 mod config;
+mod design_check;
 mod float_study;
 mod html_report;
 mod io;
+mod out_dir;
 mod plot;
 mod progress;
 mod report_captions;
+mod resources;
+mod sweep_check;
+mod sweep_folder;
 
 use clap::{Parser, Subcommand};
 
