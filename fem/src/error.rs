@@ -94,6 +94,14 @@ pub enum FemError {
         /// the cause
         source: std::io::Error,
     },
+    /// CalculiX did not run, failed, or wrote output that cannot be read.
+    #[error("CalculiX (ccx) on {file}: {reason}")]
+    Calculix {
+        /// the `.inp` or `.dat` file concerned
+        file: String,
+        /// what went wrong, with ccx's own message where it gave one
+        reason: String,
+    },
     /// The contact solver did not meet its residual tolerance (or ran out of iterations).
     #[error("contact at mesh position {position}: not converged after {iterations} iterations (residual {residual:.3e})")]
     ContactNotConverged {

@@ -177,7 +177,8 @@ fn inp_name(s: &str) -> String {
         .collect()
 }
 
-fn write_id_list(s: &mut String, ids: impl IntoIterator<Item = usize>) {
+/// 1-based ids, 16 per line (the `.inp` line limit).
+pub(crate) fn write_id_list(s: &mut String, ids: impl IntoIterator<Item = usize>) {
     for (k, id) in ids.into_iter().enumerate() {
         if k > 0 {
             s.push_str(if k % 16 == 0 { "\n" } else { ", " });
