@@ -38,6 +38,8 @@ enum Command {
     Bench(commands::bench::BenchArgs),
     /// Mesh stiffness k_m(t) by contact analysis over one mesh cycle: the stiffness table and plots.
     Stiffness(commands::stiffness::StiffnessArgs),
+    /// k_m of a spur pair from facegear and from CalculiX (ccx) on the same bodies, position by position.
+    Crosscheck(commands::crosscheck::CrosscheckArgs),
     /// Computed mesh stiffness against a published curve and (spur pairs) ISO 6336-1 Method B.
     Validate(commands::validate::ValidateArgs),
 }
@@ -55,6 +57,7 @@ fn main() {
         Command::Bench(args) => commands::bench::run(args),
         Command::Stiffness(args) => commands::stiffness::run(args),
         Command::Validate(args) => commands::validate::run(args),
+        Command::Crosscheck(args) => commands::crosscheck::run(args),
     };
     if let Err(err) = result {
         eprintln!("error: {}", error_chain(&err));

@@ -64,12 +64,8 @@ fn contact_deck_reads_back() {
         }
         if l.starts_with('*') {
             block = l.to_string();
-            if l.starts_with("*SURFACE, NAME=") {
-                surface = l["*SURFACE, NAME=".len()..]
-                    .split(',')
-                    .next()
-                    .expect("name")
-                    .to_string();
+            if let Some(rest) = l.strip_prefix("*SURFACE, NAME=") {
+                surface = rest.split(',').next().expect("name").to_string();
                 surfaces.insert(surface.clone(), 0);
             }
             if l.starts_with("*CONTACT PAIR") {
@@ -184,14 +180,40 @@ fn spur_sector_k_mesh_matches_calculix() {
         let s = ContactDeckSettings::for_load(material, h, expected).expect("valid");
         let deck = spur_contact_deck(&pair, &mesh, &at, &s).expect("deck");
         let c = run_contact_deck(&deck, TORQUE_N_M, dir.path(), &format!("p{m}"), 2).expect("ccx");
-        let diff = c.k_mesh_n_per_m / r.k_mesh_n_per_m - 1.0;
         println!(
             "position {m} (phase {:.2}): k_m facegear {:.4e}, CalculiX {:.4e} N/m ({:+.2} %); pairs facegear {}, shares ccx {:?}; torque balance {:.4}; ccx {:.0} s",
-            r.mesh_phase, r.k_mesh_n_per_m, c.k_mesh_n_per_m, 100.0 * diff, r.pairs_in_contact,
+            r.mesh_phase, r.k_mesh_n_per_m, c.k_mesh_n_per_m, 100.0 * (c.k_mesh_n_per_m / r.k_mesh_n_per_m - 1.0), r.pairs_in_contact,
             c.tooth_moment_n_m.iter().map(|t| (t.0, c.load_share(t.0))).collect::<Vec<_>>(),
             c.torque_balance, c.wall_s
         );
         println!("  facegear tooth forces {:?}", r.tooth_force_n);
+        // Equilibrium of CalculiX's solution: the tooth moments carry T_p (measured 1.0000).
+        assert!((c.torque_balance - 1.0).abs() < 1e-3);
+        // What differs between the two codes: (a) CalculiX meets the flanks as facets, chords
+        // that lie inside the material by the sagitta h²/8·(1/ρ₁ + 1/ρ₂); at the pitch point
+        // (ρ = r·sin α: 17.1 and 27.4 mm) and h = L_flank/30 = 0.26 mm that is 0.78 µm, 1.4 % of
+        // the loaded approach (56 µm on these sectors), an upper bound since the contact band
+        // spans about two facets; (b) the penalty, p/K ≈ 1.3 GPa / 8e16 Pa/m = 0.02 µm, 0.03 %;
+        // (c) the near field, resolved by two elements across the 0.5 mm band in CalculiX and
+        // by Love's half space in facegear. Measured −0.74 % (two pairs, phase 0) and −0.54 %
+        // (phase 0.5), CalculiX the softer as (a) predicts: bound 2 % = (a) + 0.6 % for (c).
+        let diff = c.k_mesh_n_per_m / r.k_mesh_n_per_m - 1.0;
+        assert!(diff.abs() < 0.02, "position {m}: {:+.2} %", 100.0 * diff);
+        // Load shares: measured within 0.004 of facegear's; bound 0.02 (the same 2 % on the
+        // split of the load between two pairs).
+        let total: f64 = r.tooth_force_n.iter().map(|t| t.1).sum();
+        for &(k, _) in &c.tooth_moment_n_m {
+            let f = r
+                .tooth_force_n
+                .iter()
+                .find(|t| t.0 == k)
+                .map_or(0.0, |t| t.1);
+            let d = c.load_share(k) - f / total;
+            assert!(
+                d.abs() < 0.02,
+                "position {m}, pinion tooth {k}: share differs by {d:.4}"
+            );
+        }
         assert!((c.torque_balance - 1.0).abs() < 1e-3);
     }
 }

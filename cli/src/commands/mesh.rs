@@ -10,6 +10,14 @@
 //! the hub boundary condition, that load and the flank facet sets as element-face `*SURFACE`s;
 //! CalculiX 2.20 solves it as written (`ccx -i stem`). With `--format vtk --solve` the VTK file
 //! also holds the displacement under that load (facegear's own solution).
+//!
+//! With `--position I` (spur pairs, `--format inp`) the file is instead the contact model of the
+//! pair at mesh position I of `--positions` N (`fem::export_contact`): both bodies, on the
+//! config's mesh refined on the flanks to `--flank-element-mm`, placed at the unloaded contact
+//! that facegear's FE cycle finds at that position (the cycle is run for it), the driving flanks
+//! as surfaces in surface-to-surface penalty contact, the pinion torque on a rigid reference node
+//! tied to the pinion bore, the gear bore held; `ccx -i stem` solves it and its `.dat` gives the
+//! pinion's rotation and the force on each tooth. `facegear crosscheck` runs the same decks.
 
 use std::path::PathBuf;
 
@@ -65,6 +73,71 @@ pub struct MeshArgs {
     /// VTK only: solve the pitch-point load and write the displacement field.
     #[arg(long)]
     pub solve: bool,
+    /// Write the contact model of the pair at this mesh position instead (spur pairs, inp).
+    #[arg(long)]
+    pub position: Option<usize>,
+    /// Positions N of the cycle that `--position` indexes (default `[fem] positions`, else 20).
+    #[arg(long)]
+    pub positions: Option<usize>,
+    /// With `--position`: longest flank element along the profile (mm).
+    #[arg(long, default_value_t = 0.2)]
+    pub flank_element_mm: f64,
+}
+
+/// `--position I`: the contact deck of the pair at position I (see the module doc).
+fn contact_pair_deck(args: &MeshArgs, position: usize) -> Result<()> {
+    if args.format != MeshFormat::Inp {
+        bail!("--position writes a CalculiX contact deck: use --format inp");
+    }
+    let cfg = crate::config::ConfigFile::read(&args.config)?;
+    let text = cfg.text();
+    let file = args.config.display().to_string();
+    let Design::Spur(pair) = Design::from_toml_str(text, &file)? else {
+        bail!(
+            "--position: the contact deck is written for spur pairs; {file} is a face-gear drive"
+        );
+    };
+    let torque = cfg.positive("operating", "pinion_torque_n_m")?;
+    let positions = match args.positions {
+        Some(p) => p,
+        None => cfg.count("fem", "positions", 2)?.unwrap_or(20),
+    };
+    if position >= positions {
+        bail!("--position {position} must be below --positions {positions}");
+    }
+    let mesh = MeshSettings::from_toml_str(text).with_context(|| format!("[fem] of {file}"))?;
+    eprintln!("facegear FE cycle ({positions} positions) for the unloaded contact…");
+    let bar = crate::progress::bar(positions as u64, "positions");
+    let tick = || bar.inc(1);
+    let reference = fem::export_crosscheck::spur_crosscheck_reference(
+        &pair,
+        &mesh,
+        1e-3 * args.flank_element_mm,
+        positions,
+        torque,
+        &tick,
+    )
+    .with_context(|| format!("facegear's FE cycle of {file}"))?;
+    bar.finish_and_clear();
+    let deck = reference.deck(&pair, position, 1.0)?;
+    let r = &reference.facegear[position];
+    eprintln!(
+        "pair at position {position}/{positions} (phase {:.3}): {} nodes, {} C3D8I elements, {} flank elements, contact pairs {:?}; facegear k_m {:.4e} N/m, theta_0 {:.3e} rad",
+        r.mesh_phase,
+        deck.n_nodes,
+        deck.n_elements,
+        reference.mesh.flank_elements,
+        deck.contact_pairs.iter().map(|p| p.0).collect::<Vec<_>>(),
+        r.k_mesh_n_per_m,
+        r.unloaded_te_m / pair.pinion.base_radius_m()
+    );
+    write_atomic(&args.out, deck.inp.as_bytes())?;
+    eprintln!(
+        "wrote {} (pinion rotation: U3 of node {} in the .dat)",
+        args.out.display(),
+        deck.rotation_node
+    );
+    Ok(())
 }
 
 fn pick_gear(design: &Design, body: MeshBody) -> Result<(SpurGearDesign, Material, f64)> {
@@ -139,6 +212,9 @@ struct Built {
 /// # Errors
 /// Unreadable or invalid config, a mesh that cannot be built, an unwritable output file.
 pub fn run(args: MeshArgs) -> Result<()> {
+    if let Some(position) = args.position {
+        return contact_pair_deck(&args, position);
+    }
     let text = read_text(&args.config)?;
     let file = args.config.display().to_string();
     let design = Design::from_toml_str(&text, &file)?;
