@@ -7,7 +7,7 @@
 //! CalculiX meets the flanks as the facets of the mesh: chords of the involute, inside the
 //! material by the sagitta s = h²/(8ρ) of an element of length h on a flank of curvature radius
 //! ρ. At the pitch point of the spur validation case (ρ = r·sin α: ρ₁ = 17.1 mm, ρ₂ = 27.4 mm)
-//! its 10 flank elements (h ≈ 0.77 mm on the gear's 7.7 mm involute) leave s₁ + s₂ ≈ 7 µm, a fifth of the loaded approach
+//! its 10 flank elements (h ≈ 0.77 mm on the gear's 7.7 mm involute) leave s₁ + s₂ ≈ 7 µm, a quarter of the loaded approach
 //! (≈ 28 µm at 500 N·m on the whole bodies), and one element across the 0.5 mm Hertz band
 //! (2b, b = √(4·w·R*/(π·E*)) at w = 530 N/mm). facegear's influence
 //! coefficients do not see the facets (the gaps are in closed form and the near field is
