@@ -34,6 +34,8 @@ enum Command {
     Bifurcation(commands::bifurcation::BifurcationArgs),
     /// The n-periodic orbit by shooting with its Floquet multipliers: orbit.csv, orbit.json, floquet.csv, phase plane.
     Orbit(commands::orbit::OrbitArgs),
+    /// Pseudo-arclength continuation of a periodic orbit with folds, period doublings, Neimark–Sacker points and grazings located.
+    Continue(commands::continue_branch::ContinueArgs),
     /// The FE model of one gear body: Abaqus/CalculiX .inp or VTK.
     Mesh(commands::mesh::MeshArgs),
     /// Join the shards of a sweep (`bifurcation --shard I/N`) into one sweep folder.
@@ -57,6 +59,7 @@ fn main() {
         Command::Merge(args) => commands::merge::run(args),
         Command::Mesh(args) => commands::mesh::run(args),
         Command::Orbit(args) => commands::orbit::run(args),
+        Command::Continue(args) => commands::continue_branch::run(args),
         Command::Bench(args) => commands::bench::run(args),
         Command::Stiffness(args) => commands::stiffness::run(args),
         Command::Validate(args) => commands::validate::run(args),

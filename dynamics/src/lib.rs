@@ -17,6 +17,7 @@
 //! | [`classify()`], [`classify_run`], [`Motion`] | `P<n>`, quasi-periodic, chaotic |
 //! | [`run_sweep`], [`SweepSpec`], [`Shard`] | parallel / continuation sweeps, shards, resume |
 //! | [`find_periodic_orbit`], [`shoot`], [`PeriodicOrbit`] | n-periodic orbits by Newton shooting, Floquet multipliers |
+//! | [`continue_branch`], [`Branch`], [`BifurcationPoint`] | pseudo-arclength continuation of a periodic orbit, folds, period doublings, Neimark–Sacker points, grazings located |
 //! | [`PoincareMap`], [`RelativeCoordinates`] | the stroboscopic map and its monodromy (variational equation + saltation) |
 //! | [`samples`] | reference problems with exact answers (Lorenz, linear oscillators, Hénon) |
 //!
@@ -74,6 +75,8 @@
 
 pub mod bifurcation;
 pub mod classify;
+pub mod continuation;
+pub mod continuation_events;
 pub mod error;
 pub mod floquet;
 pub mod integrate;
@@ -94,6 +97,8 @@ pub mod variational;
 
 pub use bifurcation::{run_sweep, Shard, SweepParam, SweepPoint, SweepSpec};
 pub use classify::{classify, classify_run, Classification, ClassifySettings, Motion};
+pub use continuation::{continue_branch, Branch, BranchPoint, ContinuationSettings};
+pub use continuation_events::{BifurcationKind, BifurcationPoint};
 pub use error::{DynamicsError, Result, RowLocation};
 pub use floquet::Multiplier;
 pub use integrate::Integrator;

@@ -1,0 +1,295 @@
+//! `facegear continue`: pseudo-arclength continuation of a periodic orbit in a model
+//! parameter, with its stability and located bifurcation points, files and plot.
+//!
+//! Files in `--out`: `branches.csv` (one row per branch point: `param`, `branch`, `period`,
+//! `stable`, `max_abs_multiplier`, `lambda_min_m`, `lambda_max_m`, `lambda_rms_m`,
+//! `dynamic_factor`; the parameter in its command-line unit, rpm or N/m),
+//! `bifurcation_points.csv` (`type`, `param`, `branch`, `period`, `detail`, `bracket`,
+//! `max_abs_multiplier`, `lambda_min_m`, `lambda_max_m`), `branches.png`/`.svg` (λ_max and
+//! λ_min over the parameter: stable solid, unstable dotted, points marked).
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use dynamics::{continue_branch, Branch, ContinuationSettings, MapSettings, SweepParam};
+
+use super::bifurcation::ParamArg;
+use super::dynamics::load_inputs;
+use crate::plot::{Figure, Mark, Series};
+
+/// Arguments of `facegear continue`.
+#[derive(Debug, Clone, Args)]
+pub struct ContinueArgs {
+    /// Configuration file (TOML with `[pinion]`, `[operating]`, `[dynamics]`).
+    #[arg(long)]
+    pub config: PathBuf,
+    /// Mesh-stiffness table (CSV: mesh_phase, k_mesh_n_per_m[, static_te_m]).
+    #[arg(long)]
+    pub table: PathBuf,
+    /// The continued parameter.
+    #[arg(long, value_enum)]
+    pub param: ParamArg,
+    /// Start value (the orbit is shot there), rpm or N/m.
+    #[arg(long)]
+    pub from: f64,
+    /// End value, rpm or N/m.
+    #[arg(long)]
+    pub to: f64,
+    /// Period of the orbit in mesh cycles (default: read from the simulated Poincaré points).
+    #[arg(long)]
+    pub period: Option<usize>,
+    /// Mesh periods simulated from rest before the first orbit is shot.
+    #[arg(long, default_value_t = 300)]
+    pub transient_periods: usize,
+    /// Largest arclength step (normalized: 0.01 moves the parameter by at most 1 %).
+    #[arg(long, default_value_t = 0.02)]
+    pub max_step: f64,
+    /// Branch points allowed.
+    #[arg(long, default_value_t = 2000)]
+    pub max_points: usize,
+    /// Output folder.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Runs `facegear continue`.
+pub fn run(args: ContinueArgs) -> Result<()> {
+    let (params, table) = load_inputs(&args.config, &args.table)?;
+    let param = match args.param {
+        ParamArg::SpeedRpm => SweepParam::SpeedRpm,
+        ParamArg::PinionSupportStiffness => SweepParam::PinionSupportStiffness,
+    };
+    if args.period == Some(0) {
+        anyhow::bail!("--period = 0 is out of range: an integer ≥ 1");
+    }
+    let defaults = ContinuationSettings::default();
+    if !(args.max_step.is_finite() && args.max_step >= defaults.initial_step) {
+        anyhow::bail!(
+            "--max-step = {} is out of range: a number ≥ {}",
+            args.max_step,
+            defaults.initial_step
+        );
+    }
+    if args.max_points < 2 {
+        anyhow::bail!(
+            "--max-points = {} is out of range: an integer ≥ 2",
+            args.max_points
+        );
+    }
+    let settings = ContinuationSettings {
+        map: MapSettings::default(),
+        transient_periods: args.transient_periods,
+        max_step: args.max_step,
+        max_points: args.max_points,
+        ..defaults
+    };
+    let source = args.table.display().to_string();
+    let started = Instant::now();
+    let branch = continue_branch(
+        &params,
+        &table,
+        &source,
+        param,
+        args.from,
+        args.to,
+        args.period,
+        &settings,
+    )
+    .with_context(|| {
+        format!(
+            "continuing the orbit in {} from {} to {}",
+            param.name(),
+            args.from,
+            args.to
+        )
+    })?;
+    let wall = started.elapsed().as_secs_f64();
+    crate::io::ensure_dir(&args.out)?;
+    write_files(&args, &branch)?;
+    let b_um = params.half_backlash_m * 1e6;
+    plot(&args, &branch, b_um)?;
+    println!(
+        "P{} branch in {}: {} points from {} to {}{} ({:.1} s); {} bifurcation point(s):",
+        branch.period_mesh_cycles,
+        param.name(),
+        branch.points.len(),
+        args.from,
+        branch.points.last().map_or(args.from, |p| p.param_value),
+        if branch.complete {
+            ""
+        } else {
+            " (stopped at --max-points)"
+        },
+        wall,
+        branch.bifurcations.len()
+    );
+    for b in &branch.bifurcations {
+        println!(
+            "  {} at {} = {:.6} ({}; max |μ| = {:.6}, λ {:.4}…{:.4} µm)",
+            b.kind.name(),
+            param.name(),
+            b.param_value,
+            b.detail,
+            b.point.max_abs_multiplier,
+            b.point.statistics.lambda_min_m * 1e6,
+            b.point.statistics.lambda_max_m * 1e6
+        );
+    }
+    println!("wrote {}", args.out.display());
+    Ok(())
+}
+
+fn write_files(args: &ContinueArgs, branch: &Branch) -> Result<()> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "param",
+        "branch",
+        "period",
+        "stable",
+        "max_abs_multiplier",
+        "lambda_min_m",
+        "lambda_max_m",
+        "lambda_rms_m",
+        "dynamic_factor",
+    ])?;
+    for p in &branch.points {
+        let s = &p.statistics;
+        w.write_record([
+            p.param_value.to_string(),
+            branch.id.to_string(),
+            branch.period_mesh_cycles.to_string(),
+            p.stable.to_string(),
+            p.max_abs_multiplier.to_string(),
+            s.lambda_min_m.to_string(),
+            s.lambda_max_m.to_string(),
+            s.lambda_rms_m.to_string(),
+            s.dynamic_factor.map_or(String::new(), |v| v.to_string()),
+        ])?;
+    }
+    let path = args.out.join("branches.csv");
+    crate::io::write_atomic(&path, &w.into_inner().context("CSV")?)?;
+
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "type",
+        "param",
+        "branch",
+        "period",
+        "detail",
+        "bracket",
+        "max_abs_multiplier",
+        "lambda_min_m",
+        "lambda_max_m",
+    ])?;
+    for b in &branch.bifurcations {
+        w.write_record([
+            b.kind.name().to_string(),
+            b.param_value.to_string(),
+            branch.id.to_string(),
+            branch.period_mesh_cycles.to_string(),
+            b.detail.to_string(),
+            b.bracket.to_string(),
+            b.point.max_abs_multiplier.to_string(),
+            b.point.statistics.lambda_min_m.to_string(),
+            b.point.statistics.lambda_max_m.to_string(),
+        ])?;
+    }
+    let path = args.out.join("bifurcation_points.csv");
+    crate::io::write_atomic(&path, &w.into_inner().context("CSV")?)?;
+    Ok(())
+}
+
+/// λ_max and λ_min over the parameter; each stable run of points a solid line, each unstable
+/// run dots; the bifurcation points as large dots; ±b as lines.
+fn plot(args: &ContinueArgs, branch: &Branch, b_um: f64) -> Result<()> {
+    let um = 1e6;
+    let mut fig = Figure::new(
+        &format!("Continued P{} branch", branch.period_mesh_cycles),
+        branch.param.label(),
+        "λ min and max over the orbit (µm)",
+    );
+    let mut runs: Vec<(bool, Vec<usize>)> = Vec::new();
+    for (i, p) in branch.points.iter().enumerate() {
+        match runs.last_mut() {
+            Some((s, idx)) if *s == p.stable => idx.push(i),
+            _ => runs.push((p.stable, vec![i])),
+        }
+    }
+    let (mut stable_seen, mut unstable_seen) = (false, false);
+    for (stable, idx) in &runs {
+        for (which, pick) in [(0, true), (1, false)] {
+            let pts: Vec<(f64, f64)> = idx
+                .iter()
+                .map(|&i| {
+                    let p = &branch.points[i];
+                    let s = &p.statistics;
+                    (
+                        p.param_value,
+                        um * if pick { s.lambda_max_m } else { s.lambda_min_m },
+                    )
+                })
+                .collect();
+            let first = which == 0
+                && if *stable {
+                    !stable_seen
+                } else {
+                    !unstable_seen
+                };
+            let label = first.then(|| if *stable { "stable" } else { "unstable" }.to_string());
+            fig = fig.series(Series {
+                label,
+                points: pts,
+                mark: if *stable { Mark::Line } else { Mark::Dots(2) },
+                color: if *stable { 0 } else { 3 },
+            });
+        }
+        if *stable {
+            stable_seen = true;
+        } else {
+            unstable_seen = true;
+        }
+    }
+    let (x0, x1) = branch
+        .points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.param_value), b.max(p.param_value))
+        });
+    for (sign, label) in [(1.0, "+b"), (-1.0, "−b")] {
+        fig = fig.series(Series {
+            label: Some(label.into()),
+            points: vec![(x0, sign * b_um), (x1, sign * b_um)],
+            mark: Mark::Line,
+            color: 7,
+        });
+    }
+    for (k, kind) in ["fold", "period-doubling", "neimark-sacker", "grazing"]
+        .iter()
+        .enumerate()
+    {
+        let pts: Vec<(f64, f64)> = branch
+            .bifurcations
+            .iter()
+            .filter(|b| b.kind.name() == *kind)
+            .flat_map(|b| {
+                let s = &b.point.statistics;
+                [
+                    (b.param_value, um * s.lambda_max_m),
+                    (b.param_value, um * s.lambda_min_m),
+                ]
+            })
+            .collect();
+        if !pts.is_empty() {
+            fig = fig.series(Series {
+                label: Some((*kind).to_string()),
+                points: pts,
+                mark: Mark::Dots(6),
+                color: [1, 2, 4, 5][k],
+            });
+        }
+    }
+    fig.save(&args.out.join("branches"))?;
+    Ok(())
+}

@@ -1,0 +1,478 @@
+//! Pseudo-arclength continuation of a periodic orbit in a model parameter, from a shooting
+//! solution, with the stability of every point from its Floquet multipliers and the
+//! bifurcation points located on the way ([`crate::continuation_events`]).
+//!
+//! ```text
+//! unknowns  z = (w, s),   w = D u / U,   s = p / P     (u: relative Poincaré point,
+//!           D = diag(1, …, 1/ω_m, …) of the start, U = ‖D u₀‖, P = |p₀|)
+//! residual  G(u, p) = Pⁿ(u; p) − u
+//! Jacobian  [Φ − I | ∂G/∂p],   ∂G/∂p ≈ (Pⁿ(u; p + h) − Pⁿ(u; p − h)) / 2h,  h = 10⁻⁵ |p|
+//! tangent   [D(Φ − I)D⁻¹ | D ∂G/∂p · P/U] t = 0,  tᵀ t_prev > 0,  ‖t‖ = 1
+//! predictor z̃ = z_k + Δσ t_k
+//! corrector Newton on  G(z) = 0,  t_kᵀ (z − z̃) = 0           (Keller's arclength)
+//! step      Δσ × 1.5 after ≤ 2 corrector iterations, × ½ after ≥ 5, on a failure, or when
+//!           t_{k+1}ᵀ t_k < 0.95 (the branch turns within the step); Δσ_min ≤ Δσ ≤ Δσ_max
+//! ```
+//!
+//! Φ is the monodromy matrix of the variational equation with saltation
+//! ([`PoincareMap::map_with_jacobian`]); ∂G/∂p is a central difference of the map, because
+//! the parameter enters the model builder (the speed changes the mesh period and the
+//! excitation, the support stiffness K), where no variational equation in p exists. Its
+//! truncation error is O(h²) ≈ 10⁻¹⁰ relative and its rounding ≈ rtol/h ≈ 10⁻⁶ relative: it only
+//! slows Newton's convergence, the corrected points solve G = 0 to the shooting tolerance.
+//! The branch ends where it leaves the interval between `from` and `to`; the last point is
+//! corrected onto that end (constraint s = s_end instead of the arclength).
+//!
+//! Reference: H. B. Keller, "Numerical solution of bifurcation and nonlinear eigenvalue
+//! problems", in *Applications of Bifurcation Theory*, Academic Press 1977, 359–384; R. Seydel,
+//! *Practical Bifurcation and Stability Analysis*, 3rd ed., Springer 2010, §4.4–4.5, §7.3.
+
+use nalgebra::{SMatrix, SVector};
+use serde::Serialize;
+
+use crate::bifurcation::SweepParam;
+use crate::continuation_events::{locate_events, BifurcationPoint};
+use crate::error::{DynamicsError, Result};
+use crate::floquet::{max_abs, multipliers, Multiplier};
+use crate::model::{Model, State, NSTATE};
+use crate::orbit_statistics::{orbit_statistics, OrbitStatistics};
+use crate::params::DynamicsParams;
+use crate::relative_coordinates::{RelMatrix, RelState, RelativeCoordinates, NREL};
+use crate::shooting::{find_periodic_orbit, ShootingSettings};
+use crate::stiffness_table::StiffnessTable;
+use crate::variational::{MapSettings, OrbitSample, PoincareMap};
+
+/// Unknowns of the extended system: 10 relative coordinates and the parameter.
+pub(crate) const NEXT: usize = NREL + 1;
+/// A vector of the extended system (normalized coordinates).
+pub(crate) type ExtVector = SVector<f64, NEXT>;
+type ExtMatrix = SMatrix<f64, NEXT, NEXT>;
+
+/// Settings of a continuation run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContinuationSettings {
+    /// How the map is integrated.
+    pub map: MapSettings,
+    /// Mesh periods simulated from rest before the first orbit is shot.
+    pub transient_periods: usize,
+    /// Relative residual ‖D(Pⁿ(u) − u)‖/‖D u‖ every point reaches.
+    pub tolerance: f64,
+    /// Corrector iterations allowed per step.
+    pub max_corrector_iterations: usize,
+    /// First arclength step Δσ (normalized units: 0.01 moves p by ≲ 1 %).
+    pub initial_step: f64,
+    /// Smallest Δσ before the run gives up.
+    pub min_step: f64,
+    /// Largest Δσ.
+    pub max_step: f64,
+    /// Branch points allowed (the run stops there, saying so in [`Branch::complete`]).
+    pub max_points: usize,
+    /// Samples per mesh period for λ min/max/rms and the dynamic factor.
+    pub samples_per_period: usize,
+    /// Bifurcation points are located until the arclength bracket is below this (normalized
+    /// units, so |Δp|/P is at most this).
+    pub location_tolerance: f64,
+}
+
+impl Default for ContinuationSettings {
+    fn default() -> Self {
+        Self {
+            map: MapSettings::default(),
+            transient_periods: 300,
+            tolerance: 1e-10,
+            max_corrector_iterations: 8,
+            initial_step: 0.005,
+            min_step: 1e-6,
+            max_step: 0.02,
+            max_points: 2000,
+            samples_per_period: 1024,
+            location_tolerance: 1e-7,
+        }
+    }
+}
+
+/// One corrected point of a branch.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BranchPoint {
+    /// The parameter's value (rpm for speed-rpm, N/m for the support stiffness).
+    pub param_value: f64,
+    /// The Poincaré point x(0) (12 states, rigid rotation zero), m and m/s.
+    pub state: State,
+    /// The 10 Floquet multipliers, largest modulus first.
+    pub multipliers: Vec<Multiplier>,
+    /// max |μ|.
+    pub max_abs_multiplier: f64,
+    /// max |μ| < 1.
+    pub stable: bool,
+    /// The parameter component ds/dσ of the unit tangent (its sign change marks a fold).
+    pub tangent_param: f64,
+    /// ‖D(Pⁿ(u) − u)‖/‖D u‖ at the point.
+    pub newton_residual: f64,
+    /// λ range, rms, contact loss and dynamic factor of the orbit; λ min/max refined by a
+    /// parabola through the three samples around the extreme sample.
+    pub statistics: OrbitStatistics,
+    #[serde(skip)]
+    pub(crate) z: ExtVector,
+    #[serde(skip)]
+    pub(crate) tangent: ExtVector,
+}
+
+/// A continued branch.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Branch {
+    /// The branch id (0 for the branch started by [`continue_branch`]).
+    pub id: usize,
+    /// The parameter.
+    pub param: SweepParam,
+    /// n, mesh cycles.
+    pub period_mesh_cycles: usize,
+    /// The points in arclength order.
+    pub points: Vec<BranchPoint>,
+    /// The located bifurcation points in arclength order.
+    pub bifurcations: Vec<BifurcationPoint>,
+    /// Whether the branch reached an end of the interval (false: `max_points` was reached).
+    pub complete: bool,
+}
+
+/// The extended system of one branch: the model builder, the scales and the settings.
+pub(crate) struct Tracer<'a> {
+    params: &'a DynamicsParams,
+    table: &'a StiffnessTable,
+    source: &'a str,
+    param: SweepParam,
+    pub(crate) period: usize,
+    coords: RelativeCoordinates,
+    u_scale: f64,
+    p_scale: f64,
+    pub(crate) settings: ContinuationSettings,
+}
+
+impl Tracer<'_> {
+    fn model_at(&self, p: f64) -> Result<Model> {
+        Model::new(&self.param.apply(self.params, p)?, self.table, self.source)
+    }
+
+    pub(crate) fn param_of(&self, z: &ExtVector) -> f64 {
+        z[NREL] * self.p_scale
+    }
+
+    fn u_of(&self, z: &ExtVector) -> RelState {
+        RelState::from_fn(|i, _| z[i] * self.u_scale / self.coords.weight(i))
+    }
+
+    fn z_of(&self, u: &RelState, p: f64) -> ExtVector {
+        ExtVector::from_fn(|i, _| {
+            if i < NREL {
+                u[i] * self.coords.weight(i) / self.u_scale
+            } else {
+                p / self.p_scale
+            }
+        })
+    }
+
+    fn degenerate(&self, p: f64, what: String) -> DynamicsError {
+        DynamicsError::MonodromyDegenerate {
+            period: self.period,
+            what,
+            param: self.param.name().into(),
+            param_value: p,
+        }
+    }
+
+    /// The normalized residual and the Jacobian's first 10 rows, with Φ.
+    fn evaluate(&self, z: &ExtVector) -> Result<(SVector<f64, NREL>, ExtMatrix, RelMatrix)> {
+        let p = self.param_of(z);
+        let u = self.u_of(z);
+        let model = self.model_at(p)?;
+        let map = PoincareMap::new(&model, self.settings.map);
+        let (pu, phi) = map.map_with_jacobian(&u, self.period)?;
+        let h = 1e-5 * p.abs();
+        let plus =
+            PoincareMap::new(&self.model_at(p + h)?, self.settings.map).map(&u, self.period)?;
+        let minus =
+            PoincareMap::new(&self.model_at(p - h)?, self.settings.map).map(&u, self.period)?;
+        let d = |i: usize| self.coords.weight(i) / self.u_scale;
+        let f = SVector::<f64, NREL>::from_fn(|i, _| (pu[i] - u[i]) * d(i));
+        let mut jac = ExtMatrix::zeros();
+        for i in 0..NREL {
+            for j in 0..NREL {
+                let a = phi[(i, j)] - if i == j { 1.0 } else { 0.0 };
+                jac[(i, j)] = a * d(i) / d(j);
+            }
+            jac[(i, NREL)] = (plus[i] - minus[i]) / (2.0 * h) * d(i) * self.p_scale;
+        }
+        Ok((f, jac, phi))
+    }
+
+    /// Newton on G = 0 with the linear constraint cᵀ z = target from `guess`; the point with
+    /// its tangent (oriented along `orient`), or `None` if it does not converge.
+    pub(crate) fn correct(
+        &self,
+        guess: &ExtVector,
+        c: &ExtVector,
+        target: f64,
+        orient: &ExtVector,
+    ) -> Result<Option<(BranchPoint, usize)>> {
+        let mut z = *guess;
+        for it in 0..=self.settings.max_corrector_iterations {
+            let (f, mut jac, phi) = match self.evaluate(&z) {
+                Ok(v) => v,
+                Err(DynamicsError::ConfigOutOfRange { .. }) => return Ok(None),
+                Err(e @ DynamicsError::NonFiniteState { .. })
+                | Err(e @ DynamicsError::StepSizeTooSmall { .. }) => {
+                    if it == 0 {
+                        return Err(e);
+                    }
+                    return Ok(None);
+                }
+                Err(e) => return Err(e),
+            };
+            let size = z.rows(0, NREL).norm();
+            let rel = f.norm() / size;
+            if !rel.is_finite() {
+                return Ok(None);
+            }
+            let g_c = c.dot(&z) - target;
+            if rel <= self.settings.tolerance && g_c.abs() <= 1e-12 {
+                let point = self.finish(&z, &jac, &phi, orient, rel)?;
+                return Ok(Some((point, it)));
+            }
+            if it == self.settings.max_corrector_iterations {
+                break;
+            }
+            let mut rhs = ExtVector::zeros();
+            rhs.rows_mut(0, NREL).copy_from(&(-f));
+            rhs[NREL] = -g_c;
+            jac.set_row(NREL, &c.transpose());
+            let Some(dz) = jac.lu().solve(&rhs) else {
+                return Ok(None);
+            };
+            z += dz;
+        }
+        Ok(None)
+    }
+
+    /// The tangent, multipliers and statistics of a converged point.
+    fn finish(
+        &self,
+        z: &ExtVector,
+        jac: &ExtMatrix,
+        phi: &RelMatrix,
+        orient: &ExtVector,
+        residual: f64,
+    ) -> Result<BranchPoint> {
+        let p = self.param_of(z);
+        let mut a = *jac;
+        a.set_row(NREL, &orient.transpose());
+        let mut e = ExtVector::zeros();
+        e[NREL] = 1.0;
+        let t = a
+            .lu()
+            .solve(&e)
+            .ok_or_else(|| self.degenerate(p, "the extended Jacobian is singular".into()))?;
+        let t = t / t.norm();
+        let mu = multipliers(&self.coords.weighted(phi)).ok_or_else(|| {
+            self.degenerate(p, "the Schur iteration on Φ did not converge".into())
+        })?;
+        let m = max_abs(&mu);
+        let model = self.model_at(p)?;
+        let map = PoincareMap::new(&model, self.settings.map);
+        let state = self.coords.embed(&self.u_of(z));
+        let samples = map.sample(&state, self.period, self.settings.samples_per_period)?;
+        let mut statistics = orbit_statistics(&model, &samples)
+            .ok_or_else(|| self.degenerate(p, "the orbit has no samples".into()))?;
+        let (lo, hi) = refined_extrema(&samples);
+        statistics.lambda_min_m = lo;
+        statistics.lambda_max_m = hi;
+        Ok(BranchPoint {
+            param_value: p,
+            state,
+            max_abs_multiplier: m,
+            stable: m < 1.0,
+            multipliers: mu,
+            tangent_param: t[NREL],
+            newton_residual: residual,
+            statistics,
+            z: *z,
+            tangent: t,
+        })
+    }
+
+    /// The half backlash b of the model at `p`, m.
+    pub(crate) fn half_backlash_m(&self, p: f64) -> Result<f64> {
+        Ok(self.model_at(p)?.half_backlash_m)
+    }
+}
+
+/// λ min and max of uniform samples of whole periods of an orbit, each refined by the vertex
+/// of the parabola through the extreme sample and its two (cyclic) neighbours:
+/// y₀ − (y₊ − y₋)² / (8 (y₊ − 2y₀ + y₋)); error O(h³) against O(h²) for the bare sample.
+pub fn refined_extrema(samples: &[OrbitSample]) -> (f64, f64) {
+    let n = samples.len();
+    let y = |i: usize| samples[i % n].lambda_m;
+    let refine = |i: usize| {
+        let (ym, y0, yp) = (y(i + n - 1), y(i), y(i + 1));
+        let curv = yp - 2.0 * y0 + ym;
+        if curv == 0.0 || n < 3 {
+            y0
+        } else {
+            y0 - (yp - ym).powi(2) / (8.0 * curv)
+        }
+    };
+    let (mut imin, mut imax) = (0, 0);
+    for i in 0..n {
+        if y(i) < y(imin) {
+            imin = i;
+        }
+        if y(i) > y(imax) {
+            imax = i;
+        }
+    }
+    (refine(imin), refine(imax))
+}
+
+/// Continues the period-`period` orbit (n found from the simulated motion when `None`) in
+/// `param` from `from` to `to` (either order): the orbit is shot at `from` after
+/// `transient_periods` from rest, then traced by pseudo-arclength steps until it leaves the
+/// interval, with folds, period doublings, Neimark–Sacker points and grazings located.
+///
+/// # Errors
+/// [`DynamicsError::Setting`] for a bad interval or settings; the shooting errors at `from`;
+/// [`DynamicsError::MonodromyDegenerate`] if the step falls below `min_step` (naming the
+/// parameter value where the branch was lost).
+pub fn continue_branch(
+    params: &DynamicsParams,
+    table: &StiffnessTable,
+    source: &str,
+    param: SweepParam,
+    from: f64,
+    to: f64,
+    period: Option<usize>,
+    settings: &ContinuationSettings,
+) -> Result<Branch> {
+    check_settings(from, to, settings)?;
+    let model0 = Model::new(&param.apply(params, from)?, table, source)?;
+    let shooting = ShootingSettings {
+        map: settings.map,
+        transient_periods: settings.transient_periods,
+        tolerance: settings.tolerance,
+        ..ShootingSettings::default()
+    };
+    let orbit = find_periodic_orbit(&model0, &[0.0; NSTATE], period, &shooting)?;
+    let coords = RelativeCoordinates::new(&model0);
+    let tracer = Tracer {
+        params,
+        table,
+        source,
+        param,
+        period: orbit.period_mesh_cycles,
+        coords,
+        u_scale: coords.norm_m(&orbit.relative_state),
+        p_scale: from.abs(),
+        settings: *settings,
+    };
+    let dir = (to - from).signum();
+    let (lo, hi) = (from.min(to), from.max(to));
+    let z0 = tracer.z_of(&orbit.relative_state, from);
+    let mut e_s = ExtVector::zeros();
+    e_s[NREL] = 1.0;
+    let orient0 = e_s * dir;
+    let (first, _) = tracer
+        .correct(&z0, &e_s, z0[NREL], &orient0)?
+        .ok_or_else(|| tracer.degenerate(from, "the start orbit does not correct".into()))?;
+    let mut points = vec![first];
+    let mut bifurcations = Vec::new();
+    let mut ds = settings.initial_step;
+    let mut complete = false;
+    while points.len() < settings.max_points {
+        let last = points.last().expect("the branch has its start point");
+        let (z, t) = (last.z, last.tangent);
+        let pred = z + t * ds;
+        let p_pred = tracer.param_of(&pred);
+        let step = if p_pred > hi || p_pred < lo {
+            // The last step: onto the end of the interval it leaves through.
+            let end = if p_pred > hi { hi } else { lo };
+            let frac = (end / tracer.p_scale - z[NREL]) / (pred[NREL] - z[NREL]);
+            let guess = z + (pred - z) * frac;
+            tracer
+                .correct(&guess, &e_s, end / tracer.p_scale, &t)?
+                .map(|(pt, it)| (pt, it, true))
+        } else {
+            tracer
+                .correct(&pred, &t, t.dot(&pred), &t)?
+                .map(|(pt, it)| (pt, it, false))
+        };
+        let accepted = match step {
+            Some((pt, it, end)) if pt.tangent.dot(&t) >= 0.95 || ds <= settings.min_step => {
+                Some((pt, it, end))
+            }
+            _ => None,
+        };
+        let Some((pt, it, end)) = accepted else {
+            ds *= 0.5;
+            if ds < settings.min_step {
+                return Err(tracer.degenerate(
+                    tracer.param_of(&z),
+                    format!(
+                        "continuation lost the branch: the arclength step fell below {:.1e}",
+                        settings.min_step
+                    ),
+                ));
+            }
+            continue;
+        };
+        bifurcations.extend(locate_events(&tracer, last, &pt)?);
+        points.push(pt);
+        if end {
+            complete = true;
+            break;
+        }
+        if it <= 2 {
+            ds = (ds * 1.5).min(settings.max_step);
+        } else if it >= 5 {
+            ds = (ds * 0.5).max(settings.min_step);
+        }
+    }
+    Ok(Branch {
+        id: 0,
+        param,
+        period_mesh_cycles: tracer.period,
+        points,
+        bifurcations,
+        complete,
+    })
+}
+
+fn check_settings(from: f64, to: f64, s: &ContinuationSettings) -> Result<()> {
+    let bad = |name: &'static str, value: String, valid: &str| {
+        Err(DynamicsError::Setting {
+            name,
+            value,
+            valid: valid.into(),
+        })
+    };
+    if !(from.is_finite() && from > 0.0) {
+        return bad("from", from.to_string(), "a finite number > 0");
+    }
+    if !(to.is_finite() && to > 0.0 && to != from) {
+        return bad("to", to.to_string(), "a finite number > 0, other than from");
+    }
+    if !(s.min_step > 0.0 && s.min_step <= s.initial_step && s.initial_step <= s.max_step) {
+        return bad(
+            "initial_step",
+            s.initial_step.to_string(),
+            "0 < min_step ≤ initial_step ≤ max_step",
+        );
+    }
+    if s.samples_per_period < 16 {
+        return bad(
+            "samples_per_period",
+            s.samples_per_period.to_string(),
+            "an integer ≥ 16",
+        );
+    }
+    if s.max_points < 2 {
+        return bad("max_points", s.max_points.to_string(), "an integer ≥ 2");
+    }
+    Ok(())
+}
