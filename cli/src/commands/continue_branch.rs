@@ -61,6 +61,17 @@ pub fn run(args: ContinueArgs) -> Result<()> {
         ParamArg::SpeedRpm => SweepParam::SpeedRpm,
         ParamArg::PinionSupportStiffness => SweepParam::PinionSupportStiffness,
     };
+    for (flag, v) in [("--from", args.from), ("--to", args.to)] {
+        if !(v.is_finite() && v > 0.0) {
+            anyhow::bail!("{flag} = {v} is out of range: a finite number > 0");
+        }
+    }
+    if args.from == args.to {
+        anyhow::bail!(
+            "--from = --to = {}: the interval is empty; give two different values",
+            args.to
+        );
+    }
     if args.period == Some(0) {
         anyhow::bail!("--period = 0 is out of range: an integer ≥ 1");
     }
