@@ -102,8 +102,8 @@ fn continue_writes_the_branch_its_bifurcation_points_and_the_plot() {
         let v = num(p, 1);
         let below = rows
             .iter()
-            .filter(|r| num(r, 0) < v)
-            .last()
+            .rev()
+            .find(|r| num(r, 0) < v)
             .expect("row below");
         let above = rows.iter().find(|r| num(r, 0) > v).expect("row above");
         if p[0] == "grazing" {

@@ -331,6 +331,19 @@ pub fn refined_extrema(samples: &[OrbitSample]) -> (f64, f64) {
     (refine(imin), refine(imax))
 }
 
+/// What to continue: the parameter, the interval and the orbit's period.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ContinuationSpec {
+    /// The parameter.
+    pub param: SweepParam,
+    /// Start value (the orbit is shot there).
+    pub from: f64,
+    /// End value (either side of `from`).
+    pub to: f64,
+    /// n, mesh cycles; `None`: read from the simulated Poincaré points.
+    pub period: Option<usize>,
+}
+
 /// Continues the period-`period` orbit (n found from the simulated motion when `None`) in
 /// `param` from `from` to `to` (either order): the orbit is shot at `from` after
 /// `transient_periods` from rest, then traced by pseudo-arclength steps until it leaves the
@@ -344,12 +357,15 @@ pub fn continue_branch(
     params: &DynamicsParams,
     table: &StiffnessTable,
     source: &str,
-    param: SweepParam,
-    from: f64,
-    to: f64,
-    period: Option<usize>,
+    spec: &ContinuationSpec,
     settings: &ContinuationSettings,
 ) -> Result<Branch> {
+    let ContinuationSpec {
+        param,
+        from,
+        to,
+        period,
+    } = *spec;
     check_settings(from, to, settings)?;
     let model0 = Model::new(&param.apply(params, from)?, table, source)?;
     let shooting = ShootingSettings {

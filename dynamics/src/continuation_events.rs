@@ -136,7 +136,7 @@ pub(crate) fn locate_events(
     let (fa, fb) = (tests(a, half_b), tests(b, half_b));
     let mut out = Vec::new();
     for k in 0..TESTS.len() {
-        if !(fa[k] * fb[k] < 0.0) {
+        if fa[k] * fb[k] >= 0.0 || fa[k].is_nan() || fb[k].is_nan() {
             continue;
         }
         if let Some(found) = locate(tr, a, b, k, fa[k], fb[k], half_b)? {

@@ -97,7 +97,9 @@ pub mod variational;
 
 pub use bifurcation::{run_sweep, Shard, SweepParam, SweepPoint, SweepSpec};
 pub use classify::{classify, classify_run, Classification, ClassifySettings, Motion};
-pub use continuation::{continue_branch, Branch, BranchPoint, ContinuationSettings};
+pub use continuation::{
+    continue_branch, Branch, BranchPoint, ContinuationSettings, ContinuationSpec,
+};
 pub use continuation_events::{BifurcationKind, BifurcationPoint};
 pub use error::{DynamicsError, Result, RowLocation};
 pub use floquet::Multiplier;

@@ -8,9 +8,9 @@ use std::path::Path;
 use std::sync::Mutex;
 
 use dynamics::{
-    continue_branch, run_sweep, shoot, BifurcationKind, Branch, ContinuationSettings, Integrator,
-    IntegratorSettings, MapSettings, Model, Motion, PoincareMap, RelativeCoordinates,
-    ShootingSettings, StiffnessTable, SweepParam, SweepSpec,
+    continue_branch, run_sweep, shoot, BifurcationKind, Branch, ContinuationSettings,
+    ContinuationSpec, Integrator, IntegratorSettings, MapSettings, Model, Motion, PoincareMap,
+    RelativeCoordinates, ShootingSettings, StiffnessTable, SweepParam, SweepSpec,
 };
 
 const TABLE: &str = "../examples/seed-helicopter-stiffness-synthetic.csv";
@@ -33,10 +33,12 @@ fn continue_speed(from: f64, to: f64) -> Branch {
         &seed_params(),
         &table(),
         TABLE,
-        SweepParam::SpeedRpm,
-        from,
-        to,
-        Some(1),
+        &ContinuationSpec {
+            param: SweepParam::SpeedRpm,
+            from,
+            to,
+            period: Some(1),
+        },
         &ContinuationSettings::default(),
     )
     .expect("the branch continues")

@@ -13,7 +13,9 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use dynamics::{continue_branch, Branch, ContinuationSettings, MapSettings, SweepParam};
+use dynamics::{
+    continue_branch, Branch, ContinuationSettings, ContinuationSpec, MapSettings, SweepParam,
+};
 
 use super::bifurcation::ParamArg;
 use super::dynamics::load_inputs;
@@ -102,10 +104,12 @@ pub fn run(args: ContinueArgs) -> Result<()> {
         &params,
         &table,
         &source,
-        param,
-        args.from,
-        args.to,
-        args.period,
+        &ContinuationSpec {
+            param,
+            from: args.from,
+            to: args.to,
+            period: args.period,
+        },
         &settings,
     )
     .with_context(|| {
@@ -213,7 +217,7 @@ fn write_files(args: &ContinueArgs, branch: &Branch) -> Result<()> {
 }
 
 /// λ_max and λ_min over the parameter; each stable run of points a solid line, each unstable
-/// run dots; the bifurcation points as large dots; ±b as lines.
+/// run dots; the bifurcation points as large dots; ±b as grey lines.
 fn plot(args: &ContinueArgs, branch: &Branch, b_um: f64) -> Result<()> {
     let um = 1e6;
     let mut fig = Figure::new(
@@ -228,21 +232,35 @@ fn plot(args: &ContinueArgs, branch: &Branch, b_um: f64) -> Result<()> {
             _ => runs.push((p.stable, vec![i])),
         }
     }
+    let (x0, x1) = branch
+        .points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.param_value), b.max(p.param_value))
+        });
+    // plot.rs draws every other line series dashed; each stable λ_max and λ_min line is
+    // followed by a ±b segment over its range, so the stable lines are the solid ones.
     let (mut stable_seen, mut unstable_seen) = (false, false);
     for (stable, idx) in &runs {
-        for (which, pick) in [(0, true), (1, false)] {
+        let xs = idx.iter().map(|&i| branch.points[i].param_value);
+        let (r0, r1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+        for (pick_max, sign) in [(true, 1.0), (false, -1.0)] {
             let pts: Vec<(f64, f64)> = idx
                 .iter()
                 .map(|&i| {
                     let p = &branch.points[i];
                     let s = &p.statistics;
-                    (
-                        p.param_value,
-                        um * if pick { s.lambda_max_m } else { s.lambda_min_m },
-                    )
+                    let lam = if pick_max {
+                        s.lambda_max_m
+                    } else {
+                        s.lambda_min_m
+                    };
+                    (p.param_value, um * lam)
                 })
                 .collect();
-            let first = which == 0
+            let first = pick_max
                 && if *stable {
                     !stable_seen
                 } else {
@@ -255,6 +273,14 @@ fn plot(args: &ContinueArgs, branch: &Branch, b_um: f64) -> Result<()> {
                 mark: if *stable { Mark::Line } else { Mark::Dots(2) },
                 color: if *stable { 0 } else { 3 },
             });
+            if *stable {
+                fig = fig.series(Series {
+                    label: None,
+                    points: vec![(r0, sign * b_um), (r1, sign * b_um)],
+                    mark: Mark::Line,
+                    color: 7,
+                });
+            }
         }
         if *stable {
             stable_seen = true;
@@ -262,15 +288,9 @@ fn plot(args: &ContinueArgs, branch: &Branch, b_um: f64) -> Result<()> {
             unstable_seen = true;
         }
     }
-    let (x0, x1) = branch
-        .points
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-            (a.min(p.param_value), b.max(p.param_value))
-        });
-    for (sign, label) in [(1.0, "+b"), (-1.0, "−b")] {
+    for (sign, label) in [(1.0, "±b"), (-1.0, "")] {
         fig = fig.series(Series {
-            label: Some(label.into()),
+            label: (!label.is_empty()).then(|| label.into()),
             points: vec![(x0, sign * b_um), (x1, sign * b_um)],
             mark: Mark::Line,
             color: 7,
