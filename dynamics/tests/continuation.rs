@@ -199,3 +199,52 @@ fn grazing_touches_the_backlash_and_neimark_sacker_pairs_sit_on_the_unit_circle(
         lambda_min - b
     );
 }
+
+/// Between 5050 and 5150 rpm the P1 branch folds twice (an S: the jump and hysteresis of a
+/// backlash gear) near 5085 and 5095 rpm.
+#[test]
+fn folds_have_a_vertical_tangent_and_a_multiplier_plus_one() {
+    let branch = continue_speed(5050.0, 5150.0);
+    assert!(branch.complete);
+    let folds: Vec<_> = branch
+        .bifurcations
+        .iter()
+        .filter(|b| b.kind == BifurcationKind::Fold)
+        .collect();
+    assert_eq!(folds.len(), 2, "{:?}", branch.bifurcations);
+    for f in &folds {
+        let plus_one = f
+            .point
+            .multipliers
+            .iter()
+            .map(|m| (m.re - 1.0).hypot(m.im))
+            .fold(f64::INFINITY, f64::min);
+        eprintln!(
+            "fold at {} rpm: t_s = {:.2e}, min |μ − 1| = {plus_one:.2e}, bracket {:.2e} rpm",
+            f.param_value, f.point.tangent_param, f.bracket
+        );
+        // The tangent's parameter component is the located zero (the σ-bracket of 1e-7 on a
+        // component that turns O(1) per unit arclength); the multiplier +1 comes from Φ alone,
+        // an independent witness of the same fold, to the 1e-4 of the other tests.
+        assert!(
+            f.point.tangent_param.abs() <= 1e-5,
+            "t_s = {}",
+            f.point.tangent_param
+        );
+        assert!(plus_one <= 1e-4, "min |μ − 1| = {plus_one}");
+        assert!(f.bracket <= 1e-6 * f.param_value);
+    }
+    // The branch passes the upper fold going up, comes back below the lower one and goes on:
+    // the speeds between the folds are covered three times.
+    let (lo, hi) = (
+        folds[0].param_value.min(folds[1].param_value),
+        folds[0].param_value.max(folds[1].param_value),
+    );
+    let mid = 0.5 * (lo + hi);
+    let crossings = branch
+        .points
+        .windows(2)
+        .filter(|w| (w[0].param_value - mid) * (w[1].param_value - mid) < 0.0)
+        .count();
+    assert_eq!(crossings, 3);
+}
