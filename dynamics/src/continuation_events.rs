@@ -16,7 +16,8 @@
 //! also vanishes at a neutral saddle (two real multipliers with μᵢμⱼ = 1); such a zero is
 //! not a Neimark–Sacker point and is not reported (the located pair must be complex). The
 //! iteration stops when the σ-bracket is below `location_tolerance` (|Δp|/P ≤ |Δσ|, so the
-//! parameter is located to that relative accuracy) or ψ = 0 exactly.
+//! parameter is located to that relative accuracy) or ψ = 0 exactly; if a corrector fails
+//! inside the bracket the point is reported with the bracket reached, in its `bracket` field.
 //!
 //! References: Yu. A. Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd ed., Springer
 //! 2004, §10.2–10.3 (test functions, the bialternate product); M. Dowell, P. Jarratt, "A
@@ -139,21 +140,21 @@ pub(crate) fn locate_events(
         if fa[k] * fb[k] >= 0.0 || fa[k].is_nan() || fb[k].is_nan() {
             continue;
         }
-        if let Some(found) = locate(tr, a, b, k, fa[k], fb[k], half_b)? {
-            if found.kind == BifurcationKind::NeimarkSacker
-                && !crossing_pair_is_complex(&found.point.multipliers)
-            {
-                continue;
-            }
-            out.push((found.point.z[NEXT - 1], found));
+        let found = locate(tr, a, b, k, fa[k], fb[k], half_b)?;
+        if found.kind == BifurcationKind::NeimarkSacker
+            && !crossing_pair_is_complex(&found.point.multipliers)
+        {
+            continue;
         }
+        out.push((found.point.z[NEXT - 1], found));
     }
     let dir = (b.z[NEXT - 1] - a.z[NEXT - 1]).signum();
     out.sort_by(|x, y| (dir * x.0).total_cmp(&(dir * y.0)));
     Ok(out.into_iter().map(|(_, f)| f).collect())
 }
 
-/// The Illinois iteration on σ for test function `k`; `None` if a corrector fails.
+/// The Illinois iteration on σ for test function `k` (stopped early, with its wider bracket,
+/// if a corrector fails inside the bracket).
 fn locate(
     tr: &Tracer<'_>,
     a: &BranchPoint,
@@ -162,7 +163,7 @@ fn locate(
     fa: f64,
     fb: f64,
     half_b: f64,
-) -> Result<Option<BifurcationPoint>> {
+) -> Result<BifurcationPoint> {
     let t = a.tangent;
     let sigma_b = t.dot(&(b.z - a.z));
     let (mut s0, mut f0, mut s1, mut f1) = (0.0, fa, sigma_b, fb);
@@ -180,7 +181,9 @@ fn locate(
         }
         let guess = a.z + (b.z - a.z) * (s / sigma_b);
         let Some((pt, _)) = tr.correct(&guess, &t, t.dot(&a.z) + s, &t)? else {
-            return Ok(None);
+            // The corrector failed inside the bracket: the point is reported with the
+            // bracket reached so far (the `bracket` field says how well it is located).
+            break;
         };
         let f = tests(&pt, half_b)[k];
         best = (pt, f);
@@ -207,12 +210,12 @@ fn locate(
     }
     let (kind, detail) = TESTS[k];
     let (point, test_value) = best;
-    Ok(Some(BifurcationPoint {
+    Ok(BifurcationPoint {
         kind,
         detail,
         param_value: point.param_value,
         test_value,
         bracket: (s1 - s0).abs() * tr.param_of(&a.z).abs() / a.z[NEXT - 1].abs(),
         point,
-    }))
+    })
 }
