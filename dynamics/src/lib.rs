@@ -4,7 +4,7 @@
 //! backlash, time-varying mesh stiffness k_m(t) from a table and static transmission error
 //! e(t), integrated over many mesh periods; its Poincaré section, spectrum, largest Lyapunov
 //! exponent, motion class, and sweeps over speed or pinion support stiffness. The model is the
-//! contract `shared/spec/dynamics.md`.
+//! contract `docs/dynamics-model.md`.
 //!
 //! | type / function | what it is |
 //! |---|---|

@@ -1,4 +1,4 @@
-//! The 6-DOF translational–torsional–axial face-gear model of `shared/spec/dynamics.md`: pure
+//! The 6-DOF translational–torsional–axial face-gear model of `docs/dynamics-model.md`: pure
 //! data built from [`DynamicsParams`] and a [`StiffnessTable`], and its right-hand side.
 //!
 //! ```text

@@ -1,5 +1,5 @@
 //! The validated inputs of the 6-DOF model, read from the `[pinion]`, `[operating]` and
-//! `[dynamics]` sections of a facegear TOML configuration (`shared/spec/dynamics.md`).
+//! `[dynamics]` sections of a facegear TOML configuration (`docs/dynamics-model.md`).
 //!
 //! Every key is SI with its unit in its name; the one angle a user types, `mesh_angle_deg`, is
 //! converted to radians at once. A missing key, a value that is not a number, a non-positive

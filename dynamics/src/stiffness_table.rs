@@ -1,5 +1,5 @@
 //! The mesh-stiffness table: the file that hands the FE (or a paper's digitized curve) to the
-//! dynamics, in the format of `shared/spec/dynamics.md`.
+//! dynamics, in the format of `docs/dynamics-model.md`.
 //!
 //! ```text
 //! # source: facegear stiffness 0.1.0 …          ← metadata lines `# key: value`, kept in order

@@ -1,5 +1,5 @@
 //! The mesh stiffness k_m(t) of a spur pair by contact analysis at N positions over one mesh
-//! cycle, and the stiffness table of `shared/spec/dynamics.md` that carries it.
+//! cycle, and the stiffness table of `docs/dynamics-model.md` that carries it.
 //!
 //! At each position φ₁ = m·(2π/N₁)/N (m = 0..N, pinion turned counter-clockwise, driving with
 //! its left flank; the gear held at φ₂ = φ₁·N₁/N₂):

@@ -39,7 +39,7 @@ fn radii_centre_distance_and_contact_ratio_of_the_iso_case() {
         0.130,
         max_relative = 1e-12
     );
-    // shared/reference/README.md quotes ε_α = 1.663 (three decimals) for this pair.
+    // ISO 6336-1 gives ε_α = 1.663 (three decimals) for this pair (data/reference/iso6336_spur_validation.csv).
     let eps = pair.contact_ratio().unwrap();
     assert!((eps - 1.663).abs() < 5e-4, "contact ratio {eps}");
 }

@@ -1,5 +1,5 @@
 //! `facegear stiffness`: the mesh stiffness k_m(t) of a design by contact analysis at N mesh
-//! positions, written as the stiffness table of `shared/spec/dynamics.md`, with plots.
+//! positions, written as the stiffness table of `docs/dynamics-model.md`, with plots.
 //!
 //! `--method fe` (spur pairs): the FE compliance of both bodies is computed once (mesh, sparse
 //! Cholesky, compliance at the flank patches) and the contact solved exactly at every position

@@ -6,7 +6,7 @@
 //! - The face width is cut into `slices` thin slices normal to the pinion axis (the pinion's
 //!   transverse planes), of width w. In the section at face-gear radius u the face gear acts
 //!   locally like a rack of pressure angle α_u = acos(r_bs·N2/(Ns·u)) = acos(u_min/u), with
-//!   u_min = [`FaceGearDrive::min_u_s_m`] (`shared/spec/geometry.md`).
+//!   u_min = [`FaceGearDrive::min_u_s_m`] (`docs/geometry-conventions.md`).
 //! - Each slice of a tooth pair is a spur pair of width w in series: the pinion tooth of
 //!   [`super::spur::SpurTooth`] (bending, shear, compression on the involute, Sainsot's fillet
 //!   foundation with the pinion's bore), the face-gear tooth as a straight-flanked rack tooth
@@ -27,7 +27,7 @@
 //! - Under the normal load F = T_p/r_b1 the pinion turns until the approach δ (along the
 //!   normal, δ = r_b1·Δθ) satisfies Σ_slices w·k′_j·max(0, δ − g_j) = F (exact for the
 //!   piecewise-linear springs); the mesh stiffness is the secant k_m = F/δ, the definition of
-//!   `shared/spec/dynamics.md`. It depends on the load: a point contact has no stiffness at
+//!   `docs/dynamics-model.md`. It depends on the load: a point contact has no stiffness at
 //!   zero load, so the torque must be positive.
 
 use super::spur::SpurTooth;

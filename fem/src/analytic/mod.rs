@@ -10,7 +10,7 @@
 //! # Conventions
 //!
 //! SI units. k_m is the normal contact force over the normal approach of the flanks (along the
-//! line of action), as in `shared/spec/dynamics.md`; a table is written with
+//! line of action), as in `docs/dynamics-model.md`; a table is written with
 //! [`dynamics::StiffnessTable`].
 //!
 //! # References
