@@ -131,6 +131,9 @@ fn interval_rows(intervals: &[RegimeInterval], scale: f64, digits: usize) -> Vec
         .collect()
 }
 
+/// A page link: (relative path, caption or description).
+type Link = (String, String);
+
 /// Runs the command.
 ///
 /// # Errors
@@ -294,7 +297,7 @@ pub fn run(mut args: RunArgs) -> Result<()> {
         StiffnessMethod::Analytic => "analytic slices",
     };
     // The plots of a stage folder with their captions in words, and its data files.
-    let listing = |dir: &str| -> (Vec<(String, String)>, Vec<(String, String)>) {
+    let listing = |dir: &str| -> (Vec<Link>, Vec<Link>) {
         let mut paths: Vec<PathBuf> = std::fs::read_dir(out.join(dir))
             .map(|rd| rd.filter_map(|e| e.ok()).map(|e| e.path()).collect())
             .unwrap_or_default();
