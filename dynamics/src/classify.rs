@@ -1,5 +1,5 @@
 //! Motion classification from the Poincaré points, the largest Lyapunov exponent and the
-//! 0–1 test for chaos (`docs/dynamics-model.md`, [`crate::zero_one_test`]):
+//! 0–1 test for chaos (`docs/dynamics-model.md`, [`crate::zero_one_test()`]):
 //!
 //! - `P<n>`: the points repeat with period n ≤ 32: max_k ‖x_{k+n} − x_k‖ ≤ τ, the smallest such
 //!   n is reported (so the n points are the n clusters, each of spread ≤ τ), with
