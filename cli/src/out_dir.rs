@@ -13,7 +13,6 @@
 //! as held and the message says which file to delete once no run is left.
 
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
@@ -99,6 +98,15 @@ fn start_ticks(pid: u32) -> Option<u64> {
     rest.split_whitespace().nth(19)?.parse().ok()
 }
 
+/// The lock's text staged under a name of this process; removed on every return.
+struct Staged(PathBuf);
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        let _ = fs::remove_file(&self.0);
+    }
+}
+
 impl OutDirLock {
     /// Creates `dir` (and its parents) and takes its lock.
     ///
@@ -110,17 +118,17 @@ impl OutDirLock {
         let path = dir.join(LOCK_FILE);
         let me = Owner::me();
         let text = me.to_text();
+        // The lock appears complete or not at all: its text is written to a file of this
+        // process first and then hard-linked to the lock's name, which fails when the name
+        // exists (so a second run never reads a lock that is still being written).
+        let staged = Staged(dir.join(format!(".facegear.lock.{}.staged", std::process::id())));
+        fs::write(&staged.0, text.as_bytes())
+            .and_then(|_| fs::File::open(&staged.0).and_then(|f| f.sync_all()))
+            .with_context(|| format!("writing the lock {}", staged.0.display()))?;
         // Two rounds: the second follows the removal of a stale lock.
         for _ in 0..2 {
-            match fs::OpenOptions::new()
-                .write(true)
-                .create_new(true)
-                .open(&path)
-            {
-                Ok(mut f) => {
-                    f.write_all(text.as_bytes())
-                        .and_then(|_| f.sync_all())
-                        .with_context(|| format!("writing the lock {}", path.display()))?;
+            match fs::hard_link(&staged.0, &path) {
+                Ok(()) => {
                     remove_stale_temporaries(dir);
                     return Ok(OutDirLock { path, text });
                 }
