@@ -20,21 +20,31 @@
 //!   classic slicing (Winkler) approximation: it ignores the spreading of a load band through
 //!   the tooth along the face width, which makes a narrow band too compliant.
 //! - Contact: the unloaded separation of each slice is the geometry's gap
-//!   ([`FaceGearDrive::gap_m`], along the pinion's normal) minimised over the pinion's roll in
-//!   that slice, for each tooth pair in engagement (the geometry's engagement interval), with
-//!   the mesh held where the first pair touches (the geometry's TCA rule). The float and the
-//!   other misalignments of the design move the contact through that gap field.
+//!   ([`FaceGearDrive::gap_m`], along the pinion's normal) minimised over the pinion's whole
+//!   active profile in that slice (so the pinion's tip edge is seen), or the face gear's top
+//!   edge against the pinion flank where that is closer ([`super::slice_springs`]), with the
+//!   mesh held where the first pair inside the engagement interval touches (the geometry's TCA
+//!   rule). The float and the other misalignments of the design move the contact through that
+//!   gap field.
+//! - The pairs that can bear are decided by the loaded approach, not by the theoretical
+//!   engagement interval: the pairs of the interval and one more on each side are candidates,
+//!   and while the outermost pair on a side has a slice whose gap is below the approach δ the
+//!   next pair on that side joins (the extended tooth contact of loaded teeth: the pair entering
+//!   early at the pinion tip, the pair leaving late at the face gear's top edge). The considered
+//!   pairs end on each side with a pair that cannot touch, so the solve is exact for the model.
 //! - Under the normal load F = T_p/r_b1 the pinion turns until the approach δ (along the
 //!   normal, δ = r_b1·Δθ) satisfies Σ_slices w·k′_j·max(0, δ − g_j) = F (exact for the
 //!   piecewise-linear springs); the mesh stiffness is the secant k_m = F/δ, the definition of
 //!   `docs/dynamics-model.md`. It depends on the load: a point contact has no stiffness at
 //!   zero load, so the torque must be positive.
 
+use super::slice_springs::{solve_approach, Slice, SliceModel, Spring, Touch};
 use super::spur::SpurTooth;
-use super::tooth_beam::{hertz_compliance_m_per_n, BeamLoad, Elastic, ToothBeam};
+use super::tooth_beam::{Elastic, ToothBeam};
 use crate::error::FemError;
 use geometry::{FaceGearDrive, ToothSide};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 /// Options of the sliced face-gear stiffness.
@@ -81,6 +91,11 @@ pub struct FaceMeshStiffness {
     pub loaded_width_m: Vec<f64>,
     /// Largest slice line-contact Hertz pressure, Pa.
     pub max_contact_pressure_pa: Vec<f64>,
+    /// Per position, the fraction of the normal force on each bearing pair (pinion tooth k at
+    /// φ₁ + k·2π/N₁: k = −1 is the next pair to enter, k = 0 entered at phase 0).
+    pub load_share: Vec<Vec<(i32, f64)>>,
+    /// Per position, the fraction of the normal force carried at the face gear's top edge.
+    pub face_top_edge_share: Vec<f64>,
     /// Engagement of one pair over the angular pitch (the geometry's contact ratio).
     pub contact_ratio: f64,
     /// Mean of k_m over the cycle, N/m.
@@ -89,14 +104,6 @@ pub struct FaceMeshStiffness {
     pub float_offset_m: f64,
     /// Slice width w, m.
     pub slice_width_m: f64,
-}
-
-struct Slice {
-    pinion_axial_m: f64,
-    face_radius_m: f64,
-    rack_beam: ToothBeam,
-    rack_root_z_m: f64,
-    rack_pressure_angle_rad: f64,
 }
 
 /// The analytic mesh stiffness of a face-gear drive by slicing (the entry point of
@@ -185,14 +192,13 @@ pub fn face_gear_mesh_stiffness(
             },
             rack_root_z_m: z_root,
             rack_pressure_angle_rad: alpha_u,
+            top_edge_s2_m: drive.face_top_edge_point_m(side, u).ok(),
         });
     }
     let tooth = SpurTooth::new(pinion, options.pinion_bore_ratio)?;
     let (a, b) = drive.engagement_interval(side)?;
     let contact_ratio = (b - a) / pitch1;
     let kmax = contact_ratio.ceil() as i32 + 1;
-    let t_lo = pinion.form_roll_rad();
-    let t_hi = pinion.tip_roll_rad();
     let force = options.pinion_torque_n_m / rb1;
     let e_star = e / (2.0 * (1.0 - nu * nu));
 
@@ -204,15 +210,30 @@ pub fn face_gear_mesh_stiffness(
         load_centre_radius_m: Vec::new(),
         loaded_width_m: Vec::new(),
         max_contact_pressure_pa: Vec::new(),
+        load_share: Vec::new(),
+        face_top_edge_share: Vec::new(),
         contact_ratio,
         mean_n_per_m: 0.0,
         float_offset_m: drive.misalignment.float_offset_m,
         slice_width_m: w,
     };
+    let model = SliceModel {
+        drive,
+        side,
+        slices: &slices,
+        tooth: &tooth,
+        elastic,
+        roll_range_rad: (pinion.form_roll_rad(), pinion.tip_roll_rad()),
+        half_face_m: half_b,
+    };
+    // A pair further than this from the engagement interval, in pitches, bearing means the
+    // gaps are wrong (no loaded deflection reaches a pitch): refuse rather than widen forever.
+    let max_extra_pairs = 3;
     for i in 0..options.positions {
         let phase = i as f64 / options.positions as f64;
         let phi1 = a + phase * pitch1;
-        // Active pairs and the mesh's face-gear angle (first pair to touch).
+        // The mesh's face-gear angle: the first pair to touch among the pairs inside the
+        // engagement interval (the geometry's TCA rule).
         let mut active = Vec::new();
         for k in 0..=kmax {
             let phi1k = phi1 + pitch1 * f64::from(k);
@@ -222,11 +243,11 @@ pub fn face_gear_mesh_stiffness(
             let Ok(c) = drive.solve_contact(side, phi1k, None, None) else {
                 continue;
             };
-            active.push((k, phi1k, c.phi2_rad - 2.0 * PI * f64::from(k) / n2));
+            active.push((k, c.phi2_rad - 2.0 * PI * f64::from(k) / n2));
         }
         let phi2_mesh = match side {
-            ToothSide::Right => active.iter().map(|p| p.2).fold(f64::INFINITY, f64::min),
-            ToothSide::Left => active.iter().map(|p| p.2).fold(f64::NEG_INFINITY, f64::max),
+            ToothSide::Right => active.iter().map(|p| p.1).fold(f64::INFINITY, f64::min),
+            ToothSide::Left => active.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max),
         };
         if active.is_empty() || !phi2_mesh.is_finite() {
             return Err(FemError::Degenerate {
@@ -234,70 +255,78 @@ pub fn face_gear_mesh_stiffness(
                 value: phi1,
             });
         }
-        // Springs: (gap, stiffness, pair, slice, pinion roll).
-        let mut springs: Vec<(f64, f64, i32, usize, f64)> = Vec::new();
-        for &(k, phi1k, _) in &active {
+        // The candidate pairs: those of the engagement interval and one more on each side; while
+        // the outermost pair on a side bears (gap below the loaded approach), the next one joins.
+        let pair_springs = |k: i32| {
+            let phi1k = phi1 + pitch1 * f64::from(k);
             let phi2k = phi2_mesh + 2.0 * PI * f64::from(k) / n2;
-            for (j, s) in slices.iter().enumerate() {
-                let gap = |t: f64| -> Option<f64> {
-                    drive
-                        .gap_m(side, 0, 0, phi1k, phi2k, s.pinion_axial_m, t)
-                        .ok()
-                        .flatten()
-                };
-                let Some((t_best, g_best)) = minimise(gap, t_lo, t_hi) else {
-                    continue;
-                };
-                // Compliance of this slice of the pair at the contact point.
-                let r1 = rb1 * (1.0 + t_best * t_best).sqrt();
-                let (p_beam, p_fillet) = tooth.compliance(r1, &elastic, &elastic, true);
-                let (p_point, _) = drive.pinion_point_f(side, phi1k, s.pinion_axial_m, t_best);
-                let xc = (p_point.z - s.rack_root_z_m)
-                    .clamp(0.0, s.rack_beam.x_m[s.rack_beam.x_m.len() - 1]);
-                let rack = s.rack_beam.compliance(
-                    &BeamLoad {
-                        x_contact_m: xc,
-                        half_thickness_contact_m: s.rack_beam.half_thickness_at(xc),
-                        load_angle_rad: s.rack_pressure_angle_rad,
-                    },
-                    &elastic,
-                );
-                let c = hertz_compliance_m_per_n(&elastic)
-                    + p_beam.total_m_per_n()
-                    + p_fillet
-                    + rack.total_m_per_n();
-                springs.push((g_best.max(0.0), 1.0 / c, k, j, t_best));
+            model.pair_springs(k, phi1k, phi2k)
+        };
+        let k_first = active.iter().map(|p| p.0).min().unwrap_or(0);
+        let k_last = active.iter().map(|p| p.0).max().unwrap_or(0);
+        let (mut k_lo, mut k_hi) = (k_first - 1, k_last + 1);
+        let mut springs: Vec<Spring> = (k_lo..=k_hi).flat_map(pair_springs).collect();
+        let delta = loop {
+            if springs.is_empty() {
+                return Err(FemError::Degenerate {
+                    what: format!("no slice in contact at mesh phase {phase}"),
+                    value: phi1,
+                });
             }
-        }
-        if springs.is_empty() {
-            return Err(FemError::Degenerate {
-                what: format!("no slice in contact at mesh phase {phase}"),
-                value: phi1,
-            });
-        }
-        let delta = solve_approach(&mut springs, force);
-        let mut pairs = std::collections::BTreeSet::new();
+            let delta = solve_approach(&mut springs, force);
+            let bears = |k: i32| springs.iter().any(|s| s.pair == k && s.gap_m < delta);
+            let (grow_lo, grow_hi) = (bears(k_lo), bears(k_hi));
+            if !grow_lo && !grow_hi {
+                break delta;
+            }
+            if k_first - k_lo >= max_extra_pairs || k_hi - k_last >= max_extra_pairs {
+                return Err(FemError::Degenerate {
+                    what: format!(
+                        "at mesh phase {phase} a tooth pair {max_extra_pairs} pitches outside the \
+                         engagement interval bears (the gaps do not open with the distance \
+                         from the engagement)"
+                    ),
+                    value: delta,
+                });
+            }
+            if grow_lo {
+                k_lo -= 1;
+                springs.extend(pair_springs(k_lo));
+            }
+            if grow_hi {
+                k_hi += 1;
+                springs.extend(pair_springs(k_hi));
+            }
+        };
+        let mut pair_force: BTreeMap<i32, f64> = BTreeMap::new();
         let (mut fsum, mut frad, mut rmin, mut rmax, mut pmax) =
             (0.0, 0.0, f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
-        for &(g, ks, k, j, t) in &springs {
-            let fj = ks * (delta - g).max(0.0);
+        let mut edge_force = 0.0;
+        for s in &springs {
+            let fj = s.stiffness_n_per_m * (delta - s.gap_m).max(0.0);
             if fj <= 0.0 {
                 continue;
             }
-            pairs.insert(k);
-            let u = slices[j].face_radius_m;
+            *pair_force.entry(s.pair).or_insert(0.0) += fj;
+            if s.touch == Touch::FaceTopEdge {
+                edge_force += fj;
+            }
+            let u = slices[s.slice].face_radius_m;
             fsum += fj;
             frad += fj * u;
             rmin = rmin.min(u - 0.5 * w);
             rmax = rmax.max(u + 0.5 * w);
             // Line contact of the pinion (radius of curvature r_b1·t) on the flat rack flank.
-            let rho = (rb1 * t).max(1e-6);
+            let rho = (rb1 * s.roll_rad).max(1e-6);
             pmax = pmax.max((fj / w * e_star / (PI * rho)).sqrt());
         }
         out.mesh_phase.push(phase);
         out.k_mesh_n_per_m.push(force / delta);
         out.approach_m.push(delta);
-        out.pairs_in_contact.push(pairs.len() as u32);
+        out.pairs_in_contact.push(pair_force.len() as u32);
+        out.load_share
+            .push(pair_force.iter().map(|(&k, &f)| (k, f / fsum)).collect());
+        out.face_top_edge_share.push(edge_force / fsum);
         out.load_centre_radius_m.push(frad / fsum);
         out.loaded_width_m.push(rmax - rmin);
         out.max_contact_pressure_pa.push(pmax);
@@ -306,74 +335,11 @@ pub fn face_gear_mesh_stiffness(
     Ok(out)
 }
 
-/// Smallest gap over the pinion roll [t_lo, t_hi]: a 16-point scan, then golden-section search
-/// in the bracket of the best point. `None` when the gap is undefined everywhere.
-fn minimise(f: impl Fn(f64) -> Option<f64>, t_lo: f64, t_hi: f64) -> Option<(f64, f64)> {
-    let n = 16;
-    let step = (t_hi - t_lo) / n as f64;
-    let mut best: Option<(usize, f64)> = None;
-    for i in 0..=n {
-        if let Some(g) = f(t_lo + step * i as f64) {
-            if best.is_none_or(|b| g < b.1) {
-                best = Some((i, g));
-            }
-        }
-    }
-    let (i, g0) = best?;
-    let big = f64::INFINITY;
-    let eval = |t: f64| f(t).unwrap_or(big);
-    let (mut lo, mut hi) = (
-        t_lo + step * (i as f64 - 1.0).max(0.0),
-        t_lo + step * (i as f64 + 1.0).min(n as f64),
-    );
-    let gr = 0.5 * (5f64.sqrt() - 1.0);
-    let mut x1 = hi - gr * (hi - lo);
-    let mut x2 = lo + gr * (hi - lo);
-    let (mut f1, mut f2) = (eval(x1), eval(x2));
-    for _ in 0..20 {
-        if f1 < f2 {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = hi - gr * (hi - lo);
-            f1 = eval(x1);
-        } else {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = lo + gr * (hi - lo);
-            f2 = eval(x2);
-        }
-    }
-    let (t, g) = if f1 < f2 { (x1, f1) } else { (x2, f2) };
-    if g < g0 {
-        Some((t, g))
-    } else {
-        Some((t_lo + step * i as f64, g0))
-    }
-}
-
-/// The approach δ with Σ k_j·max(0, δ − g_j) = F, exact for the piecewise-linear springs
-/// (gaps sorted; on each interval the sum is linear in δ). Sorts `springs` by gap.
-fn solve_approach(springs: &mut [(f64, f64, i32, usize, f64)], force_n: f64) -> f64 {
-    springs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let (mut ksum, mut kg) = (0.0, 0.0);
-    for i in 0..springs.len() {
-        ksum += springs[i].1;
-        kg += springs[i].1 * springs[i].0;
-        let delta = (force_n + kg) / ksum;
-        let next = springs.get(i + 1).map_or(f64::INFINITY, |s| s.0);
-        if delta <= next {
-            return delta;
-        }
-    }
-    (force_n + kg) / ksum
-}
-
 impl FaceMeshStiffness {
     /// The stiffness table (spec format) with `metadata` plus the method's keys and the extra
     /// columns `approach_m`, `pairs_in_contact`, `load_centre_radius_m`, `loaded_width_m`,
-    /// `max_contact_pressure_pa`.
+    /// `max_contact_pressure_pa`, `face_top_edge_share` and `load_share_pinion_tooth_<k>` ("m"
+    /// for minus) for every pair that bears somewhere in the cycle.
     ///
     /// # Errors
     /// [`FemError::Table`] if the table does not validate.
@@ -385,17 +351,20 @@ impl FaceMeshStiffness {
             "method".into(),
             "analytic slices: pinion-rack pairs (potential energy, Yang & Lin Hertz, Sainsot pinion fillet) on the geometry's gap field".into(),
         ));
-        metadata.push((
-            "float_offset_m".into(),
-            format!("{:e}", self.float_offset_m),
-        ));
+        // The caller's metadata may already state the float (the stiffness command does).
+        if !metadata.iter().any(|(k, _)| k == "float_offset_m") {
+            metadata.push((
+                "float_offset_m".into(),
+                format!("{:e}", self.float_offset_m),
+            ));
+        }
         metadata.push(("slice_width_m".into(), format!("{:e}", self.slice_width_m)));
         metadata.push(("contact_ratio".into(), format!("{:.6}", self.contact_ratio)));
         metadata.push((
             "mean_k_mesh_n_per_m".into(),
             format!("{:.6e}", self.mean_n_per_m),
         ));
-        let extra = vec![
+        let mut extra = vec![
             ("approach_m".to_string(), self.approach_m.clone()),
             (
                 "pairs_in_contact".to_string(),
@@ -413,7 +382,28 @@ impl FaceMeshStiffness {
                 "max_contact_pressure_pa".to_string(),
                 self.max_contact_pressure_pa.clone(),
             ),
+            (
+                "face_top_edge_share".to_string(),
+                self.face_top_edge_share.clone(),
+            ),
         ];
+        // One column per pair that bears anywhere in the cycle, named as the FE tables name them.
+        let mut pairs: Vec<i32> = self.load_share.iter().flatten().map(|p| p.0).collect();
+        pairs.sort_unstable();
+        pairs.dedup();
+        for k in pairs {
+            let name = if k < 0 {
+                format!("load_share_pinion_tooth_m{}", -k)
+            } else {
+                format!("load_share_pinion_tooth_{k}")
+            };
+            let column = self
+                .load_share
+                .iter()
+                .map(|shares| shares.iter().find(|p| p.0 == k).map_or(0.0, |p| p.1))
+                .collect();
+            extra.push((name, column));
+        }
         Ok(dynamics::StiffnessTable::new(
             metadata,
             self.mesh_phase.clone(),
@@ -427,19 +417,6 @@ impl FaceMeshStiffness {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use approx::assert_relative_eq;
-
-    /// The exact spring solve: two springs k = 1 and 3 with gaps 0 and 1 under F = 2: only the
-    /// first engages (δ = 2 > 1? then both: 1·δ + 3(δ − 1) = 2 → δ = 1.25).
-    #[test]
-    fn approach_of_piecewise_linear_springs() {
-        let mut s = vec![(1.0, 3.0, 0, 0, 0.0), (0.0, 1.0, 0, 1, 0.0)];
-        assert_relative_eq!(solve_approach(&mut s, 0.5), 0.5, max_relative = 1e-15);
-        assert_relative_eq!(solve_approach(&mut s, 2.0), 1.25, max_relative = 1e-15);
-        // Equal gaps: a parallel spring, δ = F/Σk.
-        let mut e = vec![(0.0, 2.0, 0, 0, 0.0), (0.0, 2.0, 0, 1, 0.0)];
-        assert_relative_eq!(solve_approach(&mut e, 8.0), 2.0, max_relative = 1e-15);
-    }
 
     fn seed_drive(float_m: f64) -> FaceGearDrive {
         let path = concat!(
@@ -508,8 +485,8 @@ mod convergence {
 
     /// Slicing converges: the mean stiffness of the seed example (8 positions) changes by less
     /// than 2 % from 32 to 64 slices (measured numbers printed; the slice width sets how well
-    /// the load band's edges are resolved, an O(w) error of the band length). Measured:
-    /// 6.0535e8, 6.0488e8, 6.0483e8 N/m at 16, 32, 64 slices.
+    /// the load band's edges are resolved, an O(w) error of the band length). Measured with the
+    /// extended contact: 6.81291e8, 6.81473e8, 6.81323e8 N/m at 16, 32, 64 slices.
     #[test]
     fn mean_stiffness_converges_with_the_slices() {
         let path = concat!(

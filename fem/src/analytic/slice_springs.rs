@@ -1,0 +1,273 @@
+//! The springs of the sliced face-gear model ([`super::face_gear`]): each slice of each tooth
+//! pair is one piecewise-linear spring, a stiffness k′ behind an unloaded gap g, and the pinion
+//! turns until Σ k′·max(0, δ − g) = F.
+//!
+//! # Where a slice of a pair touches
+//!
+//! The slice's gap is the smaller of two clearances, both along the pinion's involute normal:
+//!
+//! ```text
+//! flank:     g_f = min over the active profile t ∈ [t_form, t_tip] of gap(z_j, t)
+//! top edge:  g_e = the face gear's top edge at radius u_j against the pinion flank
+//!                  (geometry's face_top_edge_gap), if its foot lies on the active profile
+//!                  and on the pinion's face
+//! g_j = min(g_f, g_e)
+//! ```
+//!
+//! The minimum over the whole active profile reaches the pinion's tip edge (t = t_tip), so a pair
+//! before its theoretical start, whose pinion tip already approaches the face-gear flank, has a
+//! small finite gap there; the top edge does the same for a pair after its theoretical end, which
+//! still bears where the face gear's top land meets its flank. This is the extended tooth contact
+//! of the TVMS literature (the contact reaches outside the theoretical path by the loaded
+//! deflection): with the gaps measured on the real flanks and their edges, the spring solve
+//! decides which of them bear, so the extension scales with the load by itself.
+//!
+//! # The compliance of a spring
+//!
+//! In series: the Yang & Lin line Hertz compliance of width w, the pinion tooth of
+//! [`super::spur::SpurTooth`] loaded at its contact radius r₁ = r_b1·√(1 + t²) (bending, shear,
+//! compression and Sainsot's fillet foundation), and the face-gear slice as a straight-flanked
+//! rack tooth of the local pressure angle loaded at the contact height (at its top for the edge).
+//! The edge contact takes the same Hertz term as the flank (the edge is not rounded in the
+//! geometry; a sharp edge is more compliant than a line contact, so edge springs are somewhat too
+//! stiff and the pressure reported there too low).
+
+use super::spur::SpurTooth;
+use super::tooth_beam::{hertz_compliance_m_per_n, BeamLoad, Elastic, ToothBeam};
+use geometry::{FaceGearDrive, ToothSide};
+use nalgebra::Vector3;
+
+/// One slice of the face width: where it lies and its rack tooth.
+pub(super) struct Slice {
+    /// Pinion axial coordinate of the slice centre, m.
+    pub(super) pinion_axial_m: f64,
+    /// Face-gear radius of the slice centre, m.
+    pub(super) face_radius_m: f64,
+    /// The face-gear tooth of this slice as a rack tooth (x from its root).
+    pub(super) rack_beam: ToothBeam,
+    /// Axial coordinate z of the face-gear root, m.
+    pub(super) rack_root_z_m: f64,
+    /// Local pressure angle α_u = acos(u_min/u), rad.
+    pub(super) rack_pressure_angle_rad: f64,
+    /// The face gear's top edge of tooth 0 at this radius in S_2 (None outside the flank).
+    pub(super) top_edge_s2_m: Option<Vector3<f64>>,
+}
+
+/// Where on the pinion a spring touches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Touch {
+    /// The flanks (or the pinion's tip edge against the face-gear flank).
+    Flank,
+    /// The face gear's top edge against the pinion flank.
+    FaceTopEdge,
+}
+
+/// One slice of one tooth pair.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Spring {
+    /// Unloaded gap g ≥ 0, m.
+    pub(super) gap_m: f64,
+    /// k′ = 1/(Σ compliances), N/m.
+    pub(super) stiffness_n_per_m: f64,
+    /// The pair: pinion tooth k at φ₁ + k·2π/N₁.
+    pub(super) pair: i32,
+    /// The slice index.
+    pub(super) slice: usize,
+    /// Pinion roll t of the contact point, rad.
+    pub(super) roll_rad: f64,
+    /// Flank or edge.
+    pub(super) touch: Touch,
+}
+
+/// What every spring of a cycle shares.
+pub(super) struct SliceModel<'a> {
+    pub(super) drive: &'a FaceGearDrive,
+    pub(super) side: ToothSide,
+    pub(super) slices: &'a [Slice],
+    pub(super) tooth: &'a SpurTooth,
+    pub(super) elastic: Elastic,
+    /// The pinion's active profile [t_form, t_tip], rad.
+    pub(super) roll_range_rad: (f64, f64),
+    /// Half the pinion face width, m.
+    pub(super) half_face_m: f64,
+}
+
+impl SliceModel<'_> {
+    /// The springs of pair k with the pinion at `phi1k_rad` and the face gear at `phi2k_rad`
+    /// (the pair's own angles): one per slice where a gap is defined.
+    pub(super) fn pair_springs(&self, pair: i32, phi1k_rad: f64, phi2k_rad: f64) -> Vec<Spring> {
+        let (t_lo, t_hi) = self.roll_range_rad;
+        let rb1 = self.drive.pinion.base_radius_m();
+        let mut out = Vec::with_capacity(self.slices.len());
+        for (j, s) in self.slices.iter().enumerate() {
+            let gap = |t: f64| -> Option<f64> {
+                self.drive
+                    .gap_m(self.side, 0, 0, phi1k_rad, phi2k_rad, s.pinion_axial_m, t)
+                    .ok()
+                    .flatten()
+            };
+            let flank = minimise(gap, t_lo, t_hi);
+            let edge = s
+                .top_edge_s2_m
+                .and_then(|e| {
+                    self.drive
+                        .face_top_edge_gap_at(self.side, 0, 0, phi1k_rad, phi2k_rad, e)
+                })
+                .filter(|e| {
+                    (t_lo..=t_hi).contains(&e.pinion_roll_rad)
+                        && e.pinion_axial_m.abs() <= self.half_face_m
+                });
+            let (roll, g, touch) = match (flank, edge) {
+                (Some((_, g)), Some(e)) if e.gap_m < g => {
+                    (e.pinion_roll_rad, e.gap_m, Touch::FaceTopEdge)
+                }
+                (None, Some(e)) => (e.pinion_roll_rad, e.gap_m, Touch::FaceTopEdge),
+                (Some((t, g)), _) => (t, g, Touch::Flank),
+                (None, None) => continue,
+            };
+            let r1 = rb1 * (1.0 + roll * roll).sqrt();
+            let (p_beam, p_fillet) = self
+                .tooth
+                .compliance(r1, &self.elastic, &self.elastic, true);
+            let x_top = s.rack_beam.x_m[s.rack_beam.x_m.len() - 1];
+            let xc = match touch {
+                Touch::FaceTopEdge => x_top,
+                Touch::Flank => {
+                    let (p, _) =
+                        self.drive
+                            .pinion_point_f(self.side, phi1k_rad, s.pinion_axial_m, roll);
+                    (p.z - s.rack_root_z_m).clamp(0.0, x_top)
+                }
+            };
+            let rack = s.rack_beam.compliance(
+                &BeamLoad {
+                    x_contact_m: xc,
+                    half_thickness_contact_m: s.rack_beam.half_thickness_at(xc),
+                    load_angle_rad: s.rack_pressure_angle_rad,
+                },
+                &self.elastic,
+            );
+            let c = hertz_compliance_m_per_n(&self.elastic)
+                + p_beam.total_m_per_n()
+                + p_fillet
+                + rack.total_m_per_n();
+            out.push(Spring {
+                gap_m: g.max(0.0),
+                stiffness_n_per_m: 1.0 / c,
+                pair,
+                slice: j,
+                roll_rad: roll,
+                touch,
+            });
+        }
+        out
+    }
+}
+
+/// Smallest gap over the pinion roll [t_lo, t_hi]: a 16-point scan, then golden-section search
+/// in the bracket of the best point. `None` when the gap is undefined everywhere.
+pub(super) fn minimise(f: impl Fn(f64) -> Option<f64>, t_lo: f64, t_hi: f64) -> Option<(f64, f64)> {
+    let n = 16;
+    let step = (t_hi - t_lo) / n as f64;
+    let mut best: Option<(usize, f64)> = None;
+    for i in 0..=n {
+        if let Some(g) = f(t_lo + step * i as f64) {
+            if best.is_none_or(|b| g < b.1) {
+                best = Some((i, g));
+            }
+        }
+    }
+    let (i, g0) = best?;
+    let big = f64::INFINITY;
+    let eval = |t: f64| f(t).unwrap_or(big);
+    let (mut lo, mut hi) = (
+        t_lo + step * (i as f64 - 1.0).max(0.0),
+        t_lo + step * (i as f64 + 1.0).min(n as f64),
+    );
+    let gr = 0.5 * (5f64.sqrt() - 1.0);
+    let mut x1 = hi - gr * (hi - lo);
+    let mut x2 = lo + gr * (hi - lo);
+    let (mut f1, mut f2) = (eval(x1), eval(x2));
+    for _ in 0..20 {
+        if f1 < f2 {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - gr * (hi - lo);
+            f1 = eval(x1);
+        } else {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + gr * (hi - lo);
+            f2 = eval(x2);
+        }
+    }
+    let (t, g) = if f1 < f2 { (x1, f1) } else { (x2, f2) };
+    if g < g0 {
+        Some((t, g))
+    } else {
+        Some((t_lo + step * i as f64, g0))
+    }
+}
+
+/// The approach δ with Σ k_j·max(0, δ − g_j) = F, exact for the piecewise-linear springs
+/// (gaps sorted; on each interval the sum is linear in δ). Sorts `springs` by gap.
+pub(super) fn solve_approach(springs: &mut [Spring], force_n: f64) -> f64 {
+    springs.sort_by(|a, b| a.gap_m.total_cmp(&b.gap_m));
+    let (mut ksum, mut kg) = (0.0, 0.0);
+    for i in 0..springs.len() {
+        ksum += springs[i].stiffness_n_per_m;
+        kg += springs[i].stiffness_n_per_m * springs[i].gap_m;
+        let delta = (force_n + kg) / ksum;
+        let next = springs.get(i + 1).map_or(f64::INFINITY, |s| s.gap_m);
+        if delta <= next {
+            return delta;
+        }
+    }
+    (force_n + kg) / ksum
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn spring(gap_m: f64, stiffness_n_per_m: f64) -> Spring {
+        Spring {
+            gap_m,
+            stiffness_n_per_m,
+            pair: 0,
+            slice: 0,
+            roll_rad: 0.0,
+            touch: Touch::Flank,
+        }
+    }
+
+    /// The exact spring solve: two springs k = 1 and 3 with gaps 0 and 1. Under F = 0.5 only the
+    /// first engages (δ = 0.5 < 1); under F = 2 both: 1·δ + 3(δ − 1) = 2 → δ = 1.25.
+    #[test]
+    fn approach_of_piecewise_linear_springs() {
+        let mut s = vec![spring(1.0, 3.0), spring(0.0, 1.0)];
+        assert_relative_eq!(solve_approach(&mut s, 0.5), 0.5, max_relative = 1e-15);
+        assert_relative_eq!(solve_approach(&mut s, 2.0), 1.25, max_relative = 1e-15);
+        // Equal gaps: a parallel spring, δ = F/Σk.
+        let mut e = vec![spring(0.0, 2.0), spring(0.0, 2.0)];
+        assert_relative_eq!(solve_approach(&mut e, 8.0), 2.0, max_relative = 1e-15);
+    }
+
+    /// The minimiser finds an interior minimum of a parabola and an end-point minimum of a
+    /// monotone gap (the pinion's tip edge), and skips where the gap is undefined.
+    #[test]
+    fn minimum_inside_and_at_the_tip_edge() {
+        let (t, g) = minimise(|t| Some((t - 0.3).powi(2) + 1e-6), 0.0, 1.0).expect("defined");
+        assert!((t - 0.3).abs() < 1e-6, "t = {t}");
+        assert_relative_eq!(g, 1e-6, max_relative = 1e-6);
+        let (t, g) = minimise(|t| Some(1.0 - t), 0.0, 1.0).expect("defined");
+        assert_relative_eq!(t, 1.0, max_relative = 1e-12);
+        assert!(g.abs() < 1e-12);
+        let (t, _) = minimise(|t| (t < 0.5).then_some(t), 0.0, 1.0).expect("defined on half");
+        assert!(t < 1e-9);
+        assert!(minimise(|_| None, 0.0, 1.0).is_none());
+    }
+}
