@@ -9,7 +9,9 @@ mod html_report;
 mod io;
 mod out_dir;
 mod plot;
+mod plot_regime_map;
 mod progress;
+mod regime_map_store;
 mod report_captions;
 mod resources;
 mod sweep_check;
@@ -43,7 +45,9 @@ enum Command {
     Continue(commands::continue_branch::ContinueArgs),
     /// The FE model of one gear body: Abaqus/CalculiX .inp or VTK.
     Mesh(commands::mesh::MeshArgs),
-    /// Join the shards of a sweep (`bifurcation --shard I/N`) into one sweep folder.
+    /// A two-parameter regime map: a grid of labelled runs (speed × support stiffness, torque, damping, static TE, backlash, or the floats of several tables) and its heat map.
+    RegimeMap(commands::regime_map::RegimeMapArgs),
+    /// Join the shards of a sweep (`bifurcation --shard I/N`) or of a regime map (`regime-map --shard I/N`) into one folder.
     Merge(commands::merge::MergeArgs),
     /// RK4 steps per second per core and the wall time of a speed sweep.
     Bench(commands::bench::BenchArgs),
@@ -64,6 +68,7 @@ fn main() {
         Command::Dynamics(args) => commands::dynamics::run(args),
         Command::Bifurcation(args) => commands::bifurcation::run(args),
         Command::Merge(args) => commands::merge::run(args),
+        Command::RegimeMap(args) => commands::regime_map::run(args),
         Command::Mesh(args) => commands::mesh::run(args),
         Command::Orbit(args) => commands::orbit::run(args),
         Command::Continue(args) => commands::continue_branch::run(args),

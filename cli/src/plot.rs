@@ -12,7 +12,7 @@ use std::sync::Once;
 
 static FONT: Once = Once::new();
 
-fn register_font() {
+pub(crate) fn register_font() {
     FONT.call_once(|| {
         // The embedded font is valid TrueType; a failure here would only lose text, not data.
         let _ = plotters::style::register_font(

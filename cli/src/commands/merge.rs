@@ -1,4 +1,5 @@
-//! `facegear merge DIR... --out DIR`: joins the shards of one sweep into one sweep folder.
+//! `facegear merge DIR... --out DIR`: joins the shards of one sweep into one sweep folder (or the
+//! shards of one regime map, [`crate::regime_map_store::merge`]).
 //!
 //! Every shard's rows are checked as `--resume` checks them (parse, parameter on the grid and in
 //! the shard, Poincaré points per value); a shard with a row that cannot be trusted is refused,
@@ -56,6 +57,14 @@ pub fn run(args: MergeArgs) -> Result<()> {
                 args.out.display()
             );
         }
+    }
+    if super::regime_map::holds_map(&args.dirs[0]) {
+        return crate::regime_map_store::merge(
+            &args.dirs,
+            &args.out,
+            args.allow_partial,
+            args.force,
+        );
     }
     let first = read_record(&args.dirs[0])?;
     let param = record_param(&first)?;

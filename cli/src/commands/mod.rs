@@ -9,6 +9,7 @@ pub mod geometry;
 pub mod merge;
 pub mod mesh;
 pub mod orbit;
+pub mod regime_map;
 pub mod run;
 pub mod stiffness;
 pub mod validate;

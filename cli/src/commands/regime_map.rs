@@ -1,0 +1,418 @@
+//! `facegear regime-map`: a two-parameter grid of labelled runs, written cell by cell as it
+//! finishes, with shards, resume and merge, and the heat map of the classes.
+//!
+//! Files in `--out`: `map.json` (what was mapped: axes, tables, shard, integration and label
+//! settings), `regime_map.csv` (one row per cell: its index c = i_y·n_x + i_x, the x and y values
+//! in columns named with their units, the label and the numbers behind it), and
+//! `regime_map.png`/`.svg`. Rows are appended as cells finish and rewritten sorted by the cell
+//! index at the end, so a killed run keeps every finished cell and `--resume` runs the rest.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fs::OpenOptions;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use dynamics::{
+    run_map, IntegratorSettings, MapAxis, MapCell, MapParam, MapSpec, MapY, RegimeSettings, Shard,
+    StiffnessTable,
+};
+use serde::{Deserialize, Serialize};
+
+use super::dynamics::IntegrationArgs;
+use crate::regime_map_store::{read_cells, write_cells, MAP, MAP_CSV};
+
+/// A map axis parameter on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MapParamArg {
+    /// Pinion speed n_p, rpm.
+    SpeedRpm,
+    /// Pinion support stiffness k_py = k_pz, N/m.
+    PinionSupportStiffness,
+    /// Pinion torque T_p, N·m.
+    PinionTorqueNM,
+    /// Mesh damping ratio ζ_m.
+    MeshDampingRatio,
+    /// Amplitude of the harmonic static transmission error e_a, m.
+    StaticTeAmplitudeM,
+    /// Half backlash b, m.
+    HalfBacklashM,
+}
+
+impl MapParamArg {
+    fn param(self) -> MapParam {
+        match self {
+            MapParamArg::SpeedRpm => MapParam::SpeedRpm,
+            MapParamArg::PinionSupportStiffness => MapParam::PinionSupportStiffness,
+            MapParamArg::PinionTorqueNM => MapParam::PinionTorqueNm,
+            MapParamArg::MeshDampingRatio => MapParam::MeshDampingRatio,
+            MapParamArg::StaticTeAmplitudeM => MapParam::StaticTeAmplitudeM,
+            MapParamArg::HalfBacklashM => MapParam::HalfBacklashM,
+        }
+    }
+}
+
+/// Arguments of `facegear regime-map`.
+#[derive(Debug, Clone, Args)]
+#[command(
+    after_help = "Example (from the repository root):\n  facegear regime-map --config examples/seed-helicopter.toml \\\n    --table examples/seed-helicopter-stiffness-synthetic.csv \\\n    --x speed-rpm --x-from 6000 --x-to 8000 --x-steps 8 \\\n    --y mesh-damping-ratio --y-from 0.02 --y-to 0.1 --y-steps 4 \\\n    --transient-periods 100 --record-periods 50 --out out/map"
+)]
+pub struct RegimeMapArgs {
+    /// Configuration file.
+    #[arg(long)]
+    pub config: PathBuf,
+    /// Mesh-stiffness table of every cell (with --y).
+    #[arg(long, required_unless_present = "tables", conflicts_with = "tables")]
+    pub table: Option<PathBuf>,
+    /// Tables, comma-separated: the y axis is their float offsets (`float_offset_m` in each
+    /// table's metadata), one row of the map per table.
+    #[arg(long, conflicts_with_all = ["y", "y_from", "y_to", "y_steps"])]
+    pub tables: Option<String>,
+    /// The x parameter.
+    #[arg(long, value_enum)]
+    pub x: MapParamArg,
+    /// First x value.
+    #[arg(allow_negative_numbers = true, long)]
+    pub x_from: f64,
+    /// Last x value.
+    #[arg(allow_negative_numbers = true, long)]
+    pub x_to: f64,
+    /// Number of x values, both ends included.
+    #[arg(allow_negative_numbers = true, long)]
+    pub x_steps: usize,
+    /// The y parameter (with --table).
+    #[arg(long, value_enum, requires_all = ["y_from", "y_to", "y_steps", "table"])]
+    pub y: Option<MapParamArg>,
+    /// First y value.
+    #[arg(allow_negative_numbers = true, long)]
+    pub y_from: Option<f64>,
+    /// Last y value.
+    #[arg(allow_negative_numbers = true, long)]
+    pub y_to: Option<f64>,
+    /// Number of y values, both ends included.
+    #[arg(allow_negative_numbers = true, long)]
+    pub y_steps: Option<usize>,
+    /// Run only shard I/N (0-based I): the cells c with c mod N = I.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Go on with the map that --out holds: every kept row is checked first and the cells it
+    /// cannot trust are run again.
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
+    /// Replace what --out holds (without it, a folder holding another map or a sweep is
+    /// refused).
+    #[arg(long)]
+    pub force: bool,
+    #[command(flatten)]
+    pub integration: IntegrationArgs,
+    /// Output folder.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// A table of a float axis, as `map.json` records it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TableEntry {
+    /// The file as given.
+    pub path: String,
+    /// Its `float_offset_m`, m.
+    pub float_offset_m: f64,
+}
+
+/// What a map folder holds (`map.json`): everything that must agree to resume or merge.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MapRecord {
+    /// The x parameter's command-line name.
+    pub x_param: String,
+    /// The x axis.
+    pub x: MapAxis,
+    /// The y parameter's name, or `float-offset` for a table axis.
+    pub y_param: String,
+    /// The y axis of a parameter (null for tables).
+    pub y: Option<MapAxis>,
+    /// The tables of a float axis (empty for a parameter axis).
+    pub tables: Vec<TableEntry>,
+    /// The table of a parameter axis (null for tables).
+    pub table: Option<String>,
+    /// The shard, `I/N`, or null for a whole map.
+    pub shard: Option<String>,
+    /// The integration settings.
+    pub settings: IntegratorSettings,
+    /// How labels were checked.
+    pub regime: RegimeSettings,
+}
+
+impl MapRecord {
+    /// Whether two records describe the same map (any shard).
+    pub fn same_map(&self, other: &MapRecord) -> bool {
+        let strip = |r: &MapRecord| MapRecord {
+            shard: None,
+            ..r.clone()
+        };
+        strip(self) == strip(other)
+    }
+
+    /// (x values, y values).
+    ///
+    /// # Errors
+    /// An axis with no values or non-finite ends.
+    pub fn grid(&self) -> Result<(Vec<f64>, Vec<f64>)> {
+        let xs = self.x.values("x axis")?;
+        let ys = match &self.y {
+            Some(axis) => axis.values("y axis")?,
+            None => self.tables.iter().map(|t| t.float_offset_m).collect(),
+        };
+        Ok((xs, ys))
+    }
+
+    /// The cells of the record's shard.
+    ///
+    /// # Errors
+    /// As [`MapRecord::grid`]; a shard that does not parse.
+    pub fn shard_cells(&self) -> Result<BTreeSet<usize>> {
+        let (xs, ys) = self.grid()?;
+        let shard: Option<Shard> = self.shard.as_deref().map(str::parse).transpose()?;
+        let (i0, n) = shard.map_or((0, 1), |s| (s.index, s.count));
+        Ok((i0..xs.len() * ys.len()).step_by(n).collect())
+    }
+
+    /// The CSV column names of x and y, with their units.
+    pub fn columns(&self) -> (String, String) {
+        (column(&self.x_param), column(&self.y_param))
+    }
+}
+
+/// The CSV column of a parameter, with its unit.
+pub fn column(name: &str) -> String {
+    match name {
+        "speed-rpm" => "speed_rpm".into(),
+        "pinion-support-stiffness" => "pinion_support_stiffness_n_per_m".into(),
+        "float-offset" => "float_offset_m".into(),
+        other => other.replace('-', "_"),
+    }
+}
+
+/// The axis label of a parameter name.
+pub fn axis_label(name: &str) -> &'static str {
+    match MapParam::from_name(name) {
+        Some(p) => p.label(),
+        None => "float offset of the table (m)",
+    }
+}
+
+/// Reads the tables of `--tables` and their float offsets (refused: a table without
+/// `float_offset_m`, or two tables with the same float).
+fn read_tables(list: &str) -> Result<Vec<(PathBuf, StiffnessTable, f64)>> {
+    let mut out: Vec<(PathBuf, StiffnessTable, f64)> = Vec::new();
+    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let path = PathBuf::from(item);
+        let table = StiffnessTable::from_csv_path(&path)
+            .with_context(|| format!("--tables: reading {}", path.display()))?;
+        let float = table
+            .metadata_value("float_offset_m")
+            .with_context(|| {
+                format!(
+                    "--tables: {} has no `# float_offset_m:` line; the y axis of a table map is the tables' float offsets (write tables with `facegear stiffness`)",
+                    path.display()
+                )
+            })?
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|f| f.is_finite())
+            .with_context(|| {
+                format!("--tables: {}: `float_offset_m` is not a finite number", path.display())
+            })?;
+        if let Some(other) = out.iter().find(|t| t.2 == float) {
+            bail!(
+                "--tables: {} and {} have the same float_offset_m = {float:e} m; each table must be another float",
+                other.0.display(),
+                path.display()
+            );
+        }
+        out.push((path, table, float));
+    }
+    if out.is_empty() {
+        bail!("--tables: no table given (a comma-separated list of stiffness tables)");
+    }
+    out.sort_by(|a, b| a.2.total_cmp(&b.2));
+    Ok(out)
+}
+
+/// Runs `facegear regime-map`.
+pub fn run(args: RegimeMapArgs) -> Result<()> {
+    let params = dynamics::DynamicsParams::from_path(&args.config).with_context(|| {
+        format!(
+            "reading the dynamics parameters from {}",
+            args.config.display()
+        )
+    })?;
+    let x_param = args.x.param();
+    let shard: Option<Shard> = args
+        .shard
+        .as_deref()
+        .map(str::parse)
+        .transpose()
+        .context("--shard")?;
+    let settings = args.integration.settings(false);
+    settings.validate()?;
+    let regime = args.integration.regime();
+    let x = MapAxis {
+        from: args.x_from,
+        to: args.x_to,
+        steps: args.x_steps,
+    };
+    // Every value of both axes is checked against its parameter's range before any run.
+    for v in x.values("x axis").context("--x-from/--x-to/--x-steps")? {
+        x_param
+            .apply(&params, v, "--x-from/--x-to")
+            .with_context(|| format!("--x {}", x_param.name()))?;
+    }
+    let single: Option<(PathBuf, StiffnessTable)>;
+    let tables: Vec<(PathBuf, StiffnessTable, f64)>;
+    let record_y: (String, Option<MapAxis>);
+    match (&args.tables, args.y) {
+        (Some(list), _) => {
+            tables = read_tables(list)?;
+            single = None;
+            record_y = ("float-offset".into(), None);
+        }
+        (None, Some(y)) => {
+            let y_param = y.param();
+            if y_param == x_param {
+                bail!("--x and --y are both {}: a map needs two parameters", x_param.name());
+            }
+            let axis = MapAxis {
+                from: args.y_from.context("--y-from is required with --y")?,
+                to: args.y_to.context("--y-to is required with --y")?,
+                steps: args.y_steps.context("--y-steps is required with --y")?,
+            };
+            for v in axis.values("y axis").context("--y-from/--y-to/--y-steps")? {
+                y_param
+                    .apply(&params, v, "--y-from/--y-to")
+                    .with_context(|| format!("--y {}", y_param.name()))?;
+            }
+            let path = args.table.clone().context("--y needs --table")?;
+            let table = StiffnessTable::from_csv_path(&path)
+                .with_context(|| format!("reading the stiffness table {}", path.display()))?;
+            single = Some((path, table));
+            tables = Vec::new();
+            record_y = (y_param.name().into(), Some(axis));
+        }
+        (None, None) => bail!(
+            "give the y axis: --y PARAM --y-from A --y-to B --y-steps N with --table T, or --tables T1,T2,… (the y axis is their float offsets)"
+        ),
+    }
+    let record = MapRecord {
+        x_param: x_param.name().into(),
+        x,
+        y_param: record_y.0.clone(),
+        y: record_y.1,
+        tables: tables
+            .iter()
+            .map(|t| TableEntry {
+                path: t.0.display().to_string(),
+                float_offset_m: t.2,
+            })
+            .collect(),
+        table: single.as_ref().map(|s| s.0.display().to_string()),
+        shard: args.shard.clone(),
+        settings: settings.clone(),
+        regime: regime.clone(),
+    };
+    let sources: Vec<String> = tables.iter().map(|t| t.0.display().to_string()).collect();
+    let table_refs: Vec<(f64, &StiffnessTable, &str)> = tables
+        .iter()
+        .zip(&sources)
+        .map(|(t, s)| (t.2, &t.1, s.as_str()))
+        .collect();
+    let single_source = single.as_ref().map(|s| s.0.display().to_string());
+    let y = match (&single, &single_source) {
+        (Some((_, table)), Some(source)) => MapY::Param {
+            param: MapParam::from_name(&record.y_param).context("y parameter")?,
+            axis: record.y.context("y axis")?,
+            table: (table, source.as_str()),
+        },
+        _ => MapY::Tables(&table_refs),
+    };
+    let spec = MapSpec {
+        x_param,
+        x,
+        y,
+        shard,
+    };
+    let dir = &args.out;
+    let _lock = crate::out_dir::OutDirLock::acquire(dir)?;
+    let kept = crate::regime_map_store::claim(dir, &record, args.resume, args.force)?;
+    crate::io::write_json_atomic(&dir.join(MAP), &record)?;
+    write_cells(dir, &record, &kept)?;
+    let done: BTreeSet<usize> = kept.keys().copied().collect();
+    let file = OpenOptions::new()
+        .append(true)
+        .open(dir.join(MAP_CSV))
+        .with_context(|| format!("opening {} for appending", dir.join(MAP_CSV).display()))?;
+    let file = Mutex::new(file);
+    let todo = record.shard_cells()?.len() - done.len();
+    let pb = crate::progress::bar(todo as u64, "regime-map cells");
+    let write_error: Mutex<Option<anyhow::Error>> = Mutex::new(None);
+    run_map(
+        &params,
+        &spec,
+        &settings,
+        &regime,
+        &done,
+        |cell: MapCell| {
+            if let Some(e) = &cell.error {
+                pb.println(format!(
+                    "warning: cell {} ({} = {}, {} = {}): failed: {e}",
+                    cell.index, record.x_param, cell.x, record.y_param, cell.y
+                ));
+            }
+            let line = crate::regime_map_store::row_line(&cell);
+            let result = file
+                .lock()
+                .map_err(|_| anyhow::anyhow!("writer lock poisoned"))
+                .and_then(|mut f| {
+                    f.write_all(line.as_bytes())?;
+                    f.flush()?;
+                    Ok(())
+                });
+            if let Err(e) = result {
+                if let Ok(mut slot) = write_error.lock() {
+                    slot.get_or_insert(e.context(format!("writing to {}", dir.display())));
+                }
+            }
+            pb.inc(1);
+        },
+    )?;
+    pb.finish_and_clear();
+    if let Some(e) = write_error.into_inner().ok().flatten() {
+        return Err(e);
+    }
+    drop(file);
+    let (cells, _) = read_cells(dir, &record)?;
+    write_cells(dir, &record, &cells)?;
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    for c in cells.values() {
+        *counts.entry(c.motion.to_string()).or_default() += 1;
+    }
+    println!(
+        "{} cells ({} run now); classes: {}; wrote {}",
+        cells.len(),
+        todo,
+        counts
+            .iter()
+            .map(|(k, v)| format!("{k} ×{v}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        dir.display()
+    );
+    Ok(())
+}
+
+/// Whether a folder holds a regime map.
+pub fn holds_map(dir: &Path) -> bool {
+    dir.join(MAP).exists()
+}

@@ -1,0 +1,169 @@
+//! The regime map as a heat map (PNG + SVG): one rectangle per cell, one colour per class, the
+//! legend in its own column right of the map so it never covers a cell.
+
+use anyhow::{anyhow, Result};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+use crate::plot::{palette, register_font};
+
+/// One cell of the picture: its centre and its class.
+pub struct HeatCell {
+    /// x value.
+    pub x: f64,
+    /// y value.
+    pub y: f64,
+    /// The class label (`P1`, `chaotic`, …).
+    pub class: String,
+}
+
+/// The colour of a class: the bifurcation diagram's colours (P1 green, P2 blue, other periods
+/// purple, quasi-periodic orange, chaos red, unresolved grey, failed or unconverged brown).
+pub fn class_colour(class: &str) -> RGBColor {
+    match class {
+        "P1" => palette(2),
+        "P2" => palette(0),
+        "quasi-periodic" => palette(1),
+        "chaotic" => palette(3),
+        "unresolved" => palette(7),
+        "unconverged" | "failed" => palette(5),
+        c if c.starts_with('P') => palette(4),
+        _ => palette(9),
+    }
+}
+
+/// The cell edges of an axis: midpoints between values, the ends half a step outside.
+fn edges(values: &[f64]) -> Vec<f64> {
+    let n = values.len();
+    if n == 1 {
+        let h = 0.5 * values[0].abs().max(1e-12) * 0.02;
+        return vec![values[0] - h, values[0] + h];
+    }
+    let mut e = Vec::with_capacity(n + 1);
+    e.push(values[0] - 0.5 * (values[1] - values[0]));
+    for w in values.windows(2) {
+        e.push(0.5 * (w[0] + w[1]));
+    }
+    e.push(values[n - 1] + 0.5 * (values[n - 1] - values[n - 2]));
+    e
+}
+
+/// Draws `stem.png` and `stem.svg` of the cells on the grid (`xs`, `ys`).
+///
+/// # Errors
+/// A drawing or file error, naming the file.
+pub fn save_heat_map(
+    stem: &Path,
+    title: &str,
+    (x_label, y_label): (&str, &str),
+    (xs, ys): (&[f64], &[f64]),
+    cells: &[HeatCell],
+) -> Result<[PathBuf; 2]> {
+    register_font();
+    let png = PathBuf::from(format!("{}.png", stem.display()));
+    let svg = PathBuf::from(format!("{}.svg", stem.display()));
+    let size = (1000, 700);
+    let tmp_png = crate::io::temp_sibling(&png);
+    let drawn = (|| {
+        let root = BitMapBackend::new(&tmp_png, size).into_drawing_area();
+        draw(&root, title, (x_label, y_label), (xs, ys), cells)
+            .map_err(|e| anyhow!("drawing {}: {e}", png.display()))?;
+        root.present()
+            .map_err(|e| anyhow!("writing {}: {e:?}", png.display()))?;
+        drop(root);
+        std::fs::rename(&tmp_png, &png)
+            .map_err(|e| anyhow!("renaming {} to {}: {e}", tmp_png.display(), png.display()))
+    })();
+    if drawn.is_err() {
+        let _ = std::fs::remove_file(&tmp_png);
+    }
+    drawn?;
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+        draw(&root, title, (x_label, y_label), (xs, ys), cells)
+            .map_err(|e| anyhow!("drawing {}: {e}", svg.display()))?;
+        root.present()
+            .map_err(|e| anyhow!("rendering {}: {e:?}", svg.display()))?;
+    }
+    crate::io::write_atomic(&svg, text.as_bytes())?;
+    Ok([png, svg])
+}
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    (x_label, y_label): (&str, &str),
+    (xs, ys): (&[f64], &[f64]),
+    cells: &[HeatCell],
+) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{e:?}");
+    root.fill(&WHITE).map_err(err)?;
+    let (ex, ey) = (edges(xs), edges(ys));
+    let (x0, x1) = (ex[0].min(ex[ex.len() - 1]), ex[0].max(ex[ex.len() - 1]));
+    let (y0, y1) = (ey[0].min(ey[ey.len() - 1]), ey[0].max(ey[ey.len() - 1]));
+    let mut classes: Vec<&str> = cells.iter().map(|c| c.class.as_str()).collect();
+    classes.sort_unstable();
+    classes.dedup();
+    let legend_px = 170;
+    let (plot_area, legend_area) = root.split_horizontally(root.dim_in_pixel().0 - legend_px);
+    root.titled(title, ("sans-serif", 20)).map_err(err)?;
+    let x_fmt = |v: &f64| crate::axis_ticks::tick_label(*v, x0, x1);
+    let y_fmt = |v: &f64| crate::axis_ticks::tick_label(*v, y0, y1);
+    let mut chart = ChartBuilder::on(&plot_area)
+        .margin_top(40)
+        .margin_left(14)
+        .margin_bottom(14)
+        .margin_right(24)
+        .x_label_area_size(48)
+        .y_label_area_size(84)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    let index_of = |values: &[f64], v: f64| {
+        values
+            .iter()
+            .enumerate()
+            .min_by(|a, b| (a.1 - v).abs().total_cmp(&(b.1 - v).abs()))
+            .map(|(i, _)| i)
+    };
+    chart
+        .draw_series(cells.iter().filter_map(|c| {
+            let (i, j) = (index_of(xs, c.x)?, index_of(ys, c.y)?);
+            Some(Rectangle::new(
+                [(ex[i], ey[j]), (ex[i + 1], ey[j + 1])],
+                class_colour(&c.class).filled(),
+            ))
+        }))
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .x_labels(crate::axis_ticks::TICKS)
+        .y_labels(crate::axis_ticks::TICKS)
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
+        .draw()
+        .map_err(err)?;
+    for (k, class) in classes.iter().enumerate() {
+        let y = 60 + 26 * k as i32;
+        legend_area
+            .draw(&Rectangle::new(
+                [(10, y), (28, y + 16)],
+                class_colour(class).filled(),
+            ))
+            .map_err(err)?;
+        legend_area
+            .draw(&Text::new(
+                class.to_string(),
+                (36, y + 1),
+                ("sans-serif", 14).into_font(),
+            ))
+            .map_err(err)?;
+    }
+    Ok(())
+}

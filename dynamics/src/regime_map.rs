@@ -1,0 +1,354 @@
+//! Two-parameter regime maps: a grid of labelled runs over (x, y), in parallel, each cell from
+//! rest, each label backed by its numbers ([`crate::regime::run_regime`]).
+//!
+//! - Axes: `steps` values from `from` to `to` inclusive, v_i = from + i·(to − from)/(steps − 1)
+//!   (as [`crate::bifurcation::SweepSpec`]); the y axis is a model parameter or a list of
+//!   stiffness tables (each table one y value, e.g. its float offset).
+//! - Cell c = i_y·n_x + i_x. Shard `I/N` runs the cells with c ≡ I (mod N), so the shards of a
+//!   map interleave over both axes and take about equal time; their union is the map.
+//! - Resume: cells whose index is in `done` are skipped.
+//! - Every cell starts from q = v = 0: a map shows the attractor reached from rest at every
+//!   (x, y). Coexisting attractors are the business of `bifurcation --starts`.
+
+use std::collections::BTreeSet;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::bifurcation::Shard;
+use crate::classify::Motion;
+use crate::error::{DynamicsError, Result};
+use crate::model::{Model, NSTATE};
+use crate::params::DynamicsParams;
+use crate::regime::{run_regime, RegimeSettings};
+use crate::simulation::{IntegratorSettings, RunLabel};
+use crate::stiffness_table::StiffnessTable;
+
+/// A model parameter that a regime map (or a sweep) can vary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum MapParam {
+    /// n_p, rpm (> 0).
+    SpeedRpm,
+    /// k_py = k_pz, N/m (> 0).
+    PinionSupportStiffness,
+    /// T_p, N·m (finite, ≠ 0: its sign is the drive side).
+    PinionTorqueNm,
+    /// ζ_m (≥ 0).
+    MeshDampingRatio,
+    /// e_a, m (finite).
+    StaticTeAmplitudeM,
+    /// b, m (≥ 0).
+    HalfBacklashM,
+}
+
+impl MapParam {
+    /// Every parameter, in command-line order.
+    pub const ALL: [MapParam; 6] = [
+        MapParam::SpeedRpm,
+        MapParam::PinionSupportStiffness,
+        MapParam::PinionTorqueNm,
+        MapParam::MeshDampingRatio,
+        MapParam::StaticTeAmplitudeM,
+        MapParam::HalfBacklashM,
+    ];
+
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            MapParam::SpeedRpm => "speed-rpm",
+            MapParam::PinionSupportStiffness => "pinion-support-stiffness",
+            MapParam::PinionTorqueNm => "pinion-torque-n-m",
+            MapParam::MeshDampingRatio => "mesh-damping-ratio",
+            MapParam::StaticTeAmplitudeM => "static-te-amplitude-m",
+            MapParam::HalfBacklashM => "half-backlash-m",
+        }
+    }
+
+    /// The parameter of a command-line name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    /// The axis label with its unit.
+    pub fn label(self) -> &'static str {
+        match self {
+            MapParam::SpeedRpm => "pinion speed (rpm)",
+            MapParam::PinionSupportStiffness => "pinion support stiffness k_py = k_pz (N/m)",
+            MapParam::PinionTorqueNm => "pinion torque T_p (N·m)",
+            MapParam::MeshDampingRatio => "mesh damping ratio ζ_m",
+            MapParam::StaticTeAmplitudeM => "static TE amplitude e_a (m)",
+            MapParam::HalfBacklashM => "half backlash b (m)",
+        }
+    }
+
+    /// The parameters with this parameter set to `value`; `source` names where the value
+    /// came from in the error.
+    ///
+    /// # Errors
+    /// [`DynamicsError::ConfigOutOfRange`] outside the parameter's range (above).
+    pub fn apply(
+        self,
+        params: &DynamicsParams,
+        value: f64,
+        source: &str,
+    ) -> Result<DynamicsParams> {
+        let bad = |key: &str, valid: &str| DynamicsError::ConfigOutOfRange {
+            file: source.into(),
+            key: key.into(),
+            value,
+            valid: valid.into(),
+        };
+        let mut p = params.clone();
+        match self {
+            MapParam::SpeedRpm => return params.with_speed_rpm(value, source),
+            MapParam::PinionSupportStiffness => {
+                return params.with_pinion_support_stiffness(value, source)
+            }
+            MapParam::PinionTorqueNm => {
+                if !(value.is_finite() && value != 0.0) {
+                    return Err(bad(
+                        "operating.pinion_torque_n_m",
+                        "a finite number ≠ 0 (its sign is the drive side)",
+                    ));
+                }
+                p.pinion_torque_n_m = value;
+            }
+            MapParam::MeshDampingRatio => {
+                if !(value.is_finite() && value >= 0.0) {
+                    return Err(bad("dynamics.mesh_damping_ratio", "a finite number ≥ 0"));
+                }
+                p.mesh_damping_ratio = value;
+            }
+            MapParam::StaticTeAmplitudeM => {
+                if !value.is_finite() {
+                    return Err(bad("dynamics.static_te_amplitude_m", "a finite number"));
+                }
+                p.static_te_amplitude_m = value;
+            }
+            MapParam::HalfBacklashM => {
+                if !(value.is_finite() && value >= 0.0) {
+                    return Err(bad("dynamics.half_backlash_m", "a finite number ≥ 0"));
+                }
+                p.half_backlash_m = value;
+            }
+        }
+        Ok(p)
+    }
+}
+
+/// One axis of a map: `steps` values from `from` to `to`, both included.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MapAxis {
+    /// First value.
+    pub from: f64,
+    /// Last value.
+    pub to: f64,
+    /// Number of values (≥ 1).
+    pub steps: usize,
+}
+
+impl MapAxis {
+    /// The axis values.
+    ///
+    /// # Errors
+    /// [`DynamicsError::Setting`] if `steps` is 0 or an end is not finite (`name` names the
+    /// axis in the message).
+    pub fn values(&self, name: &'static str) -> Result<Vec<f64>> {
+        if self.steps == 0 {
+            return Err(DynamicsError::Setting {
+                name,
+                value: "0 steps".into(),
+                valid: "an integer ≥ 1".into(),
+            });
+        }
+        for v in [self.from, self.to] {
+            if !v.is_finite() {
+                return Err(DynamicsError::Setting {
+                    name,
+                    value: v.to_string(),
+                    valid: "finite ends".into(),
+                });
+            }
+        }
+        if self.steps == 1 {
+            return Ok(vec![self.from]);
+        }
+        let d = (self.to - self.from) / (self.steps - 1) as f64;
+        Ok((0..self.steps)
+            .map(|i| {
+                if i + 1 == self.steps {
+                    self.to
+                } else {
+                    self.from + i as f64 * d
+                }
+            })
+            .collect())
+    }
+}
+
+/// The y axis: a model parameter, or one stiffness table per y value.
+#[derive(Debug, Clone, Copy)]
+pub enum MapY<'a> {
+    /// A parameter over an axis; every cell runs on `table`.
+    Param {
+        /// The parameter.
+        param: MapParam,
+        /// Its values.
+        axis: MapAxis,
+        /// The table of every cell.
+        table: (&'a StiffnessTable, &'a str),
+    },
+    /// One table per y value (its y value, the table and its source).
+    Tables(&'a [(f64, &'a StiffnessTable, &'a str)]),
+}
+
+/// A regime map to run.
+#[derive(Debug, Clone, Copy)]
+pub struct MapSpec<'a> {
+    /// The x parameter.
+    pub x_param: MapParam,
+    /// Its values.
+    pub x: MapAxis,
+    /// The y axis.
+    pub y: MapY<'a>,
+    /// Run only this shard of the cells.
+    pub shard: Option<Shard>,
+}
+
+impl MapSpec<'_> {
+    /// (x values, y values).
+    ///
+    /// # Errors
+    /// As [`MapAxis::values`]; an empty table list.
+    pub fn grid(&self) -> Result<(Vec<f64>, Vec<f64>)> {
+        let xs = self.x.values("x axis")?;
+        let ys = match self.y {
+            MapY::Param { axis, .. } => axis.values("y axis")?,
+            MapY::Tables(t) if t.is_empty() => {
+                return Err(DynamicsError::Setting {
+                    name: "tables",
+                    value: "none".into(),
+                    valid: "at least one table".into(),
+                })
+            }
+            MapY::Tables(t) => t.iter().map(|e| e.0).collect(),
+        };
+        Ok((xs, ys))
+    }
+
+    /// The cell indices this shard runs, in order.
+    ///
+    /// # Errors
+    /// As [`MapSpec::grid`].
+    pub fn shard_cells(&self) -> Result<Vec<usize>> {
+        let (xs, ys) = self.grid()?;
+        let (i0, n) = self.shard.map_or((0, 1), |s| (s.index, s.count));
+        Ok((i0..xs.len() * ys.len()).step_by(n).collect())
+    }
+}
+
+/// The result of one cell.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MapCell {
+    /// c = i_y·n_x + i_x.
+    pub index: usize,
+    /// x value.
+    pub x: f64,
+    /// y value.
+    pub y: f64,
+    /// The label (or `Failed`).
+    pub motion: Motion,
+    /// λ₁, 1/s, where computed.
+    pub lyapunov_per_s: Option<f64>,
+    /// Share of time with the teeth apart.
+    pub contact_loss_fraction: Option<f64>,
+    /// Largest mesh force over the static one.
+    pub dynamic_factor: Option<f64>,
+    /// RMS of λ, m.
+    pub lambda_rms_m: Option<f64>,
+    /// Whether the label survived the accuracy check.
+    pub accuracy_passed: Option<bool>,
+    /// The error of a failed run.
+    pub error: Option<String>,
+}
+
+/// Runs the cells of a map (or its shard) not in `done`, in parallel, handing each to `on_cell`
+/// as soon as it is finished (from worker threads). Returns the number of cells run.
+///
+/// # Errors
+/// Invalid axes or settings, or a table that does not validate (before anything runs). A cell
+/// whose run fails is not an error: it is handed over with [`Motion::Failed`].
+pub fn run_map<F>(
+    params: &DynamicsParams,
+    spec: &MapSpec<'_>,
+    settings: &IntegratorSettings,
+    regime: &RegimeSettings,
+    done: &BTreeSet<usize>,
+    on_cell: F,
+) -> Result<usize>
+where
+    F: Fn(MapCell) + Sync,
+{
+    settings.validate()?;
+    let (xs, ys) = spec.grid()?;
+    match spec.y {
+        MapY::Param { table, .. } => table.0.validate(table.1)?,
+        MapY::Tables(t) => {
+            for (_, table, source) in t {
+                table.validate(source)?;
+            }
+        }
+    }
+    let todo: Vec<usize> = spec
+        .shard_cells()?
+        .into_iter()
+        .filter(|c| !done.contains(c))
+        .collect();
+    let zero = [0.0; NSTATE];
+    todo.par_iter().with_max_len(1).for_each(|&c| {
+        let (ix, iy) = (c % xs.len(), c / xs.len());
+        let (x, y) = (xs[ix], ys[iy]);
+        let run = (|| {
+            let p = spec.x_param.apply(params, x, "regime-map x axis")?;
+            let (p, table, source) = match spec.y {
+                MapY::Param { param, table, .. } => {
+                    (param.apply(&p, y, "regime-map y axis")?, table.0, table.1)
+                }
+                MapY::Tables(t) => (p, t[iy].1, t[iy].2),
+            };
+            let model = Model::new(&p, table, source)?;
+            let label = RunLabel {
+                name: format!("{} × y", spec.x_param.name()),
+                value: x,
+            };
+            run_regime(&model, settings, regime, &zero, &label)
+        })();
+        on_cell(match run {
+            Ok(r) => MapCell {
+                index: c,
+                x,
+                y,
+                motion: r.regime.motion,
+                lyapunov_per_s: r.output.lyapunov.map(|l| l.per_s),
+                contact_loss_fraction: Some(r.output.statistics.contact_loss_fraction),
+                dynamic_factor: r.output.statistics.dynamic_factor,
+                lambda_rms_m: Some(r.output.statistics.lambda_rms_m),
+                accuracy_passed: Some(r.regime.accuracy.passed),
+                error: None,
+            },
+            Err(e) => MapCell {
+                index: c,
+                x,
+                y,
+                motion: Motion::Failed,
+                lyapunov_per_s: None,
+                contact_loss_fraction: None,
+                dynamic_factor: None,
+                lambda_rms_m: None,
+                accuracy_passed: None,
+                error: Some(e.to_string()),
+            },
+        });
+    });
+    Ok(todo.len())
+}
