@@ -11,10 +11,12 @@
 //!   value whose run fails (non-finite state) is handed over as failed and the sweep goes on.
 
 use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::cancel::Cancel;
 use crate::classify::Motion;
 use crate::error::{DynamicsError, Result};
 use crate::model::{Model, State, NSTATE};
@@ -255,6 +257,42 @@ pub fn run_sweep<F>(
 where
     F: Fn(SweepPoint) + Sync,
 {
+    let never = Cancel::new();
+    run_sweep_cancellable(
+        params,
+        table,
+        table_source,
+        spec,
+        settings,
+        regime,
+        done,
+        &never,
+        on_point,
+    )
+}
+
+/// [`run_sweep`] that stops early when `cancel` is requested: it is polled before each value,
+/// so the values already running finish (and reach `on_point`) and no new one starts. Returns
+/// the number of values run; the caller asks [`Cancel::is_requested`] whether the sweep was
+/// stopped (the values not run are simply absent, as with a shard).
+///
+/// # Errors
+/// As [`run_sweep`].
+#[allow(clippy::too_many_arguments)]
+pub fn run_sweep_cancellable<F>(
+    params: &DynamicsParams,
+    table: &StiffnessTable,
+    table_source: &str,
+    spec: &SweepSpec,
+    settings: &IntegratorSettings,
+    regime: &RegimeSettings,
+    done: &BTreeMap<usize, Option<State>>,
+    cancel: &Cancel,
+    on_point: F,
+) -> Result<usize>
+where
+    F: Fn(SweepPoint) + Sync,
+{
     settings.validate()?;
     table.validate(table_source)?;
     let values = spec.values()?;
@@ -272,6 +310,7 @@ where
         settings,
         regime,
     };
+    let ran = AtomicUsize::new(0);
     if spec.continuation {
         let order = spec.shard_indices();
         let mut state = zero;
@@ -281,6 +320,9 @@ where
                 last_done_state = *s;
                 continue;
             }
+            if cancel.is_requested() {
+                break;
+            }
             if let Some(s) = last_done_state.take() {
                 state = s;
             }
@@ -288,11 +330,16 @@ where
             // After a failure the next value restarts from rest.
             state = p.final_state.unwrap_or(zero);
             on_point(p);
+            ran.fetch_add(1, Ordering::Relaxed);
         }
     } else {
         todo.par_iter().with_max_len(1).for_each(|&i| {
+            if cancel.is_requested() {
+                return;
+            }
             on_point(run_value(&cx, i, values[i], &zero));
+            ran.fetch_add(1, Ordering::Relaxed);
         });
     }
-    Ok(todo.len())
+    Ok(ran.into_inner())
 }

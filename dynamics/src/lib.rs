@@ -19,6 +19,7 @@
 //! | [`zero_one_test()`] | the Gottwald–Melbourne 0–1 test for chaos |
 //! | [`step_choice`] | the RK4 steps per period that stability needs |
 //! | [`run_sweep`], [`SweepSpec`], [`Shard`] | parallel / continuation sweeps, shards, resume |
+//! | [`run_sweep_cancellable`], [`Cancel`] | a sweep that another thread can stop between values |
 //! | [`find_periodic_orbit`], [`shoot`], [`PeriodicOrbit`] | n-periodic orbits by Newton shooting, Floquet multipliers |
 //! | [`continue_branch`], [`Branch`], [`BifurcationPoint`] | pseudo-arclength continuation of a periodic orbit, folds, period doublings, Neimark–Sacker points, grazings located |
 //! | [`PoincareMap`], [`RelativeCoordinates`] | the stroboscopic map and its monodromy (variational equation + saltation) |
@@ -79,6 +80,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod bifurcation;
+pub mod cancel;
 pub mod classify;
 pub mod continuation;
 pub mod continuation_events;
@@ -103,7 +105,8 @@ pub mod stiffness_table;
 pub mod variational;
 pub mod zero_one_test;
 
-pub use bifurcation::{run_sweep, Shard, SweepParam, SweepPoint, SweepSpec};
+pub use bifurcation::{run_sweep, run_sweep_cancellable, Shard, SweepParam, SweepPoint, SweepSpec};
+pub use cancel::Cancel;
 pub use classify::{classify, Classification, ClassifySettings, Evidence, Motion};
 pub use continuation::{
     continue_branch, Branch, BranchPoint, ContinuationSettings, ContinuationSpec,
