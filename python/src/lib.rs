@@ -1,0 +1,41 @@
+//! facegear for Python: the `geometry`, `fem` and `dynamics` libraries as the extension module
+//! `facegear._native` (PyO3, abi3), re-exported by the `facegear` package.
+//!
+//! | Python | library calls |
+//! |---|---|
+//! | `Design.from_toml`, `Design.from_dict` | `geometry::Design::from_toml_str` (the CLI's validation) |
+//! | `geometry(design)` | limits, TCA, unloaded TE, tooth surfaces |
+//! | `stiffness(design, …)` → `[Table]` | `fem::analytic`, `fem::fe_bodies` + the contact cycles |
+//! | `Table` | `dynamics::StiffnessTable` (the table file, NumPy columns, typed metadata) |
+//! | `dynamics(design, table, …)` | `dynamics::run_regime`, `amplitude_spectrum` |
+//! | `sweep(design, table, …)` | `dynamics::run_sweep_cancellable` |
+//!
+//! Conventions: SI units in and out (the names say which); long calls release the GIL and
+//! answer Ctrl-C ([`interrupt`]); errors are `facegear.FacegearError`, design and config
+//! errors its subclass `facegear.DesignError` with the key ([`error`]).
+
+mod design;
+mod error;
+mod geometry_report;
+mod interrupt;
+mod runs;
+mod stiffness;
+mod table;
+
+use pyo3::prelude::*;
+
+/// The extension module.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("FacegearError", py.get_type::<error::FacegearError>())?;
+    m.add("DesignError", py.get_type::<error::DesignError>())?;
+    m.add_class::<design::Design>()?;
+    m.add_class::<table::Table>()?;
+    m.add_function(wrap_pyfunction!(geometry_report::geometry, m)?)?;
+    m.add_function(wrap_pyfunction!(stiffness::stiffness, m)?)?;
+    m.add_function(wrap_pyfunction!(runs::dynamics, m)?)?;
+    m.add_function(wrap_pyfunction!(runs::sweep, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
