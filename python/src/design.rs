@@ -20,7 +20,19 @@ pub struct Design {
 
 impl Design {
     fn parse(text: String, name: String) -> PyResult<Self> {
-        let design = geometry::Design::from_toml_str(&text, &name).map_err(from_geometry)?;
+        let design = geometry::Design::from_toml_str(&text, &name).map_err(|e| match &e {
+            // The TOML parser names the key and the line, not the section: add the section
+            // of that line, so `.key` reads `pinion.tethe` as the other errors' keys do.
+            geometry::GeometryError::Parse { message, .. } => {
+                let key =
+                    crate::error::geometry_key(&e).map(|k| match section_at(&text, message) {
+                        Some(sec) if !k.contains('.') => format!("{sec}.{k}"),
+                        _ => k,
+                    });
+                design_error(crate::error::chain(&e), key)
+            }
+            _ => from_geometry(e),
+        })?;
         Ok(Self { text, name, design })
     }
 
@@ -44,6 +56,25 @@ impl Design {
             )),
         }
     }
+}
+
+/// The `[section]` (or `[a.b]`) that holds line N of `text`, where a parser `message` says
+/// `at line N`.
+fn section_at(text: &str, message: &str) -> Option<String> {
+    let rest = &message[message.find("at line ")? + "at line ".len()..];
+    let line: usize = rest
+        .split(|c: char| !c.is_ascii_digit())
+        .next()?
+        .parse()
+        .ok()?;
+    text.lines()
+        .take(line)
+        .filter_map(|l| {
+            let t = l.trim();
+            (t.starts_with('[') && t.ends_with(']') && !t.starts_with("[["))
+                .then(|| t[1..t.len() - 1].trim().to_string())
+        })
+        .last()
 }
 
 /// A Python value as TOML; `path` names it in errors (`pinion.teeth`).

@@ -27,7 +27,7 @@ def test_the_bundled_designs_load_from_a_file_and_from_a_dict():
         ("pinion", "teeth", 0, "pinion.teeth"),
         ("tooth", "module_m", -0.0025, "tooth.module_m"),
         ("face_gear", "inner_radius_m", 0.150, None),  # below the undercut limit
-        ("pinion", "tethe", 25, "tethe"),  # unknown key
+        ("pinion", "tethe", 25, "pinion.tethe"),  # unknown key
     ],
 )
 def test_a_bad_value_raises_design_error_naming_the_key(section, key, value, expect_key):
