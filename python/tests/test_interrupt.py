@@ -45,3 +45,36 @@ def test_ctrl_c_interrupts_a_sweep_within_seconds():
     # The values running when the signal came finish (each well under a second here); no
     # new one starts. 5 s leaves room for a loaded 2-core machine.
     assert waited < 5.0, f"{waited:.2f} s from SIGINT to exit"
+
+
+def test_a_sweep_releases_the_gil():
+    """Python threads run while a sweep computes: with the GIL held the loop below would not
+    tick at all until the sweep returned."""
+    import threading
+
+    import facegear
+
+    design = facegear.Design.from_toml(SEED)
+    table = str(SEED.parent / "seed-helicopter-stiffness-synthetic.csv")
+    done = threading.Event()
+    result = {}
+
+    def work():
+        t0 = time.monotonic()
+        result["sweep"] = facegear.sweep(design, table, "speed-rpm", start=3000, stop=12000,
+                                         steps=40, max_transient_periods=0)
+        result["seconds"] = time.monotonic() - t0
+        done.set()
+
+    worker = threading.Thread(target=work)
+    worker.start()
+    ticks = 0
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.005)
+    worker.join()
+    assert len(result["sweep"]["value"]) == 40
+    # At least a fifth of the ticks the sweep's duration allows (sleep overshoots on a loaded
+    # machine); a held GIL gives one or two.
+    expected = result["seconds"] / 0.005
+    assert ticks >= max(10, 0.2 * expected), (ticks, result["seconds"])
