@@ -24,6 +24,9 @@ pub const MAP_CSV: &str = "regime_map.csv";
 const MAP_FILES: [&str; 4] = [MAP, MAP_CSV, "regime_map.png", "regime_map.svg"];
 /// The columns after the cell and its x and y.
 const TAIL: &str = "motion,period,lyapunov_per_s,contact_loss_fraction,dynamic_factor,lambda_rms_m,accuracy_passed,error";
+/// The rows of a map folder that check, by cell, and those that do not (line number, why).
+pub type ReadCells = (BTreeMap<usize, MapCell>, Vec<(usize, String)>);
+
 /// How many untrusted rows a message lists.
 const SHOWN: usize = 10;
 
@@ -71,10 +74,7 @@ fn header(record: &MapRecord) -> String {
 ///
 /// # Errors
 /// The file cannot be read, or its header is not this map's.
-pub fn read_cells(
-    dir: &Path,
-    record: &MapRecord,
-) -> Result<(BTreeMap<usize, MapCell>, Vec<(usize, String)>)> {
+pub fn read_cells(dir: &Path, record: &MapRecord) -> Result<ReadCells> {
     let path = dir.join(MAP_CSV);
     let mut kept = BTreeMap::new();
     let mut untrusted = Vec::new();

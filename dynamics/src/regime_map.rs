@@ -224,7 +224,7 @@ impl MapSpec<'_> {
         let xs = self.x.values("x axis")?;
         let ys = match self.y {
             MapY::Param { axis, .. } => axis.values("y axis")?,
-            MapY::Tables(t) if t.is_empty() => {
+            MapY::Tables([]) => {
                 return Err(DynamicsError::Setting {
                     name: "tables",
                     value: "none".into(),

@@ -320,7 +320,7 @@ pub fn run(args: RegimeMapArgs) -> Result<()> {
         table: single.as_ref().map(|s| s.0.display().to_string()),
         shard: args.shard.clone(),
         settings: settings.clone(),
-        regime: regime.clone(),
+        regime,
     };
     let sources: Vec<String> = tables.iter().map(|t| t.0.display().to_string()).collect();
     let table_refs: Vec<(f64, &StiffnessTable, &str)> = tables
