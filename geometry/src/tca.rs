@@ -126,10 +126,13 @@ pub struct TcaResult {
     pub side: ToothSide,
     /// The contact carrying the mesh at each position (the pair that touches first).
     pub points: Vec<ContactPoint>,
-    /// Mean of Δφ2 over the positions, rad.
-    pub mean_transmission_error_rad: f64,
-    /// max |Δφ2 − mean Δφ2| over the positions, rad.
-    pub max_transmission_error_rad: f64,
+    /// Mean of Δφ2 = φ2 − (N1/N2)·φ1 over the positions, rad: the constant rotation of the
+    /// face gear that the float and the misalignments put on the unloaded mesh. It moves the
+    /// mesh's phase, not its motion: no excitation (a backlash change, in angle).
+    pub unloaded_te_mean_offset_rad: f64,
+    /// max |Δφ2 − mean Δφ2| over the positions, rad: the unloaded transmission error proper,
+    /// the geometric excitation (zero for conjugate flanks, whatever the float).
+    pub unloaded_te_amplitude_rad: f64,
     /// The path of one tooth pair's contact over its whole engagement, on the face gear.
     pub path: Vec<ContactPoint>,
     /// Summary of `path`.
@@ -563,8 +566,8 @@ impl FaceGearDrive {
         Ok(TcaResult {
             side,
             points,
-            mean_transmission_error_rad: mean,
-            max_transmission_error_rad: max_te,
+            unloaded_te_mean_offset_rad: mean,
+            unloaded_te_amplitude_rad: max_te,
             path,
             path_summary,
             contact_ratio,

@@ -32,11 +32,11 @@ fn aligned_point_contact_has_zero_transmission_error_on_both_flanks() {
         let r = d.tca(side, 24, 2, 21).unwrap();
         // Zero below 1e-10 rad (the bound); measured at rounding, ≈1e-16.
         assert!(
-            r.max_transmission_error_rad < 1e-10,
+            r.unloaded_te_amplitude_rad < 1e-10,
             "{side:?}: {}",
-            r.max_transmission_error_rad
+            r.unloaded_te_amplitude_rad
         );
-        assert!(r.mean_transmission_error_rad.abs() < 1e-12);
+        assert!(r.unloaded_te_mean_offset_rad.abs() < 1e-12);
         // Aligned, Ns > N1: the contact runs across the profile at u_s = L = m·N2/2 (module doc).
         for c in &r.path {
             assert_relative_eq!(c.face_u_s_m, d.face_pitch_radius_m(), max_relative = 1e-12);
@@ -138,9 +138,9 @@ fn float_and_offset_keep_zero_error_and_move_the_contact_as_geometry_says() {
             assert_relative_eq!(c.face_u_s_m, expect, max_relative = 1e-12);
             let r = d.tca(side, 16, 1, 5).unwrap();
             assert!(
-                r.max_transmission_error_rad < 1e-10,
+                r.unloaded_te_amplitude_rad < 1e-10,
                 "{}",
-                r.max_transmission_error_rad
+                r.unloaded_te_amplitude_rad
             );
         }
     }
@@ -166,7 +166,7 @@ fn float_and_offset_keep_zero_error_and_move_the_contact_as_geometry_says() {
             let c = d.solve_contact(side, 0.01, Some(start), None).unwrap();
             assert_relative_eq!(c.face_u_s_m, expect, max_relative = 1e-12);
             let r = d.tca(side, 16, 1, 5).unwrap();
-            assert!(r.max_transmission_error_rad < 1e-10);
+            assert!(r.unloaded_te_amplitude_rad < 1e-10);
             // ΔE moves the two flanks' contacts in opposite directions across the face.
             assert!((c.face_u_s_m - l) * e > 0.0);
         }
@@ -218,9 +218,9 @@ fn shaft_angle_error_moves_the_contact_but_keeps_the_error_zero() {
         ]);
         let r = d.tca(ToothSide::Left, 16, 1, 9).unwrap();
         assert!(
-            r.max_transmission_error_rad < 1e-10,
+            r.unloaded_te_amplitude_rad < 1e-10,
             "Δγ {dg}: {}",
-            r.max_transmission_error_rad
+            r.unloaded_te_amplitude_rad
         );
         let shift = r.path_summary.radius_mean_m - base.path_summary.radius_mean_m;
         assert!(shift > last_shift + 1e-3, "Δγ {dg}: shift {shift}");

@@ -116,7 +116,7 @@ pub fn geometry<'py>(
                 "top_land_z_m": d.top_land_z_m(),
                 "root_z_m": d.root_z_m(),
                 "contact_ratio": drive.contact_ratio,
-                "max_transmission_error_rad": drive.max_transmission_error_rad.max(coast.max_transmission_error_rad),
+                "unloaded_te_amplitude_rad": drive.unloaded_te_amplitude_rad.max(coast.unloaded_te_amplitude_rad),
                 "contact_path": drive.path_summary,
                 "misalignment": d.misalignment,
                 "drive": drive,

@@ -24,7 +24,7 @@ def test_the_report_equals_the_clis(tmp_path, seed_geometry):
     want = json.loads((out / "report.json").read_text())
     got = seed_geometry["report"]
     for key in ["inner_radius_limit_m", "outer_radius_limit_m", "contact_ratio",
-                "max_transmission_error_rad", "face_pitch_radius_m", "top_land_z_m"]:
+                "unloaded_te_amplitude_rad", "face_pitch_radius_m", "top_land_z_m"]:
         assert_close(got[key], want[key], 1e-12, key)
     for key in ["radius_min_m", "radius_max_m", "radius_mean_m"]:
         assert_close(got["contact_path"][key], want["contact_path"][key], 1e-12, key)

@@ -52,13 +52,15 @@ pub struct GeometryArgs {
     pub cycles: usize,
 }
 
-/// The TCA of one flank side, as reported.
+/// The TCA of one flank side, as reported: `unloaded_te_amplitude_rad` = max |Δφ₂ − mean Δφ₂|
+/// (the excitation), `unloaded_te_mean_offset_rad` = mean Δφ₂ (a constant rotation of the face
+/// gear, no excitation).
 #[derive(Debug, Serialize)]
 struct FlankReport {
     side: ToothSide,
     contact_ratio: f64,
-    max_transmission_error_rad: f64,
-    mean_transmission_error_rad: f64,
+    unloaded_te_amplitude_rad: f64,
+    unloaded_te_mean_offset_rad: f64,
     contact_path: ContactPathSummary,
 }
 
@@ -67,8 +69,8 @@ impl FlankReport {
         Self {
             side: r.side,
             contact_ratio: r.contact_ratio,
-            max_transmission_error_rad: r.max_transmission_error_rad,
-            mean_transmission_error_rad: r.mean_transmission_error_rad,
+            unloaded_te_amplitude_rad: r.unloaded_te_amplitude_rad,
+            unloaded_te_mean_offset_rad: r.unloaded_te_mean_offset_rad,
             contact_path: r.path_summary,
         }
     }
@@ -127,7 +129,7 @@ struct FaceGearReport {
     outer_radius_m: f64,
     face_pitch_radius_m: f64,
     contact_ratio: f64,
-    max_transmission_error_rad: f64,
+    unloaded_te_amplitude_rad: f64,
     contact_path: ContactPathSummary,
     misalignment: Misalignment,
     drive: FlankReport,
@@ -298,7 +300,7 @@ fn run_face_gear(args: &GeometryArgs, d: &FaceGearDrive) -> Result<()> {
         outer_radius_m: d.face_gear.outer_radius_m,
         face_pitch_radius_m: d.face_pitch_radius_m(),
         contact_ratio: drive.contact_ratio,
-        max_transmission_error_rad: drive.max_transmission_error_rad.max(coast.max_transmission_error_rad),
+        unloaded_te_amplitude_rad: drive.unloaded_te_amplitude_rad.max(coast.unloaded_te_amplitude_rad),
         contact_path: drive.path_summary,
         misalignment: d.misalignment,
         drive: FlankReport::from(&drive),
@@ -328,7 +330,7 @@ fn run_face_gear(args: &GeometryArgs, d: &FaceGearDrive) -> Result<()> {
         1e3 * d.face_gear.inner_radius_m,
         1e3 * d.face_gear.outer_radius_m,
         drive.contact_ratio,
-        report.max_transmission_error_rad,
+        report.unloaded_te_amplitude_rad,
         1e3 * drive.path_summary.radius_min_m,
         1e3 * drive.path_summary.radius_max_m,
         1e3 * std_drive.path_summary.radius_mean_m,
@@ -436,7 +438,7 @@ fn te_points(r: &TcaResult) -> Vec<(f64, f64)> {
         .map(|c| {
             (
                 c.phi1_rad.to_degrees(),
-                1e6 * (c.transmission_error_rad - r.mean_transmission_error_rad),
+                1e6 * (c.transmission_error_rad - r.unloaded_te_mean_offset_rad),
             )
         })
         .collect()
@@ -456,14 +458,14 @@ fn plot_te(
             .map(|c| {
                 (
                     c.phi1_rad.to_degrees(),
-                    1e6 * (c.transmission_error_rad - nominal.mean_transmission_error_rad),
+                    1e6 * (c.transmission_error_rad - nominal.unloaded_te_mean_offset_rad),
                 )
             })
             .collect()
     };
     let span = [drive, coast, standard]
         .iter()
-        .map(|r| 1e6 * r.max_transmission_error_rad)
+        .map(|r| 1e6 * r.unloaded_te_amplitude_rad)
         .chain(
             [(drive_mod, drive), (coast_mod, coast)]
                 .iter()
