@@ -1,6 +1,7 @@
 //! `facegear`: face-gear geometry, FE mesh stiffness and nonlinear dynamics from one command.
 
 mod axis_ticks;
+mod bifurcation_diagram;
 mod commands;
 mod config;
 mod design_check;

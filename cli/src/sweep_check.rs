@@ -2,12 +2,13 @@
 //! run on every kept row before they keep it.
 //!
 //! A value is kept only when
-//! - its one `regimes.csv` row parses (every field, the header's field count, a known motion);
+//! - its `regimes.csv` rows parse (every field, the header's field count, a known motion) and
+//!   are one row for each attractor 0..m, m the `attractors` every row states;
 //! - its parameter is on the sweep's grid (v_i = from + i·(to − from)/(steps − 1)) and in the
 //!   folder's shard;
-//! - `bifurcation.csv` holds exactly `record_periods` Poincaré points for it (none for a failed
-//!   value), every one parsed and finite;
-//! - `final_states.csv` holds exactly one parsed state for it (none for a failed value).
+//! - `bifurcation.csv` holds exactly `record_periods` Poincaré points for each of its attractors
+//!   (none for a failed one), every one parsed and finite;
+//! - `final_states.csv` holds exactly one parsed state for each attractor (none for a failed one).
 //!
 //! Anything else (a line cut by a kill, a corrupted row, rows written twice, a value of another
 //! shard) makes the value untrusted: `--resume` re-runs it and says why, `merge` refuses the
@@ -23,7 +24,7 @@ use dynamics::output::RegimeRow;
 use dynamics::NSTATE;
 
 use crate::commands::bifurcation::{
-    index_of, state_header, SweepData, BIFURCATION, FINAL_STATES, REGIMES,
+    index_of, state_header, SweepData, BIFURCATION, BIFURCATION_HEADER, FINAL_STATES, REGIMES,
 };
 
 /// The verdict on a sweep folder's rows.
@@ -31,7 +32,7 @@ use crate::commands::bifurcation::{
 pub struct Checked {
     /// The rows of the trusted values only.
     pub kept: SweepData,
-    /// The trusted values: index → final state (`None` for a failed value).
+    /// The trusted values: index → final state of attractor 0 (`None` for a failed value).
     pub done: BTreeMap<usize, Option<[f64; NSTATE]>>,
     /// Values with a regimes row that cannot be trusted: index → why.
     pub untrusted: BTreeMap<usize, String>,
@@ -152,15 +153,15 @@ pub fn check_folder(
         }
     }
 
-    // bifurcation.csv: `param,lambda_m` per Poincaré point.
-    let mut points: BTreeMap<usize, Vec<f64>> = BTreeMap::new();
+    // bifurcation.csv: `param,attractor,lambda_m` per Poincaré point.
+    let mut points: BTreeMap<(usize, usize), Vec<f64>> = BTreeMap::new();
     let path = dir.join(BIFURCATION);
     let text = text_of(&path)?;
     let (header, rows) = data_lines(&text);
-    let header_ok = header.is_none_or(|h| h == "param,lambda_m");
+    let header_ok = header.is_none_or(|h| h == BIFURCATION_HEADER);
     if !header_ok {
         out.stray_lines.push(format!(
-            "{}: the header is not `param,lambda_m`; none of its rows is kept",
+            "{}: the header is not `{BIFURCATION_HEADER}`; none of its rows is kept",
             path.display()
         ));
     }
@@ -174,8 +175,8 @@ pub fn check_folder(
                 continue;
             }
         };
-        match parse_numbers(&fields).filter(|v| v.len() == 2) {
-            Some(v) => points.entry(i).or_default().push(v[1]),
+        match parse_numbers(&fields).filter(|v| v.len() == 3 && is_index(v[1])) {
+            Some(v) => points.entry((i, v[1] as usize)).or_default().push(v[2]),
             None => distrust(
                 i,
                 format!("{BIFURCATION} line {line} (`{row}`) does not parse"),
@@ -184,7 +185,7 @@ pub fn check_folder(
     }
 
     // final_states.csv: one state per successful value.
-    let mut finals: BTreeMap<usize, Vec<[f64; NSTATE]>> = BTreeMap::new();
+    let mut finals: BTreeMap<(usize, usize), Vec<[f64; NSTATE]>> = BTreeMap::new();
     let path = dir.join(FINAL_STATES);
     let text = text_of(&path)?;
     let (header, rows) = data_lines(&text);
@@ -206,58 +207,96 @@ pub fn check_folder(
                 continue;
             }
         };
-        match parse_numbers(&fields).filter(|v| v.len() == NSTATE + 1) {
+        match parse_numbers(&fields).filter(|v| v.len() == NSTATE + 2 && is_index(v[1])) {
             Some(v) => {
                 let mut s = [0.0; NSTATE];
-                s.copy_from_slice(&v[1..]);
-                finals.entry(i).or_default().push(s);
+                s.copy_from_slice(&v[2..]);
+                finals.entry((i, v[1] as usize)).or_default().push(s);
             }
             None => distrust(i, format!("{FINAL_STATES} line {line} does not parse")),
         }
     }
 
-    // The verdict per value with a regimes row.
-    for (&i, rows) in &regimes {
-        if rows.len() != 1 {
-            distrust(i, format!("{} regimes rows, 1 expected", rows.len()));
-            continue;
-        }
-        let failed = !rows[0].error.is_empty();
-        let (want_points, want_finals) = if failed { (0, 0) } else { (record_periods, 1) };
-        let have_points = points.get(&i).map_or(0, Vec::len);
-        let have_finals = finals.get(&i).map_or(0, Vec::len);
-        if have_points != want_points {
+    // The verdict per value with regimes rows: attractors 0..m, each with its points and state.
+    for (&i, rows) in &mut regimes {
+        rows.sort_by_key(|r| r.attractor);
+        let m = rows[0].attractors;
+        let numbered = rows.len() == m
+            && rows
+                .iter()
+                .enumerate()
+                .all(|(a, r)| r.attractor == a && r.attractors == m);
+        if !numbered {
             distrust(
                 i,
                 format!(
-                    "{BIFURCATION} holds {have_points} Poincaré points, {want_points} expected"
+                    "{} regimes rows, {m} expected (one per attractor; attractors {})",
+                    rows.len(),
+                    rows.iter()
+                        .map(|r| r.attractor.to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 ),
             );
-        } else if have_finals != want_finals {
+            continue;
+        }
+        for r in rows.iter() {
+            let a = r.attractor;
+            let failed = !r.error.is_empty();
+            let (want_points, want_finals) = if failed { (0, 0) } else { (record_periods, 1) };
+            let have_points = points.get(&(i, a)).map_or(0, Vec::len);
+            let have_finals = finals.get(&(i, a)).map_or(0, Vec::len);
+            if have_points != want_points {
+                distrust(
+                    i,
+                    format!(
+                        "{BIFURCATION} holds {have_points} Poincaré points{}, {want_points} expected",
+                        of_attractor(a, m)
+                    ),
+                );
+            } else if have_finals != want_finals {
+                distrust(
+                    i,
+                    format!(
+                        "{FINAL_STATES} holds {have_finals} states{}, {want_finals} expected",
+                        of_attractor(a, m)
+                    ),
+                );
+            }
+        }
+        // Points or states of an attractor the value has no row for.
+        let extra = points
+            .range((i, m)..(i + 1, 0))
+            .map(|(k, _)| k.1)
+            .chain(finals.range((i, m)..(i + 1, 0)).map(|(k, _)| k.1))
+            .next();
+        if let Some(a) = extra {
             distrust(
                 i,
-                format!("{FINAL_STATES} holds {have_finals} states, {want_finals} expected"),
+                format!("rows of attractor {a}, which has no {REGIMES} row"),
             );
         }
     }
-    for (i, mut rows) in regimes {
+    for (i, rows) in regimes {
         if untrusted.contains_key(&i) {
             continue;
         }
-        let row = rows.remove(0);
-        let state = finals.get(&i).and_then(|f| f.first().copied());
-        if let Some(s) = state {
-            out.kept.final_states.push((row.param, s));
+        let state0 = finals.get(&(i, 0)).and_then(|f| f.first().copied());
+        for row in rows {
+            let a = row.attractor;
+            if let Some(s) = finals.get(&(i, a)).and_then(|f| f.first().copied()) {
+                out.kept.final_states.push((row.param, a, s));
+            }
+            out.kept.bifurcation.extend(
+                points
+                    .get(&(i, a))
+                    .into_iter()
+                    .flatten()
+                    .map(|&l| (row.param, a, l)),
+            );
+            out.kept.regimes.push(row);
         }
-        out.kept.bifurcation.extend(
-            points
-                .get(&i)
-                .into_iter()
-                .flatten()
-                .map(|&l| (row.param, l)),
-        );
-        out.kept.regimes.push(row);
-        out.done.insert(i, state);
+        out.done.insert(i, state0);
     }
     // Only values that have a regimes row were ever finished; the others are simply not done.
     out.untrusted = untrusted
@@ -265,6 +304,20 @@ pub fn check_folder(
         .filter(|(i, _)| finished.contains(i) && !out.done.contains_key(i))
         .collect();
     Ok(out)
+}
+
+/// " of attractor a" when the value has more than one attractor.
+fn of_attractor(a: usize, m: usize) -> String {
+    if m > 1 {
+        format!(" of attractor {a}")
+    } else {
+        String::new()
+    }
+}
+
+/// Whether a parsed number is an attractor number (a small non-negative integer).
+fn is_index(v: f64) -> bool {
+    v >= 0.0 && v.fract() == 0.0 && v < 1e6
 }
 
 /// One CSV line parsed as a record (quoted fields unquoted), or `None` if it is not one.

@@ -7,7 +7,14 @@
 //! - Independent runs (default) start from q = v = 0 and run in parallel; `continuation`
 //!   starts each value from the previous value's final state (of the same shard), in order,
 //!   sequentially.
-//! - Each finished value is handed to a callback at once (the CLI writes it immediately); a
+//! - Starts (`starts` = K ≥ 2, independent runs only): each value is run from K initial states
+//!   (zero, the slow up- and down-sweep states, random states; [`crate::attractors`]) and each
+//!   distinct attractor is handed over with its basin share. The up and down chains are computed
+//!   on the whole grid, so shards and resumed runs give the same starts as one run.
+//! - Every P-n label is backed by its periodic orbit: shot from the run's last Poincaré point,
+//!   with its Floquet multipliers; a label whose orbit is not found, not stable or elsewhere is
+//!   `unconverged` ([`crate::floquet_check`]).
+//! - Each finished attractor is handed to a callback at once (the CLI writes it immediately); a
 //!   value whose run fails (non-finite state) is handed over as failed and the sweep goes on.
 
 use std::collections::BTreeMap;
@@ -15,12 +22,15 @@ use std::collections::BTreeMap;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::attractors::{group_attractors, random_start, start_kind, StartKind};
 use crate::classify::Motion;
 use crate::error::{DynamicsError, Result};
+use crate::floquet_check::{check_periodic_label, FloquetCheck};
 use crate::model::{Model, State, NSTATE};
 use crate::params::DynamicsParams;
-use crate::regime::{run_regime, Regime, RegimeSettings};
-use crate::simulation::{IntegratorSettings, LyapunovEstimate, RunLabel, RunStatistics};
+use crate::regime::{run_regime, with_enough_steps, Regime, RegimeRun, RegimeSettings};
+use crate::shooting::ShootingSettings;
+use crate::simulation::{simulate, IntegratorSettings, LyapunovEstimate, RunLabel, RunStatistics};
 use crate::stiffness_table::StiffnessTable;
 
 /// The swept parameter.
@@ -115,6 +125,13 @@ pub struct SweepSpec {
     pub continuation: bool,
     /// Run only this shard.
     pub shard: Option<Shard>,
+    /// K: initial states per value (1: from rest, or the continuation state).
+    #[serde(default = "one_start")]
+    pub starts: usize,
+}
+
+fn one_start() -> usize {
+    1
 }
 
 impl SweepSpec {
@@ -139,6 +156,17 @@ impl SweepSpec {
                 });
             }
         }
+        if self.starts == 0 || (self.starts > 1 && self.continuation) {
+            return Err(DynamicsError::Setting {
+                name: "starts",
+                value: self.starts.to_string(),
+                valid: if self.starts == 0 {
+                    "an integer ≥ 1".into()
+                } else {
+                    "1 with continuation (the starts include the up- and down-sweep states)".into()
+                },
+            });
+        }
         if self.steps == 1 {
             return Ok(vec![self.from]);
         }
@@ -161,13 +189,23 @@ impl SweepSpec {
     }
 }
 
-/// The result of one value.
+/// The result of one attractor of one value.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepPoint {
     /// The value's index in the whole sweep.
     pub index: usize,
     /// The parameter value.
     pub value: f64,
+    /// The attractor's number at this value (0-based, in the order of the starts).
+    pub attractor: usize,
+    /// The number of distinct attractors found at this value.
+    pub attractors: usize,
+    /// The share of the starts that reached this attractor.
+    pub basin_share: f64,
+    /// The starts that reached it.
+    pub found_from: Vec<StartKind>,
+    /// The Floquet check of a P-n label (None for other labels and failed runs).
+    pub floquet: Option<FloquetCheck>,
     /// The motion (or `Failed`).
     pub motion: Motion,
     /// The largest Lyapunov exponent.
@@ -194,41 +232,158 @@ struct SweepContext<'a> {
     regime: &'a RegimeSettings,
 }
 
-fn run_value(cx: &SweepContext<'_>, index: usize, value: f64, initial: &State) -> SweepPoint {
-    let (spec, settings) = (cx.spec, cx.settings);
-    let run = (|| {
-        let p = spec.param.apply(cx.params, value)?;
-        let model = Model::new(&p, cx.table, cx.table_source)?;
-        let label = RunLabel {
-            name: spec.param.name().into(),
-            value,
-        };
-        run_regime(&model, settings, cx.regime, initial, &label)
-    })();
-    match run {
-        Ok(r) => SweepPoint {
-            index,
-            value,
-            motion: r.regime.motion,
-            lyapunov: r.output.lyapunov,
-            statistics: Some(r.output.statistics),
-            poincare_lambda_m: r.output.poincare.lambda_m,
-            final_state: Some(r.output.final_state),
-            error: None,
-            regime: Some(r.regime),
-        },
-        Err(e) => SweepPoint {
-            index,
-            value,
-            motion: Motion::Failed,
-            lyapunov: None,
-            statistics: None,
-            poincare_lambda_m: Vec::new(),
-            final_state: None,
-            error: Some(e.to_string()),
-            regime: None,
-        },
+/// The shooting settings of the Floquet check: the map as [`ShootingSettings`] has it; Newton
+/// starts on the attractor (to the run's integration error), so 12 iterations are ample.
+fn floquet_settings() -> ShootingSettings {
+    ShootingSettings {
+        max_iterations: 12,
+        ..ShootingSettings::default()
     }
+}
+
+fn failed_point(index: usize, value: f64, found_from: Vec<StartKind>, error: String) -> SweepPoint {
+    SweepPoint {
+        index,
+        value,
+        attractor: 0,
+        attractors: 1,
+        basin_share: 1.0,
+        found_from,
+        floquet: None,
+        motion: Motion::Failed,
+        lyapunov: None,
+        statistics: None,
+        poincare_lambda_m: Vec::new(),
+        final_state: None,
+        error: Some(error),
+        regime: None,
+    }
+}
+
+/// Runs one value from the given starts (and, for K > starts given, the random ones), groups the
+/// outcomes into attractors and checks each P-n label by shooting.
+fn run_value(
+    cx: &SweepContext<'_>,
+    index: usize,
+    value: f64,
+    given: &[(StartKind, State)],
+) -> Vec<SweepPoint> {
+    let kinds_given: Vec<StartKind> = given.iter().map(|g| g.0).collect();
+    let model = match cx
+        .spec
+        .param
+        .apply(cx.params, value)
+        .and_then(|p| Model::new(&p, cx.table, cx.table_source))
+    {
+        Ok(m) => m,
+        Err(e) => return vec![failed_point(index, value, kinds_given, e.to_string())],
+    };
+    let label = RunLabel {
+        name: cx.spec.param.name().into(),
+        value,
+    };
+    let run_one = |x: &State| -> std::result::Result<RegimeRun, String> {
+        run_regime(&model, cx.settings, cx.regime, x, &label).map_err(|e| e.to_string())
+    };
+    let mut outcomes: Vec<std::result::Result<RegimeRun, String>> =
+        given.par_iter().map(|(_, x)| run_one(x)).collect();
+    let mut kinds = kinds_given;
+    let k_total = cx.spec.starts.max(given.len());
+    if k_total > given.len() {
+        // S = 2 max A over the given starts' runs; x_c: the first run's final Poincaré state.
+        let amplitude = outcomes
+            .iter()
+            .filter_map(|r| r.as_ref().ok())
+            .map(|r| r.regime.orbit_amplitude_m)
+            .fold(0.0, f64::max);
+        let scale = 2.0 * amplitude.max(model.params.half_backlash_m);
+        let center = outcomes
+            .first()
+            .and_then(|r| r.as_ref().ok())
+            .and_then(|r| r.output.poincare.states.last().copied())
+            .unwrap_or([0.0; NSTATE]);
+        let random: Vec<_> = (given.len()..k_total)
+            .into_par_iter()
+            .map(|k| run_one(&random_start(&model, &center, scale, index, k)))
+            .collect();
+        outcomes.extend(random);
+        kinds.extend((given.len()..k_total).map(start_kind));
+    }
+    let groups = group_attractors(&model, &outcomes);
+    let m = groups.len();
+    let shooting = floquet_settings();
+    groups
+        .par_iter()
+        .enumerate()
+        .map(|(a, g)| {
+            let found_from: Vec<StartKind> = g.starts.iter().map(|&k| kinds[k]).collect();
+            let basin_share = g.starts.len() as f64 / outcomes.len() as f64;
+            let mut p = match &outcomes[g.starts[0]] {
+                Err(e) => failed_point(index, value, found_from, e.clone()),
+                Ok(r) => {
+                    let floquet = check_periodic_label(&model, r, &shooting);
+                    let mut regime = r.regime.clone();
+                    if floquet.as_ref().is_some_and(|f| !f.passed()) {
+                        regime.motion = Motion::Unconverged;
+                    }
+                    SweepPoint {
+                        index,
+                        value,
+                        attractor: a,
+                        attractors: m,
+                        basin_share,
+                        found_from,
+                        floquet,
+                        motion: regime.motion,
+                        lyapunov: r.output.lyapunov,
+                        statistics: Some(r.output.statistics),
+                        poincare_lambda_m: r.output.poincare.lambda_m.clone(),
+                        final_state: Some(r.output.final_state),
+                        error: None,
+                        regime: Some(regime),
+                    }
+                }
+            };
+            p.attractor = a;
+            p.attractors = m;
+            p.basin_share = basin_share;
+            p
+        })
+        .collect()
+}
+
+/// The states of a slow sweep over the whole grid in the given order: entry j is the state
+/// arriving at `order[j]` (zero for the first), each value run for T = transient periods
+/// (at least 1) from the state arriving at it. A failed value passes on x = 0.
+fn sweep_chain(cx: &SweepContext<'_>, values: &[f64], order: &[usize]) -> Vec<State> {
+    let mut arriving = Vec::with_capacity(order.len());
+    let mut x = [0.0; NSTATE];
+    for &i in order {
+        arriving.push(x);
+        let v = values[i];
+        let label = RunLabel {
+            name: cx.spec.param.name().into(),
+            value: v,
+        };
+        let next = cx
+            .spec
+            .param
+            .apply(cx.params, v)
+            .and_then(|p| Model::new(&p, cx.table, cx.table_source))
+            .and_then(|model| {
+                let s = with_enough_steps(&model, cx.settings, &label)?;
+                let s = IntegratorSettings {
+                    transient_periods: cx.settings.transient_periods.max(1) - 1,
+                    record_periods: 1,
+                    lyapunov: false,
+                    record_timeseries: false,
+                    ..s
+                };
+                Ok(simulate(&model, &s, &x, &label)?.final_state)
+            });
+        x = next.unwrap_or([0.0; NSTATE]);
+    }
+    arriving
 }
 
 /// Runs a sweep (or its shard), skipping the indices in `done`; `done` maps an index to its
@@ -284,14 +439,44 @@ where
             if let Some(s) = last_done_state.take() {
                 state = s;
             }
-            let p = run_value(&cx, i, values[i], &state);
+            let kind = if i == order[0] {
+                StartKind::Zero
+            } else {
+                StartKind::Continuation
+            };
+            let points = run_value(&cx, i, values[i], &[(kind, state)]);
             // After a failure the next value restarts from rest.
-            state = p.final_state.unwrap_or(zero);
-            on_point(p);
+            state = points[0].final_state.unwrap_or(zero);
+            points.into_iter().for_each(&on_point);
         }
-    } else {
+    } else if spec.starts == 1 {
         todo.par_iter().with_max_len(1).for_each(|&i| {
-            on_point(run_value(&cx, i, values[i], &zero));
+            run_value(&cx, i, values[i], &[(StartKind::Zero, zero)])
+                .into_iter()
+                .for_each(&on_point);
+        });
+    } else {
+        // The slow up- and down-sweeps over the whole grid (every shard computes the same).
+        let all: Vec<usize> = (0..values.len()).collect();
+        let down_order: Vec<usize> = all.iter().rev().copied().collect();
+        let (up, down_rev) = rayon::join(
+            || sweep_chain(&cx, &values, &all),
+            || {
+                if spec.starts >= 3 {
+                    sweep_chain(&cx, &values, &down_order)
+                } else {
+                    Vec::new()
+                }
+            },
+        );
+        todo.par_iter().with_max_len(1).for_each(|&i| {
+            let mut given = vec![(StartKind::Zero, zero), (StartKind::Up, up[i])];
+            if spec.starts >= 3 {
+                given.push((StartKind::Down, down_rev[values.len() - 1 - i]));
+            }
+            run_value(&cx, i, values[i], &given)
+                .into_iter()
+                .for_each(&on_point);
         });
     }
     Ok(todo.len())

@@ -19,6 +19,8 @@
 //! | [`zero_one_test()`] | the Gottwald–Melbourne 0–1 test for chaos |
 //! | [`step_choice`] | the RK4 steps per period that stability needs |
 //! | [`run_sweep`], [`SweepSpec`], [`Shard`] | parallel / continuation sweeps, shards, resume |
+//! | [`attractors`], [`StartKind`] | K starts per value (zero, up, down, random), distinct attractors, basin shares |
+//! | [`check_periodic_label`], [`FloquetCheck`] | a P-n label backed by its shot orbit and Floquet multipliers |
 //! | [`find_periodic_orbit`], [`shoot`], [`PeriodicOrbit`] | n-periodic orbits by Newton shooting, Floquet multipliers |
 //! | [`continue_branch`], [`Branch`], [`BifurcationPoint`] | pseudo-arclength continuation of a periodic orbit, folds, period doublings, Neimark–Sacker points, grazings located |
 //! | [`PoincareMap`], [`RelativeCoordinates`] | the stroboscopic map and its monodromy (variational equation + saltation) |
@@ -78,12 +80,14 @@
 // Index loops over several fixed-size arrays at once read as the equations they implement.
 #![allow(clippy::needless_range_loop)]
 
+pub mod attractors;
 pub mod bifurcation;
 pub mod classify;
 pub mod continuation;
 pub mod continuation_events;
 pub mod error;
 pub mod floquet;
+pub mod floquet_check;
 pub mod integrate;
 pub mod lyapunov;
 pub mod mesh_excitation;
@@ -103,6 +107,7 @@ pub mod stiffness_table;
 pub mod variational;
 pub mod zero_one_test;
 
+pub use attractors::StartKind;
 pub use bifurcation::{run_sweep, Shard, SweepParam, SweepPoint, SweepSpec};
 pub use classify::{classify, Classification, ClassifySettings, Evidence, Motion};
 pub use continuation::{
@@ -111,6 +116,7 @@ pub use continuation::{
 pub use continuation_events::{BifurcationKind, BifurcationPoint};
 pub use error::{DynamicsError, Result, RowLocation};
 pub use floquet::Multiplier;
+pub use floquet_check::{check_periodic_label, FloquetCheck, FloquetStatus};
 pub use integrate::Integrator;
 pub use mesh_excitation::PeriodicLinear;
 pub use model::{ContactMode, Model, State, NSTATE, STATE_NAMES};

@@ -82,11 +82,20 @@ pub struct RunSummary {
     pub wall_time_s: f64,
 }
 
-/// One row of `regimes.csv`: one swept parameter value.
+/// One row of `regimes.csv`: one attractor of one swept parameter value.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RegimeRow {
     /// The parameter value (rpm or N/m).
     pub param: f64,
+    /// The attractor's number at this value (0-based, in the order of the starts).
+    pub attractor: usize,
+    /// The number of distinct attractors found at this value (rows of this value).
+    pub attractors: usize,
+    /// The share of the starts that reached this attractor.
+    pub basin_share: f64,
+    /// The starts that reached it, `;`-separated (`zero`, `up`, `down`, `random3`, …,
+    /// `continuation`).
+    pub found_from: String,
     /// The motion class, or `failed`.
     pub motion: String,
     /// Largest Lyapunov exponent, 1/s (empty if failed).
@@ -128,6 +137,25 @@ pub struct RegimeRow {
     /// Whether the accuracy check passed.
     #[serde(default)]
     pub accuracy_passed: Option<bool>,
+    /// The Floquet check of a P-n window label (`stable`, `unstable`, `not-converged`,
+    /// `other-orbit`); empty for other labels.
+    #[serde(default)]
+    pub floquet_check: Option<String>,
+    /// max |μ| of the shot orbit.
+    #[serde(default)]
+    pub max_abs_multiplier: Option<f64>,
+    /// max |μ| < 1.
+    #[serde(default)]
+    pub floquet_stable: Option<bool>,
+    /// ‖Pⁿ(u) − u‖/‖u‖ of the shot orbit.
+    #[serde(default)]
+    pub newton_residual: Option<f64>,
+    /// The largest distance of the shot orbit's points from the run's, m.
+    #[serde(default)]
+    pub orbit_shift_m: Option<f64>,
+    /// The multipliers, largest modulus first, `re+imi` separated by `;`.
+    #[serde(default)]
+    pub floquet_multipliers: Option<String>,
 }
 
 impl RegimeRow {

@@ -24,8 +24,9 @@
 //!    for P-n, the n points agree within τ; otherwise the label is `unconverged` and both
 //!    classes are reported.
 //!
-//! Floquet multipliers of a P-n label come from the periodic orbit found by shooting (a
-//! separate module); they are not part of this record.
+//! Floquet multipliers of a P-n label come from the periodic orbit found by shooting
+//! ([`crate::floquet_check`], run by the sweeps on each P-n label); they are not part of this
+//! record.
 
 use serde::{Deserialize, Serialize};
 
@@ -157,7 +158,7 @@ fn recurrence_floor(model: &Model, s: &IntegratorSettings, out: &RunOutput, erro
 }
 
 /// The settings with S raised to RK4's stability need (or the refusal).
-fn with_enough_steps(
+pub(crate) fn with_enough_steps(
     model: &Model,
     settings: &IntegratorSettings,
     label: &RunLabel,

@@ -96,6 +96,7 @@ fn period_doubling_has_a_multiplier_minus_one_and_the_sweep_doubles_within_one_s
         steps: 9,
         continuation: true,
         shard: None,
+        starts: 1,
     };
     let settings = IntegratorSettings {
         integrator: Integrator::Dopri5,

@@ -36,6 +36,7 @@ fn spec(continuation: bool, shard: Option<Shard>) -> SweepSpec {
         steps: 31,
         continuation,
         shard,
+        starts: 1,
     }
 }
 
@@ -107,6 +108,7 @@ fn a_failing_value_is_recorded_and_the_sweep_goes_on() {
         steps: 3,
         continuation: false,
         shard: None,
+        starts: 1,
     };
     let set = IntegratorSettings {
         steps_per_period: 8,

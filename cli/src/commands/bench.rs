@@ -110,6 +110,7 @@ pub fn run(args: BenchArgs) -> Result<()> {
         steps: args.sweep_values,
         continuation: false,
         shard: None,
+        starts: 1,
     };
     let settings = IntegratorSettings {
         steps_per_period: args.steps_per_period,

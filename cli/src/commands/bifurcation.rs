@@ -1,12 +1,13 @@
 //! `facegear bifurcation`: a parameter sweep, written value by value as it finishes, with
 //! shards, resume, and the bifurcation diagram with its regimes shaded and labelled.
 //!
-//! Files in `--out`: `sweep.json` (what was swept), `bifurcation.csv` (`param,lambda_m`, one row
-//! per Poincaré point), `regimes.csv` (`param,motion,lyapunov_per_s,…`, one row per value),
-//! `final_states.csv` (each value's final state, for `--continuation --resume`),
-//! `bifurcation.png`/`.svg`. A value's rows are appended (bifurcation and final state first,
-//! its regimes row last, so a regimes row marks a finished value); at the end the files are
-//! rewritten sorted by the parameter.
+//! Files in `--out`: `sweep.json` (what was swept), `bifurcation.csv` (`param,attractor,lambda_m`,
+//! one row per Poincaré point), `regimes.csv` (`param,attractor,attractors,basin_share,…`, one
+//! row per value and attractor), `final_states.csv` (each attractor's final state, for
+//! `--continuation --resume`), `bifurcation.png`/`.svg`. An attractor's rows are appended
+//! (bifurcation and final state first, its regimes row last, so a regimes row marks a finished
+//! attractor and a value is finished when all its `attractors` rows are there); at the end the
+//! files are rewritten sorted by the parameter and the attractor.
 
 use std::collections::BTreeMap;
 use std::fs::OpenOptions;
@@ -18,13 +19,13 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use dynamics::output::RegimeRow;
 use dynamics::{
-    run_sweep, IntegratorSettings, Motion, RegimeSettings, Shard, SweepParam, SweepPoint,
-    SweepSpec, NSTATE,
+    run_sweep, IntegratorSettings, RegimeSettings, Shard, SweepParam, SweepPoint, SweepSpec, NSTATE,
 };
 use serde::{Deserialize, Serialize};
 
 use super::dynamics::{load_inputs, IntegrationArgs};
-use crate::plot::{Band, Figure, Mark, Series};
+pub use crate::bifurcation_diagram::plot_diagram;
+use crate::bifurcation_diagram::value_regimes;
 
 /// The swept parameter on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -59,6 +60,10 @@ pub struct BifurcationArgs {
     /// Start each value from the previous value's final state (sequential, in sweep order).
     #[arg(long)]
     pub continuation: bool,
+    /// K initial states per value: rest, the slow up- and down-sweep states, K − 3 random
+    /// states; every distinct attractor is reported with its basin share.
+    #[arg(long, default_value_t = 1, conflicts_with = "continuation")]
+    pub starts: usize,
     /// Run only shard I/N (0-based I): the values i with i mod N = I.
     #[arg(long)]
     pub shard: Option<String>,
@@ -103,6 +108,10 @@ pub struct SweepRecord {
     /// How labels were checked; null in stores written before labels were checked (refused).
     #[serde(default)]
     pub regime: Option<RegimeSettings>,
+    /// Initial states per value (`--starts`); null in stores written before attractors were
+    /// numbered (their files lack the `attractor` column: another sweep).
+    #[serde(default)]
+    pub starts: Option<usize>,
 }
 
 impl SweepRecord {
@@ -116,6 +125,7 @@ impl SweepRecord {
             && self.settings == other.settings
             && self.speed_rpm == other.speed_rpm
             && self.regime == other.regime
+            && self.starts == other.starts
     }
 }
 
@@ -123,16 +133,18 @@ pub(crate) const REGIMES: &str = "regimes.csv";
 pub(crate) const BIFURCATION: &str = "bifurcation.csv";
 pub(crate) const FINAL_STATES: &str = "final_states.csv";
 pub(crate) const SWEEP: &str = "sweep.json";
+/// The header of `bifurcation.csv`.
+pub(crate) const BIFURCATION_HEADER: &str = "param,attractor,lambda_m";
 
 /// A sweep's data in memory.
 #[derive(Debug, Default)]
 pub struct SweepData {
-    /// `param,lambda_m` rows.
-    pub bifurcation: Vec<(f64, f64)>,
-    /// One row per value.
+    /// `param,attractor,lambda_m` rows.
+    pub bifurcation: Vec<(f64, usize, f64)>,
+    /// One row per value and attractor.
     pub regimes: Vec<RegimeRow>,
-    /// param and final state per successful value.
-    pub final_states: Vec<(f64, [f64; NSTATE])>,
+    /// param, attractor and final state per successful attractor.
+    pub final_states: Vec<(f64, usize, [f64; NSTATE])>,
 }
 
 /// The text of a sweep file without a last line cut by a kill (one not ended by a newline).
@@ -194,28 +206,28 @@ pub fn read_sweep(dir: &Path) -> Result<SweepData> {
             }
         }
     }
-    data.bifurcation = read_csv_rows(&dir.join(BIFURCATION), 2)?
+    data.bifurcation = read_csv_rows(&dir.join(BIFURCATION), 3)?
         .into_iter()
-        .map(|r| (r[0], r[1]))
+        .map(|r| (r[0], r[1] as usize, r[2]))
         .collect();
-    data.final_states = read_csv_rows(&dir.join(FINAL_STATES), NSTATE + 1)?
+    data.final_states = read_csv_rows(&dir.join(FINAL_STATES), NSTATE + 2)?
         .into_iter()
         .map(|r| {
             let mut s = [0.0; NSTATE];
-            s.copy_from_slice(&r[1..]);
-            (r[0], s)
+            s.copy_from_slice(&r[2..]);
+            (r[0], r[1] as usize, s)
         })
         .collect();
     Ok(data)
 }
 
 pub(crate) fn state_header() -> String {
-    let mut h = vec!["param".to_string()];
+    let mut h = vec!["param".to_string(), "attractor".to_string()];
     h.extend(dynamics::STATE_NAMES.iter().map(|s| s.to_string()));
     h.join(",")
 }
 
-const REGIMES_HEADER: &str = "param,motion,lyapunov_per_s,lyapunov_per_mesh_period,lambda_rms_m,max_mesh_force_n,contact_loss_fraction,error,transient_periods_used,steps_per_period,recurrence_distance_m,tolerance_m,accuracy_floor_m,zero_one_k,refined_motion,accuracy_point_shift_m,accuracy_passed";
+const REGIMES_HEADER: &str = "param,attractor,attractors,basin_share,found_from,motion,lyapunov_per_s,lyapunov_per_mesh_period,lambda_rms_m,max_mesh_force_n,contact_loss_fraction,error,transient_periods_used,steps_per_period,recurrence_distance_m,tolerance_m,accuracy_floor_m,zero_one_k,refined_motion,accuracy_point_shift_m,accuracy_passed,floquet_check,max_abs_multiplier,floquet_stable,newton_residual,orbit_shift_m,floquet_multipliers";
 
 fn regime_line(r: &RegimeRow) -> Result<String> {
     let mut w = csv::WriterBuilder::new()
@@ -227,12 +239,19 @@ fn regime_line(r: &RegimeRow) -> Result<String> {
 
 /// Writes a sweep's files sorted by the parameter (atomically) and its diagram.
 pub fn write_sorted(dir: &Path, data: &mut SweepData, param: SweepParam) -> Result<()> {
-    data.regimes.sort_by(|a, b| a.param.total_cmp(&b.param));
-    data.bifurcation.sort_by(|a, b| a.0.total_cmp(&b.0)); // stable: Poincaré order kept
-    data.final_states.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut text = String::from("param,lambda_m\n");
-    for (p, l) in &data.bifurcation {
-        text.push_str(&format!("{p:?},{l:?}\n"));
+    data.regimes.sort_by(|a, b| {
+        a.param
+            .total_cmp(&b.param)
+            .then(a.attractor.cmp(&b.attractor))
+    });
+    // Stable: the Poincaré order of an attractor's points is kept.
+    data.bifurcation
+        .sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    data.final_states
+        .sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut text = format!("{BIFURCATION_HEADER}\n");
+    for (p, a, l) in &data.bifurcation {
+        text.push_str(&format!("{p:?},{a},{l:?}\n"));
     }
     crate::io::write_atomic(&dir.join(BIFURCATION), text.as_bytes())?;
     let mut text = format!("{REGIMES_HEADER}\n");
@@ -241,97 +260,20 @@ pub fn write_sorted(dir: &Path, data: &mut SweepData, param: SweepParam) -> Resu
     }
     crate::io::write_atomic(&dir.join(REGIMES), text.as_bytes())?;
     let mut text = format!("{}\n", state_header());
-    for (p, s) in &data.final_states {
-        text.push_str(&state_line(*p, s));
+    for (p, a, s) in &data.final_states {
+        text.push_str(&state_line(*p, *a, s));
     }
     crate::io::write_atomic(&dir.join(FINAL_STATES), text.as_bytes())?;
     plot_diagram(dir, data, param)
 }
 
-fn state_line(p: f64, s: &[f64; NSTATE]) -> String {
-    let mut line = format!("{p:?}");
+fn state_line(p: f64, attractor: usize, s: &[f64; NSTATE]) -> String {
+    let mut line = format!("{p:?},{attractor}");
     for v in s {
         line.push_str(&format!(",{v:?}"));
     }
     line.push('\n');
     line
-}
-
-fn motion_color(m: &str) -> usize {
-    match m.parse::<Motion>() {
-        Ok(Motion::Periodic(1)) => 2,
-        Ok(Motion::Periodic(2)) => 0,
-        Ok(Motion::Periodic(_)) => 4,
-        Ok(Motion::QuasiPeriodic) => 1,
-        Ok(Motion::Chaotic) => 3,
-        Ok(Motion::Unresolved) => 7,
-        _ => 5,
-    }
-}
-
-/// Draws `bifurcation.png`/`.svg`: λ at the Poincaré points over the parameter, regimes as
-/// shaded bands labelled with the motion (labels on bands wider than 2 % of the axis).
-pub fn plot_diagram(dir: &Path, data: &SweepData, param: SweepParam) -> Result<()> {
-    let regimes = &data.regimes;
-    if regimes.is_empty() {
-        return Ok(());
-    }
-    let scale = match param {
-        SweepParam::SpeedRpm => 1.0,
-        SweepParam::PinionSupportStiffness => 1.0,
-    };
-    let lo = regimes[0].param;
-    let hi = regimes[regimes.len() - 1].param;
-    let span = (hi - lo).abs().max(f64::MIN_POSITIVE);
-    let mut fig = Figure::new(
-        "Bifurcation diagram: λ at t = k·T_m (regimes shaded)",
-        param.label(),
-        "λ at the Poincaré points (µm)",
-    );
-    let mut i = 0;
-    while i < regimes.len() {
-        let mut j = i;
-        while j + 1 < regimes.len() && regimes[j + 1].motion == regimes[i].motion {
-            j += 1;
-        }
-        let left = if i == 0 {
-            lo
-        } else {
-            0.5 * (regimes[i - 1].param + regimes[i].param)
-        };
-        let right = if j + 1 == regimes.len() {
-            hi
-        } else {
-            0.5 * (regimes[j].param + regimes[j + 1].param)
-        };
-        let label = if (right - left) / span >= 0.02 {
-            regimes[i].motion.clone()
-        } else {
-            String::new()
-        };
-        fig = fig.band(Band {
-            x_from: left * scale,
-            x_to: right * scale,
-            label,
-            color: motion_color(&regimes[i].motion),
-        });
-        i = j + 1;
-    }
-    fig = fig.series(Series {
-        label: None,
-        points: data
-            .bifurcation
-            .iter()
-            .map(|(p, l)| (p * scale, l * 1e6))
-            .collect(),
-        mark: Mark::Dots(1),
-        color: 7,
-    });
-    if lo < hi {
-        fig = fig.x_range(lo, hi);
-    }
-    fig.save(&dir.join("bifurcation"))?;
-    Ok(())
 }
 
 fn to_param(p: ParamArg) -> SweepParam {
@@ -366,8 +308,18 @@ pub(crate) fn index_of(values: &[f64], v: f64) -> Option<usize> {
 }
 
 fn regime_row(p: &SweepPoint) -> RegimeRow {
+    let fl = p.floquet.as_ref();
     RegimeRow {
         param: p.value,
+        attractor: p.attractor,
+        attractors: p.attractors,
+        basin_share: p.basin_share,
+        found_from: p
+            .found_from
+            .iter()
+            .map(|k| k.to_string())
+            .collect::<Vec<_>>()
+            .join(";"),
         motion: p.motion.to_string(),
         lyapunov_per_s: p.lyapunov.map(|l| l.per_s),
         lyapunov_per_mesh_period: p.lyapunov.map(|l| l.per_period),
@@ -387,6 +339,18 @@ fn regime_row(p: &SweepPoint) -> RegimeRow {
             .map(|r| r.accuracy.refined_motion.to_string()),
         accuracy_point_shift_m: p.regime.as_ref().and_then(|r| r.accuracy.point_shift_m),
         accuracy_passed: p.regime.as_ref().map(|r| r.accuracy.passed),
+        floquet_check: fl.map(|f| f.status.name().to_string()),
+        max_abs_multiplier: fl.and_then(|f| f.max_abs_multiplier),
+        floquet_stable: fl.and_then(|f| f.max_abs_multiplier.map(|m| m < 1.0)),
+        newton_residual: fl.and_then(|f| f.newton_residual),
+        orbit_shift_m: fl.and_then(|f| f.orbit_shift_m),
+        floquet_multipliers: fl.filter(|f| !f.multipliers.is_empty()).map(|f| {
+            f.multipliers
+                .iter()
+                .map(|m| format!("{:?}{:+?}i", m.re, m.im))
+                .collect::<Vec<_>>()
+                .join(";")
+        }),
     }
 }
 
@@ -413,6 +377,7 @@ pub fn run(args: BifurcationArgs) -> Result<()> {
         steps: args.steps,
         continuation: args.continuation,
         shard,
+        starts: args.starts,
     };
     let values = spec.values()?;
     let settings = args.integration.settings(false);
@@ -427,6 +392,7 @@ pub fn run(args: BifurcationArgs) -> Result<()> {
         settings: settings.clone(),
         speed_rpm: args.speed_rpm,
         regime: Some(args.integration.regime()),
+        starts: Some(args.starts),
     };
     let dir = &args.out;
     // The folder is this run's until it returns (a second run into it is refused).
@@ -471,11 +437,11 @@ pub fn run(args: BifurcationArgs) -> Result<()> {
         |p: SweepPoint| {
             let mut bif = String::new();
             for l in &p.poincare_lambda_m {
-                bif.push_str(&format!("{:?},{l:?}\n", p.value));
+                bif.push_str(&format!("{:?},{},{l:?}\n", p.value, p.attractor));
             }
             let fin = p
                 .final_state
-                .map(|s| state_line(p.value, &s))
+                .map(|s| state_line(p.value, p.attractor, &s))
                 .unwrap_or_default();
             if let Some(e) = &p.error {
                 pb.println(format!(
@@ -517,12 +483,13 @@ pub fn run(args: BifurcationArgs) -> Result<()> {
     write_sorted(dir, &mut data, param)?;
     let fails = failures.into_inner().unwrap_or(0);
     let mut counts: BTreeMap<String, usize> = BTreeMap::new();
-    for r in &data.regimes {
-        *counts.entry(r.motion.clone()).or_default() += 1;
+    let per_value = value_regimes(&data.regimes);
+    for (_, m) in &per_value {
+        *counts.entry(m.clone()).or_default() += 1;
     }
     println!(
         "{} values ({} run now, {} failed); regimes: {}; wrote {}",
-        data.regimes.len(),
+        per_value.len(),
         todo,
         fails,
         counts

@@ -42,6 +42,7 @@ fn grid(rec: &SweepRecord) -> Result<(Vec<f64>, Vec<usize>)> {
         steps: rec.steps,
         continuation: rec.continuation,
         shard,
+        starts: rec.starts.unwrap_or(1),
     };
     Ok((spec.values()?, spec.shard_indices()))
 }

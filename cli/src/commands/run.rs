@@ -40,6 +40,11 @@ pub struct RunArgs {
     /// Values per bifurcation sweep (default: [run] sweep_steps, else 300).
     #[arg(allow_negative_numbers = true, long)]
     pub sweep_steps: Option<usize>,
+    /// Initial states per value of the bifurcation sweeps (`bifurcation --starts`): rest, the
+    /// slow up- and down-sweep states and one random state, so coexisting attractors of a
+    /// hysteresis loop are found (about 4.2× the single-start sweep's time, see the README).
+    #[arg(long, default_value_t = 4)]
+    pub starts: usize,
     /// Pinion torque, N·m, instead of the config's `[operating]` pinion_torque_n_m (a part-load
     /// study); the run then uses a copy of the config, `config-run.toml`, in the output folder.
     #[arg(allow_negative_numbers = true, long)]
@@ -74,6 +79,14 @@ pub fn regime_intervals(regimes_csv: &Path) -> Result<Vec<RegimeInterval>> {
         .comment(Some(b'#'))
         .from_path(regimes_csv)
         .with_context(|| format!("reading {}", regimes_csv.display()))?;
+    // One (param, motion) per row; the rows of one value (its attractors, in attractor order)
+    // join into one regime `m0+m1+…`.
+    let motion_col = rdr
+        .headers()
+        .with_context(|| format!("reading {}", regimes_csv.display()))?
+        .iter()
+        .position(|h| h == "motion")
+        .with_context(|| format!("{}: no `motion` column", regimes_csv.display()))?;
     let mut rows: Vec<(f64, String)> = Vec::new();
     for (i, rec) in rdr.records().enumerate() {
         let rec = rec.with_context(|| format!("{} row {}", regimes_csv.display(), i + 2))?;
@@ -85,10 +98,16 @@ pub fn regime_intervals(regimes_csv: &Path) -> Result<Vec<RegimeInterval>> {
             )
         })?;
         let motion = rec
-            .get(1)
+            .get(motion_col)
             .filter(|s| !s.is_empty())
             .with_context(|| format!("{} row {}: no motion", regimes_csv.display(), i + 2))?;
-        rows.push((param, motion.to_string()));
+        match rows.last_mut() {
+            Some((p, m)) if *p == param => {
+                m.push('+');
+                m.push_str(motion);
+            }
+            _ => rows.push((param, motion.to_string())),
+        }
     }
     rows.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut out: Vec<RegimeInterval> = Vec::new();
@@ -262,6 +281,7 @@ pub fn run(mut args: RunArgs) -> Result<()> {
                 to,
                 steps,
                 continuation: false,
+                starts: args.starts,
                 shard: None,
                 resume: false,
                 // `run` owns its output folder (locked above) and replaces its own stages.

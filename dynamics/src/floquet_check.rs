@@ -1,0 +1,158 @@
+//! The Floquet check of a P-n label: the brute-force run's periodic attractor is backed by the
+//! periodic orbit found by shooting from its last Poincaré point, and by that orbit's Floquet
+//! multipliers.
+//!
+//! ```text
+//! u₀ = R x_K                      (the run's last Poincaré point, relative coordinates)
+//! Newton on Pⁿ(u) − u = 0 from u₀ ([`crate::shooting::shoot`], dopri5 map with saltation)
+//! d = min over cyclic shifts of max_k ‖p_k − q_k‖   (p: the orbit's n points, q: the run's last
+//!                                                   n points, both in the (λ, λ'/ω_m) plane)
+//! ```
+//!
+//! The label stands when Newton converges, the orbit is Floquet-stable (max |μ| < 1) and
+//! d ≤ the accuracy check's shift tolerance (the run's points are the same orbit up to the run's
+//! integration error). Otherwise the run's P-n is not an attractor the model has: RK4's map has a
+//! periodic attractor that the exact flow does not (an unstable orbit, or none nearby), and the
+//! label becomes `unconverged` with the reason in [`FloquetStatus`]. The run's Poincaré point is
+//! already on the attractor to the run's integration error, so Newton starts within ~1e-8 of
+//! the orbit and needs 1–3 iterations (see the README's bifurcation section for the cost).
+//!
+//! Reference: R. Seydel, *Practical Bifurcation and Stability Analysis*, 3rd ed., Springer
+//! 2010, §7.3 (shooting) and §7.4 (the monodromy matrix and the multipliers).
+
+use serde::{Deserialize, Serialize};
+
+use crate::classify::{cycle_distance, Motion};
+use crate::floquet::Multiplier;
+use crate::model::Model;
+use crate::regime::RegimeRun;
+use crate::shooting::{shoot, ShootingSettings};
+use crate::variational::PoincareMap;
+
+/// What the shooting said about a P-n label.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FloquetStatus {
+    /// The orbit was found, it is Floquet-stable and it is the run's orbit: the label stands.
+    Stable,
+    /// The orbit was found but max |μ| ≥ 1: the run's P-n is not a stable orbit of the flow.
+    Unstable,
+    /// Newton did not converge (or Φ − I was singular) from the run's point.
+    NotConverged,
+    /// Newton converged to an orbit farther from the run's points than the shift tolerance.
+    OtherOrbit,
+}
+
+impl FloquetStatus {
+    /// The name written to `regimes.csv`.
+    pub fn name(self) -> &'static str {
+        match self {
+            FloquetStatus::Stable => "stable",
+            FloquetStatus::Unstable => "unstable",
+            FloquetStatus::NotConverged => "not-converged",
+            FloquetStatus::OtherOrbit => "other-orbit",
+        }
+    }
+}
+
+/// The Floquet check of one P-n label.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FloquetCheck {
+    /// The verdict.
+    pub status: FloquetStatus,
+    /// n, mesh cycles.
+    pub period_mesh_cycles: usize,
+    /// max |μ| (None if Newton did not converge).
+    pub max_abs_multiplier: Option<f64>,
+    /// The 10 multipliers, largest modulus first (empty if Newton did not converge).
+    pub multipliers: Vec<Multiplier>,
+    /// Newton iterations made (those of the failed attempt if it failed).
+    pub newton_iterations: usize,
+    /// ‖Pⁿ(u) − u‖/‖u‖ at the orbit (None if not converged).
+    pub newton_residual: Option<f64>,
+    /// d: the largest distance of the orbit's n points from the run's (cyclic shift chosen), m.
+    pub orbit_shift_m: Option<f64>,
+    /// The largest d that passes (the accuracy check's shift tolerance), m.
+    pub shift_tolerance_m: f64,
+    /// The error message of a failed Newton run.
+    pub error: Option<String>,
+}
+
+impl FloquetCheck {
+    /// Whether the P-n label stands.
+    pub fn passed(&self) -> bool {
+        self.status == FloquetStatus::Stable
+    }
+}
+
+/// Shoots the P-n orbit of a periodic run from its last Poincaré point and checks it (see the
+/// module doc). `None` if the run's label is not P-n (nothing to check).
+pub fn check_periodic_label(
+    model: &Model,
+    run: &RegimeRun,
+    settings: &ShootingSettings,
+) -> Option<FloquetCheck> {
+    let n = match run.regime.motion {
+        Motion::Periodic(n) => n as usize,
+        _ => return None,
+    };
+    let tolerance = run.regime.accuracy.shift_tolerance_m;
+    let x = *run.output.poincare.states.last()?;
+    let map = PoincareMap::new(model, settings.map);
+    let rc = *map.coords();
+    let failed = |iterations: usize, e: String| FloquetCheck {
+        status: FloquetStatus::NotConverged,
+        period_mesh_cycles: n,
+        max_abs_multiplier: None,
+        multipliers: Vec::new(),
+        newton_iterations: iterations,
+        newton_residual: None,
+        orbit_shift_m: None,
+        shift_tolerance_m: tolerance,
+        error: Some(e),
+    };
+    let orbit = match shoot(&map, &rc.reduce(&x), n, settings) {
+        Ok(o) => o,
+        Err(e) => {
+            let it = match &e {
+                crate::error::DynamicsError::ShootingNotConverged { iterations, .. } => *iterations,
+                _ => 0,
+            };
+            return Some(failed(it, e.to_string()));
+        }
+    };
+    // The orbit's n points in the (λ, λ'/ω_m) plane.
+    let w = std::f64::consts::TAU * model.mesh_frequency_hz;
+    let ex = model.excitation_at(0.0);
+    let mut points = Vec::with_capacity(n);
+    let mut y = orbit.state;
+    for k in 0..n {
+        if k > 0 {
+            match map.advance(&y, 1) {
+                Ok(next) => y = next,
+                Err(e) => return Some(failed(orbit.newton_iterations, e.to_string())),
+            }
+        }
+        let (l, dl) = model.mesh_deflection(&y, &ex);
+        points.push([l, dl / w]);
+    }
+    let run_points = run.output.poincare.plane_points(model.mesh_frequency_hz);
+    let d = cycle_distance(&points, &run_points, n);
+    let status = if !orbit.stable {
+        FloquetStatus::Unstable
+    } else if d > tolerance || !d.is_finite() {
+        FloquetStatus::OtherOrbit
+    } else {
+        FloquetStatus::Stable
+    };
+    Some(FloquetCheck {
+        status,
+        period_mesh_cycles: n,
+        max_abs_multiplier: Some(orbit.max_abs_multiplier),
+        multipliers: orbit.multipliers,
+        newton_iterations: orbit.newton_iterations,
+        newton_residual: Some(orbit.newton_residual),
+        orbit_shift_m: Some(d),
+        shift_tolerance_m: tolerance,
+        error: None,
+    })
+}
