@@ -67,7 +67,7 @@ pub fn file_description(name: &str) -> Option<String> {
         ("poincare.csv", _) => "the Poincaré points",
         ("spectrum.csv", _) => "the amplitude spectrum of λ",
         ("float_summary.csv", _) => "one row per float: mean and ripple of k_m, contact",
-        ("bifurcation.csv", _) => "one row per Poincaré point: parameter and λ (m)",
+        ("bifurcation.csv", _) => "one row per Poincaré point: parameter, attractor and λ (m)",
         ("regimes.csv", _) => "one row per parameter value: motion and the numbers behind it",
         ("regime_intervals.csv", _) => "the parameter intervals of equal motion",
         ("final_states.csv", _) => "the final state of each parameter value",

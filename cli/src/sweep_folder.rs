@@ -110,6 +110,13 @@ pub fn claim(
             dir.join(SWEEP).display()
         );
     }
+    if resume && old.starts.is_none() {
+        bail!(
+            "{}: written before attractors were numbered (no `starts` in it): its files lack the \
+             `attractor` column; use another --out, or --force to replace it",
+            dir.join(SWEEP).display()
+        );
+    }
     let same = old.same_sweep(record) && old.shard == record.shard;
     if !resume {
         bail!(

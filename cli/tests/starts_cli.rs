@@ -204,6 +204,21 @@ fn starts_report_each_attractor_and_shards_merge_and_resume_equal_one_run() {
     );
     same(&whole, &cut, "resumed ≠ one run");
 
+    // A store written before attractors were numbered (no `starts` in sweep.json) is refused on
+    // resume, naming the reason.
+    let path = whole.join("sweep.json");
+    let mut record: serde_json::Value =
+        serde_json::from_str(&read(&whole, "sweep.json")).expect("sweep.json parses");
+    record.as_object_mut().expect("an object").remove("starts");
+    std::fs::write(&path, record.to_string()).expect("write sweep.json");
+    let o = Command::new(bin())
+        .args(sweep(&whole, &["--resume"]))
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(1));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("before attractors were numbered"), "{e}");
+
     // --starts with --continuation is refused at the flag.
     let o = Command::new(bin())
         .args(sweep(&tmp.path().join("bad"), &["--continuation"]))
