@@ -308,6 +308,9 @@ pub fn sweep<'py>(
         steps,
         continuation,
         shard: None,
+        // One start per value (rest, or the previous value's state): `bifurcation --starts K`'s
+        // several attractors per value are not offered in Python yet.
+        starts: 1,
     };
     spec.values().map_err(from_dynamics)?;
     let settings = int.settings(false)?;
