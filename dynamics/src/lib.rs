@@ -18,6 +18,7 @@
 //! | [`run_regime`], [`Regime`] | a labelled run: windows that agree, accuracy check, the numbers |
 //! | [`zero_one_test()`] | the Gottwald–Melbourne 0–1 test for chaos |
 //! | [`step_choice`] | the RK4 steps per period that stability needs |
+//! | [`tangent_renormalization`] | how often the Lyapunov tangent is renormalised within a long (low-speed) period |
 //! | [`run_sweep`], [`SweepSpec`], [`Shard`] | parallel / continuation sweeps, shards, resume |
 //! | [`find_periodic_orbit`], [`shoot`], [`PeriodicOrbit`] | n-periodic orbits by Newton shooting, Floquet multipliers |
 //! | [`continue_branch`], [`Branch`], [`BifurcationPoint`] | pseudo-arclength continuation of a periodic orbit, folds, period doublings, Neimark–Sacker points, grazings located |
@@ -100,6 +101,7 @@ pub mod simulation;
 pub mod spectrum;
 pub mod step_choice;
 pub mod stiffness_table;
+pub mod tangent_renormalization;
 pub mod variational;
 pub mod zero_one_test;
 

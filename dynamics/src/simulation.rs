@@ -4,8 +4,9 @@
 //! variational equation integrated alongside (Benettin et al. 1980).
 //!
 //! Lyapunov: the tangent vector starts `lyapunov_align_periods` periods before recording (so it
-//! has turned into the most expanding direction), is renormalised at every period end, and the
-//! logarithms of its growth are summed over the recorded periods only:
+//! has turned into the most expanding direction), is renormalised at every period end (and, at
+//! low speeds, within the period: [`crate::tangent_renormalization`]), and the logarithms of
+//! its growth are summed over the recorded periods only:
 //!
 //! ```text
 //! λ₁ ≈ (1 / (N_rec T_m)) Σ_k ln(‖δ_k‖ / ‖δ_{k−1}‖),   ‖δ‖² = |δq|² + |δv/ω_m|²,  ω_m = 2π f_m
@@ -22,6 +23,7 @@ use crate::integrate::rk4::GearRk4;
 use crate::integrate::Integrator;
 use crate::model::{ContactMode, Model, State, NDOF, NSTATE};
 use crate::poincare::PoincareSection;
+use crate::tangent_renormalization::renormalizations_per_period;
 
 /// How a run is integrated and sampled (kept apart from the model).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -313,6 +315,27 @@ impl<'a> PeriodEnd<'a> {
         }
     }
 
+    /// Projects the rigid rotation out of the tangent `d` at time `t_s` (in period `period`,
+    /// 0-based), adds ln ‖d‖ to the sum when recording and scales `d` to unit norm.
+    fn renormalize(
+        &mut self,
+        t_s: f64,
+        period: usize,
+        d: &mut State,
+        recording: bool,
+    ) -> Result<()> {
+        self.model.remove_rigid_rotation(d);
+        let n = tangent_norm(d, self.inv_omega);
+        if !(n.is_finite() && n > 0.0) {
+            return Err(non_finite(t_s, period + 1, self.label));
+        }
+        if recording {
+            self.log_sum += n.ln();
+        }
+        d.iter_mut().for_each(|v| *v /= n);
+        Ok(())
+    }
+
     /// Closes period `period` (0-based) with the state `x` and the tangent `d`.
     fn close(
         &mut self,
@@ -327,15 +350,7 @@ impl<'a> PeriodEnd<'a> {
             return Err(non_finite(t_end, period + 1, self.label));
         }
         if tangent {
-            self.model.remove_rigid_rotation(d);
-            let n = tangent_norm(d, self.inv_omega);
-            if !(n.is_finite() && n > 0.0) {
-                return Err(non_finite(t_end, period + 1, self.label));
-            }
-            if recording {
-                self.log_sum += n.ln();
-            }
-            d.iter_mut().for_each(|v| *v /= n);
+            self.renormalize(t_end, period, d, recording)?;
         }
         if recording {
             let ex = self.model.excitation_at_phase(0.0);
@@ -400,6 +415,9 @@ fn simulate_rk4(
     let mut x = *initial;
     let mut d = initial_tangent(model, omega);
     let mut period_end = PeriodEnd::new(model, label, tm, inv_omega, n_rec);
+    // Within a long period (low speed) the tangent is renormalised every `renorm_every` steps
+    // too (crate::tangent_renormalization); s itself at ordinary speeds.
+    let renorm_every = s.div_ceil(renormalizations_per_period(model));
     let mut acc = Accumulator::new(model.half_backlash_m);
     let mut ts = settings.record_timeseries.then(|| TimeSeries {
         t_s: Vec::with_capacity(n_rec * s),
@@ -419,6 +437,9 @@ fn simulate_rk4(
             } else {
                 rk.step(&mut x, i)
             };
+            if tangent && (i + 1) % renorm_every == 0 && i + 1 < s {
+                period_end.renormalize(t0 + (i + 1) as f64 * h, period, &mut d, recording)?;
+            }
             if recording {
                 acc.add(st.lambda_m, st.lambda_rate_m_per_s, st.mesh_force_n);
                 if let Some(ts) = ts.as_mut() {
@@ -538,6 +559,9 @@ fn breakpoints_in_period(model: &Model) -> Vec<f64> {
     p
 }
 
+/// dopri5's absolute tolerance of the unit tangent vector's components (velocities: times ω_m).
+const TANGENT_ATOL: f64 = 1e-6;
+
 fn simulate_dopri5(
     model: &Model,
     settings: &IntegratorSettings,
@@ -553,6 +577,25 @@ fn simulate_dopri5(
     let tangent_from = n_tr - align;
     let lab = (label.name.as_str(), label.value);
     let kinks = breakpoints_in_period(model);
+    // Within a long period (low speed) the integration also stops n_sub − 1 times at equal
+    // intervals, where the tangent is renormalised (crate::tangent_renormalization); the
+    // 12-state run stops there too, so that with and without a tangent a run meets the same
+    // stop times.
+    let n_sub = renormalizations_per_period(model);
+    let renorm_phases: Vec<f64> = (1..n_sub).map(|j| j as f64 / n_sub as f64).collect();
+    let mut stop_phases: Vec<(f64, bool)> = kinks
+        .iter()
+        .map(|&p| (p, false))
+        .chain(renorm_phases.iter().map(|&p| (p, true)))
+        .collect();
+    stop_phases.sort_by(|a, b| a.0.total_cmp(&b.0));
+    stop_phases.dedup_by(|b, a| {
+        let same = a.0 == b.0;
+        if same {
+            a.1 |= b.1;
+        }
+        same
+    });
 
     let mut atol12 = [0.0; NSTATE];
     for j in 0..NDOF {
@@ -566,8 +609,17 @@ fn simulate_dopri5(
         h_min: tm * 1e-14,
         guard_samples: 3,
     };
-    let mut atol24 = [f64::INFINITY; 2 * NSTATE];
+    // The tangent's error is controlled too, to TANGENT_ATOL of its unit norm: where the steps
+    // are bounded by stability rather than accuracy (low speeds: the motion is quasi-static),
+    // an uncontrolled tangent keeps the stiffest mode at |R(hλ)| ≈ 1 on the stability boundary
+    // and λ₁ comes out as that numerical decay (−65 1/s at 1 rpm on the bundled model, RK4 and
+    // a controlled tangent: −238 to −240 1/s).
+    let mut atol24 = [0.0; 2 * NSTATE];
     atol24[..NSTATE].copy_from_slice(&atol12);
+    for j in 0..NDOF {
+        atol24[NSTATE + j] = TANGENT_ATOL;
+        atol24[NSTATE + NDOF + j] = TANGENT_ATOL * omega;
+    }
     let set24 = Dopri5Settings {
         rtol: settings.rtol,
         atol: atol24,
@@ -592,8 +644,8 @@ fn simulate_dopri5(
         let tangent = settings.lyapunov && period >= tangent_from;
         let t0 = period as f64 * tm;
         stop_times.clear();
-        stop_times.extend(kinks.iter().map(|p| t0 + p * tm));
-        stop_times.push((period + 1) as f64 * tm);
+        stop_times.extend(stop_phases.iter().map(|&(p, r)| (t0 + p * tm, r)));
+        stop_times.push(((period + 1) as f64 * tm, false));
         samples.clear();
         if recording {
             // Samples at t0 + i h, i = 0..S−1; t0 itself is the previous period's end state.
@@ -621,7 +673,7 @@ fn simulate_dopri5(
             z[..NSTATE].copy_from_slice(&x);
             z[NSTATE..].copy_from_slice(&d);
             let mut used = 0;
-            for &te in &stop_times {
+            for &(te, renorm) in &stop_times {
                 let mut integ = Dopri5::new(&sys24, t_start, z, h_prop);
                 used +=
                     integ.integrate_to(&sys24, &set24, te, &samples[used..], lab, |t, y, m| {
@@ -631,13 +683,18 @@ fn simulate_dopri5(
                 z = integ.x;
                 h_prop = integ.h;
                 t_start = te;
+                if renorm {
+                    let mut dz = split(&z).1;
+                    period_end.renormalize(te, period, &mut dz, recording)?;
+                    z[NSTATE..].copy_from_slice(&dz);
+                }
             }
             let (a, b) = split(&z);
             x = a;
             d = b;
         } else {
             let mut used = 0;
-            for &te in &stop_times {
+            for &(te, _) in &stop_times {
                 let mut integ = Dopri5::new(&sys12, t_start, x, h_prop);
                 used += integ.integrate_to(
                     &sys12,
