@@ -14,7 +14,7 @@
 //! Over Δt_r the vibrating part of δ shrinks by at most 10⁸, far from the 10⁻³⁰⁸ of underflow;
 //! and the neutral rigid rotation that rounding (10⁻¹⁶ relative per step) feeds into δ stays
 //! 10⁸ below it until it is projected out at the renormalisation. At speeds where T_m ≤ Δt_r
-//! (the bundled seed model: Δt_r = 6.2 ms, i.e. above ≈ 390 rpm) n_sub = 1 and nothing changes;
+//! (the bundled seed model: Δt_r = 5.8 ms, i.e. above ≈ 414 rpm) n_sub = 1 and nothing changes;
 //! at 1 rpm (T_m = 2.4 s) the seed model's δ would fall by e^{−576} over one period, and the
 //! sum of the logarithms kept over the renormalisations is the same Benettin estimate.
 
