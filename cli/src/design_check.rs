@@ -152,3 +152,69 @@ pub fn check_float_range(drive: &FaceGearDrive, max_float_m: f64, file: &str) ->
         lo.abs().min(hi.abs())
     )
 }
+
+/// The FE centre tooth of the face-gear cycle (`face_gear_fe_bodies(drive, mesh, 1)`): the
+/// compliance grids hold the teeth 1 ± (n − 1)/2 of `fine_teeth` (pinion) and
+/// `face_sector_teeth` (face gear).
+const FE_CENTRE_TOOTH: i64 = 1;
+
+/// Checks `[fem] fine_teeth` and `[fem] face_sector_teeth` of a face-gear FE cycle against the
+/// tooth pairs it solves, for each float in `floats_m`.
+///
+/// Position φ₁ = φ_a + s·p (s ∈ [0, 1), p = 2π/N1, [φ_a, φ_b] the loaded flank's engagement
+/// interval) holds the pairs k with φ₁ + k·p ∈ [φ_a, φ_b], i.e. k = 0 … ⌊ε⌋ over the cycle with
+/// ε = (φ_b − φ_a)/p; every one of them must lie on both compliance grids, 1 ± (n − 1)/2, so
+///
+/// ```text
+/// (n − 1)/2 ≥ max(1, ⌊ε⌋ − 1)   ⇔   n ≥ 2·max(1, ⌊ε⌋ − 1) + 1
+/// ```
+///
+/// (the pairs just outside the interval join under load where they can touch; the FE cycle
+/// itself refuses such a pair off the grids, naming its clearance).
+///
+/// # Errors
+/// A count below the minimum, named with its key, the pairs, the contact ratio and the range.
+pub fn check_fe_teeth(
+    drive: &FaceGearDrive,
+    fine_teeth: usize,
+    face_sector_teeth: usize,
+    floats_m: &[f64],
+    file: &str,
+) -> Result<()> {
+    let pitch = 2.0 * std::f64::consts::PI / f64::from(drive.pinion.teeth);
+    for &f in floats_m {
+        let Ok((a, b)) = with_float(drive, f).engagement_interval(LOADED_FLANK) else {
+            // No engagement at all: check_float names that case.
+            continue;
+        };
+        let ratio = (b - a) / pitch;
+        let last = (ratio.floor() as i64).max(0);
+        let half_needed = 1.max(last - FE_CENTRE_TOOTH);
+        let n_min = 2 * half_needed + 1;
+        for (key, n) in [
+            ("fine_teeth", fine_teeth),
+            ("face_sector_teeth", face_sector_teeth),
+        ] {
+            if (n as i64) < n_min {
+                let half = (n as i64 - 1).max(0) / 2;
+                bail!(
+                    "{file}: [fem] {key} = {n}: the FE cycle of this design (float {:.4} mm) solves the tooth pairs 0 to {last} (contact ratio {ratio:.2} of the {LOADED_FLANK:?} flank), which the compliance grid of {key} teeth centred on tooth {FE_CENTRE_TOOTH} ({}) does not hold; valid: {key} from {n_min} to 1000 (the fine teeth are the grid's, so an odd count uses them all)",
+                    f * 1e3,
+                    if half == 0 {
+                        format!("tooth {FE_CENTRE_TOOTH} only")
+                    } else {
+                        format!(
+                            "teeth {} to {}",
+                            FE_CENTRE_TOOTH - half,
+                            FE_CENTRE_TOOTH + half
+                        )
+                    }
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The flank the face-gear FE cycle loads (`fem::face_gear_stiffness::LOADED_SIDE`).
+const LOADED_FLANK: geometry::ToothSide = fem::face_gear_stiffness::LOADED_SIDE;

@@ -10,6 +10,8 @@ mod io;
 mod out_dir;
 mod plot;
 mod progress;
+#[cfg(test)]
+mod reader_fuzz;
 mod report_captions;
 mod resources;
 mod sweep_check;

@@ -145,6 +145,16 @@ pub fn run(args: DynamicsArgs) -> Result<()> {
     )?;
     let wall = started.elapsed().as_secs_f64();
     let (out, regime) = (labelled.output, labelled.regime);
+    if regime.steps_per_period > settings.steps_per_period {
+        eprintln!(
+            "note: rk4 at {} rpm: {} steps per mesh period are beyond RK4's stability limit (highest natural frequency ω_max = {:.1} rad/s, h ≤ {:.3e} s); ran with {} steps per period instead (pass --steps-per-period to choose, at least that many)",
+            params.pinion_speed_rpm,
+            settings.steps_per_period,
+            dynamics::step_choice::highest_natural_frequency_rad_per_s(&model),
+            dynamics::step_choice::rk4_step_limit_s(&model),
+            regime.steps_per_period
+        );
+    }
     let ts = out
         .timeseries
         .as_ref()

@@ -270,6 +270,22 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
                     &format!("{cfg_name}: [misalignment] float_offset_m = {f:e} m"),
                 )?;
             }
+            if args.method == StiffnessMethod::Fe {
+                let mesh = MeshSettings::from_toml_str(text)
+                    .with_context(|| format!("[fem] of {cfg_name}"))?;
+                let floats: Vec<f64> = if args.float_mm.is_empty() {
+                    vec![drive.misalignment.float_offset_m]
+                } else {
+                    args.float_mm.iter().map(|f| f * 1e-3).collect()
+                };
+                crate::design_check::check_fe_teeth(
+                    drive,
+                    mesh.fine_teeth,
+                    mesh.face_sector_teeth,
+                    &floats,
+                    &cfg_name,
+                )?;
+            }
         }
         Design::Spur(_) => {}
     }
