@@ -2,7 +2,7 @@
 //! unstable (h ω_max = 4.3 > 2.78); left out, the step count is raised to the stability need and
 //! the run says so; given, the run is refused with the number to pass. (dopri5 at 1 rpm, the
 //! other half of the case, is tested in the library: `dynamics/tests/low_speed.rs`, since one
-//! labelled dopri5 run at 1 rpm takes about a minute.)
+//! labelled dopri5 run at 1 rpm takes 23 s of CPU.)
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
