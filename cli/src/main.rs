@@ -12,6 +12,8 @@ mod out_dir;
 mod plot;
 mod plot_regime_map;
 mod progress;
+#[cfg(test)]
+mod reader_fuzz;
 mod regime_map_store;
 mod report_captions;
 mod resources;
