@@ -199,8 +199,10 @@ fn temporary_pid(name: &str) -> Option<u32> {
 }
 
 /// Removes the temporaries of dead writers in `dir` (a run killed between write and rename),
-/// saying which; the temporaries of live processes are left alone.
-fn remove_stale_temporaries(dir: &Path) {
+/// saying which; the temporaries of live processes are left alone. Taking a folder's lock does
+/// it; a command that writes files into a folder it does not lock (`stiffness`, whose folder
+/// may be a locked `run`'s) calls it before writing.
+pub fn remove_stale_temporaries(dir: &Path) {
     let Ok(entries) = fs::read_dir(dir) else {
         return;
     };

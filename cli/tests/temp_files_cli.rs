@@ -78,3 +78,53 @@ fn a_result_that_cannot_be_renamed_into_place_fails_and_leaves_no_temporary() {
     );
     assert!(hidden(&k).is_empty(), "left {:?}", hidden(&k));
 }
+
+/// A pid that no process has: a child that has exited and been reaped (its pid could be reused
+/// by a new process in between, which would only make the test fail, never pass wrongly).
+fn dead_pid() -> u32 {
+    let mut child = Command::new("true").spawn().expect("spawn `true`");
+    let pid = child.id();
+    child.wait().expect("wait");
+    pid
+}
+
+#[test]
+fn a_killed_stiffness_run_s_temporaries_are_removed_by_the_next_run_into_the_folder() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let s = |p: &Path| p.to_str().expect("utf-8").to_string();
+    let out = tmp.path().join("k");
+    std::fs::create_dir_all(&out).expect("mkdir");
+    // What a `stiffness --float-mm 0,0.05` killed between the write and the rename of its
+    // first table's plot leaves (the name the atomic writers give), plus a live process's
+    // temporary, which must stay.
+    let pid = dead_pid();
+    let dead = format!(".k_float0.00mm_k_mesh.svg.tmp-{pid}.svg");
+    let live = format!(".k_float0.00mm.csv.tmp-{}.csv", std::process::id());
+    std::fs::write(out.join(&dead), "partial").expect("write");
+    std::fs::write(out.join(&live), "being written").expect("write");
+    let o = Command::new(env!("CARGO_BIN_EXE_facegear"))
+        .args([
+            "stiffness",
+            "--config",
+            &s(&root().join("examples/seed-helicopter.toml")),
+            "--method",
+            "analytic",
+            "--positions",
+            "8",
+            "--float-mm",
+            "0,0.05",
+            "--out",
+            &s(&out.join("k.csv")),
+        ])
+        .output()
+        .expect("the facegear binary runs");
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{e}");
+    assert!(e.contains("removed") && e.contains(&dead), "{e}");
+    assert_eq!(
+        hidden(&out),
+        vec![live],
+        "the dead writer's temporary must go, the live one stay"
+    );
+    assert!(out.join("k_float0.05mm.csv").exists());
+}

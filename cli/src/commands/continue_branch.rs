@@ -121,7 +121,8 @@ pub fn run(args: ContinueArgs) -> Result<()> {
         )
     })?;
     let wall = started.elapsed().as_secs_f64();
-    crate::io::ensure_dir(&args.out)?;
+    // The folder is this run's while it writes (a second run into it is refused).
+    let _lock = crate::out_dir::OutDirLock::acquire(&args.out)?;
     write_files(&args, &branch)?;
     let b_um = params.half_backlash_m * 1e6;
     plot(&args, &branch, b_um)?;

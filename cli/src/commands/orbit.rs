@@ -127,7 +127,8 @@ pub fn run(args: OrbitArgs) -> Result<()> {
     let samples = map.sample(&orbit.state, n, args.samples_per_period)?;
     let st = orbit_statistics(&model, &samples).context("the orbit has no samples")?;
     let wall = started.elapsed().as_secs_f64();
-    crate::io::ensure_dir(&args.out)?;
+    // The folder is this run's while it writes (a second run into it is refused).
+    let _lock = crate::out_dir::OutDirLock::acquire(&args.out)?;
     let dir = &args.out;
 
     let mut w = csv::Writer::from_writer(Vec::new());

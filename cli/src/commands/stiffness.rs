@@ -289,6 +289,16 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
         }
         Design::Spur(_) => {}
     }
+    // A run killed between the write and the rename of a table or a plot leaves its hidden
+    // temporary in the folder; the next run into the folder removes those of dead processes.
+    let folder = args
+        .out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if folder.is_dir() {
+        crate::out_dir::remove_stale_temporaries(folder);
+    }
     let version = env!("CARGO_PKG_VERSION");
     let mut meta = vec![
         (
