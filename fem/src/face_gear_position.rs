@@ -39,6 +39,7 @@ use crate::error::FemError;
 use crate::face_gear_stiffness::{
     FaceCycleSettings, FaceFlankCompliance, FacePositionResult, LOADED_SIDE,
 };
+use crate::modified_gaps::{edge_shaper_removal_m, modified_edge_gap, nominal_offset_m};
 use crate::stiffness_table::{ContactPointResult, PositionResult};
 use geometry::{FaceGearDrive, GapRoot, ToothSide, TopEdgeGap};
 
@@ -122,13 +123,15 @@ impl Frame<'_> {
         }
     }
 
-    /// The gap root of pinion point (z, t) of pair k at the position; each query starts Newton
-    /// from the root of the one before (the root does not depend on it).
+    /// The gap root of pinion point (z, t) of pair k at the position, between the modified
+    /// flanks (`geometry`'s `modified_gap_root`: the nominal root with δ_p − δ_s added; the
+    /// nominal one when no flank is modified); each query starts Newton from the root of the one
+    /// before (the root does not depend on it).
     fn root_at(&self, k: i32, z: f64, t: f64) -> Option<GapRoot> {
         let root = self
             .inp
             .drive
-            .gap_root(
+            .modified_gap_root(
                 self.side,
                 -k,
                 k,
@@ -208,10 +211,13 @@ impl Frame<'_> {
         }
         let eps = EDGE_RATE_STEP_RAD;
         for &(radius, edge_s2) in self.inp.edges.points {
+            // The edge's gap to the modified pinion flank (crate::modified_gaps).
+            let shaper_removal = edge_shaper_removal_m(drive, self.side, radius);
             let edge = |ph1: f64| {
                 drive
                     .face_top_edge_gap_at(self.side, -k, k, ph1, self.phi2, edge_s2)
                     .filter(|e| e.gap_m.is_finite())
+                    .map(|e| modified_edge_gap(drive, e, shaper_removal))
             };
             let Some(e) = edge(self.phi1) else {
                 continue;
@@ -313,7 +319,9 @@ impl Frame<'_> {
                         z,
                         t,
                     );
-                    let q = p + nrm * h;
+                    // The face-gear point the nominal gap lands on (where the candidate sits on
+                    // the face gear's grid): the modification's part taken off.
+                    let q = p + nrm * (h - nominal_offset_m(drive, z, t, &root));
                     let (r2, z2) = (q.xy().norm(), q.z);
                     if r2 < r_in || r2 > r_out || z2 > z_top - EDGE_TOLERANCE_M {
                         continue;

@@ -36,7 +36,7 @@
 //!
 //! Sources: Conry & Seireg (1971); Vijayakar (1991); Litvin & Fuentes (2004) §10.3 (involute).
 
-use nalgebra::{DVector, Isometry3, Point3, Vector2};
+use nalgebra::{DVector, Point3};
 use rayon::prelude::*;
 
 use crate::contact::candidate_window::{solve_in_window, WindowCheck, WindowSolve, WindowUnit};
@@ -45,7 +45,8 @@ use crate::contact::{
     ContactSettings, ContactSolution, FlankCompliance,
 };
 use crate::error::FemError;
-use geometry::spur::{SpurPair, ToothSide};
+use crate::spur_gaps::Spur;
+use geometry::spur::SpurPair;
 
 pub use dynamics::StiffnessTable;
 
@@ -140,94 +141,6 @@ pub struct PositionResult {
     pub window: WindowCheck,
     /// The first and last pair (pinion tooth) considered.
     pub pairs_considered: [i32; 2],
-}
-
-use crate::fe_bodies::GEAR_LOADED_FLANK;
-
-fn rotate(v: Vector2<f64>, angle: f64) -> Vector2<f64> {
-    let (s, c) = angle.sin_cos();
-    Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
-}
-
-/// The kinematics of the pair at one pinion angle.
-struct PairFrames {
-    pinion: Isometry3<f64>,
-    gear_inv: Isometry3<f64>,
-}
-
-struct Spur<'a> {
-    pair: &'a SpurPair,
-    pinion_pitch: f64,
-    gear_pitch: f64,
-}
-
-impl<'a> Spur<'a> {
-    /// Frames with the pinion at φ₁ and the gear at φ₂ (set apart: the rigid approach turns the
-    /// pinion alone).
-    fn frames(&self, phi1: f64, phi2: f64) -> Result<PairFrames, FemError> {
-        let gear = self
-            .pair
-            .gear_pose(phi2)
-            .map_err(|e| FemError::Geometry(e.to_string()))?;
-        Ok(PairFrames {
-            pinion: self.pair.pinion_pose(phi1),
-            gear_inv: gear.inverse(),
-        })
-    }
-
-    /// Pinion flank point (tooth k, roll t) in the pair frame (z = 0).
-    fn pinion_point(&self, f: &PairFrames, k: i32, roll: f64) -> Point3<f64> {
-        let (p, _) = self.pair.pinion.involute_point(ToothSide::Left, roll);
-        let p = rotate(p, f64::from(k) * self.pinion_pitch);
-        f.pinion * Point3::new(p.x, p.y, 0.0)
-    }
-
-    /// Gear tip-edge point (tooth j) in the pair frame.
-    fn gear_tip_point(&self, f: &PairFrames, j: i32) -> Point3<f64> {
-        let g = &self.pair.gear;
-        let (p, _) = g.involute_point(GEAR_LOADED_FLANK, g.tip_roll_rad());
-        let p = rotate(p, f64::from(j) * self.gear_pitch);
-        f.gear_inv.inverse() * Point3::new(p.x, p.y, 0.0)
-    }
-
-    /// Distance of a pair-frame point to gear tooth j's loaded flank.
-    fn to_gear_flank(&self, f: &PairFrames, j: i32, x: &Point3<f64>) -> Option<(f64, f64)> {
-        let q = f.gear_inv * x;
-        let q = rotate(Vector2::new(q.x, q.y), -f64::from(j) * self.gear_pitch);
-        self.pair
-            .gear
-            .involute_normal_distance(GEAR_LOADED_FLANK, q)
-    }
-
-    /// Distance of a pair-frame point to pinion tooth k's loaded (left) flank.
-    fn to_pinion_flank(&self, f: &PairFrames, k: i32, x: &Point3<f64>) -> Option<(f64, f64)> {
-        let q = f.pinion.inverse() * x;
-        let q = rotate(Vector2::new(q.x, q.y), -f64::from(k) * self.pinion_pitch);
-        self.pair
-            .pinion
-            .involute_normal_distance(ToothSide::Left, q)
-    }
-
-    /// Gap of pinion point (k, t) against gear tooth j with the gear foot roll, at angle φ₁.
-    fn pinion_gap(
-        &self,
-        phi: [f64; 2],
-        k: i32,
-        t: f64,
-        j: i32,
-    ) -> Result<Option<(f64, f64)>, FemError> {
-        let f = self.frames(phi[0], phi[1])?;
-        let x = self.pinion_point(&f, k, t);
-        Ok(self.to_gear_flank(&f, j, &x))
-    }
-
-    /// Gap of the gear tip edge (tooth j) against pinion tooth k, with the pinion foot roll. The
-    /// gear is held: only the pinion frame moves with φ₁.
-    fn gear_tip_gap(&self, phi: [f64; 2], k: i32, j: i32) -> Result<Option<(f64, f64)>, FemError> {
-        let f = self.frames(phi[0], phi[1])?;
-        let x = self.gear_tip_point(&f, j);
-        Ok(self.to_pinion_flank(&f, k, &x))
-    }
 }
 
 /// A flank faces the point it is measured from when the signed distance along its normal is
@@ -359,11 +272,7 @@ pub fn spur_mesh_cycle_with_progress(
         settings.axial_points,
         1,
     )?;
-    let spur = Spur {
-        pair,
-        pinion_pitch: 2.0 * std::f64::consts::PI / f64::from(pair.pinion.teeth),
-        gear_pitch: 2.0 * std::f64::consts::PI / f64::from(pair.gear.teeth),
-    };
+    let spur = Spur::new(pair);
     let b = hertz_half_width_estimate(pair, settings.pinion_torque_n_m, youngs_pa, poisson);
     let lc_p = pinion.coarse_half_space();
     let lc_g = gear.coarse_half_space();
@@ -406,6 +315,9 @@ fn solve_position(
     let zs: Vec<f64> = (0..nz)
         .map(|l| -0.5 * face + (l as f64 + 0.5) * dz)
         .collect();
+    // The strip where a unit's gap is smallest (the modification's lead part is least there;
+    // crate::spur_gaps).
+    let z_unit = spur.closest_strip_axial_m(&zs);
     let bad = |reason: String| FemError::InvalidContactProblem {
         position: m,
         reason,
@@ -437,7 +349,7 @@ fn solve_position(
         for s in 0..=samples {
             let t = tf1 + (ta1 - tf1) * s as f64 / samples as f64;
             for j in -kmax - 2..=kmax + 2 {
-                if let Some((d, t2)) = spur.pinion_gap(at, k, t, j)? {
+                if let Some((d, t2)) = spur.pinion_gap(at, k, t, z_unit, j)? {
                     let facing = d > -FACING_OVERLAP_MODULES * p1.module_m;
                     if facing && t2 >= tf2 && t2 <= ta2 && best.is_none_or(|b| d < b.0) {
                         best = Some((d, t, j));
@@ -450,7 +362,7 @@ fn solve_position(
             let step = (ta1 - tf1) / samples as f64;
             let (mut lo, mut hi) = ((t0 - step).max(tf1), (t0 + step).min(ta1));
             let gap_at = |t: f64| -> Result<f64, FemError> {
-                Ok(match spur.pinion_gap(at, k, t, j)? {
+                Ok(match spur.pinion_gap(at, k, t, z_unit, j)? {
                     Some((d, t2)) if t2 >= tf2 && t2 <= ta2 => d,
                     _ => f64::INFINITY,
                 })
@@ -466,9 +378,9 @@ fn solve_position(
                 }
             }
             let tstar = 0.5 * (lo + hi);
-            let h = spur.pinion_gap(at, k, tstar, j)?.map(|v| v.0);
-            let hp = spur.pinion_gap(plus, k, tstar, j)?.map(|v| v.0);
-            let hm = spur.pinion_gap(minus, k, tstar, j)?.map(|v| v.0);
+            let h = spur.pinion_gap(at, k, tstar, z_unit, j)?.map(|v| v.0);
+            let hp = spur.pinion_gap(plus, k, tstar, z_unit, j)?.map(|v| v.0);
+            let hm = spur.pinion_gap(minus, k, tstar, z_unit, j)?.map(|v| v.0);
             if let (Some(h), Some(hp), Some(hm)) = (h, hp, hm) {
                 units.push(SpurUnit {
                     pinion_tooth: k,
@@ -488,16 +400,14 @@ fn solve_position(
             if t1 < tf1 || t1 > ta1 || h <= -FACING_OVERLAP_MODULES * p1.module_m {
                 continue;
             }
-            let hp = spur.gear_tip_gap(plus, k, j)?.map(|v| v.0);
-            let hm = spur.gear_tip_gap(minus, k, j)?.map(|v| v.0);
-            let (Some(hp), Some(hm)) = (hp, hm) else {
+            let Some((h, a, _)) = spur.gear_tip_gap_modified(at, k, j, z_unit, eps)? else {
                 continue;
             };
             units.push(SpurUnit {
                 pinion_tooth: k,
                 gear_tooth: j,
                 gap_m: h,
-                approach_m_per_rad: (hm - hp) / (2.0 * eps),
+                approach_m_per_rad: a,
                 tip_edge_roll_rad: Some(t1),
                 closest_roll_rad: t1,
             });
@@ -513,9 +423,15 @@ fn solve_position(
         if let Some(t1) = u.tip_edge_roll_rad {
             let x = spur.gear_tip_point(&f, j);
             for &z in &zs {
+                // The modified pinion flank's gap and rate at this strip (crate::spur_gaps).
+                let Some((gap_m, approach_m_per_rad, _)) =
+                    spur.gear_tip_gap_modified(at, k, j, z, eps)?
+                else {
+                    continue;
+                };
                 cands.push(Candidate {
-                    gap_m: u.gap_m,
-                    approach_m_per_rad: u.approach_m_per_rad,
+                    gap_m,
+                    approach_m_per_rad,
                     grid: CandidateOnGrids {
                         pinion_weights: weights(pinion, k, t1, z, "pinion")?,
                         gear_weights: weights(gear, j, ta2, z, "gear")?,
@@ -545,20 +461,20 @@ fn solve_position(
         }
         for &s in &svals {
             let t = (2.0 * s / rb1).sqrt();
-            let Some((h, t2)) = spur.pinion_gap(at, k, t, j)? else {
-                continue;
-            };
-            if t2 < tf2 || t2 > ta2 {
-                continue;
-            }
-            let hp = spur.pinion_gap(plus, k, t, j)?.map(|v| v.0);
-            let hm = spur.pinion_gap(minus, k, t, j)?.map(|v| v.0);
-            let (Some(hp), Some(hm)) = (hp, hm) else {
-                continue;
-            };
-            let a = (hm - hp) / (2.0 * eps);
-            let x = spur.pinion_point(&f, k, t);
+            // Each strip's own modified point (crate::spur_gaps): its gap, foot and rate.
             for &z in &zs {
+                let Some((h, t2)) = spur.pinion_gap(at, k, t, z, j)? else {
+                    continue;
+                };
+                if t2 < tf2 || t2 > ta2 {
+                    continue;
+                }
+                let hp = spur.pinion_gap(plus, k, t, z, j)?.map(|v| v.0);
+                let hm = spur.pinion_gap(minus, k, t, z, j)?.map(|v| v.0);
+                let (Some(hp), Some(hm)) = (hp, hm) else {
+                    continue;
+                };
+                let a = (hm - hp) / (2.0 * eps);
                 cands.push(Candidate {
                     gap_m: h,
                     approach_m_per_rad: a,
@@ -570,7 +486,7 @@ fn solve_position(
                         patch_m: [du, dz],
                         profile_row: None,
                     },
-                    point_m: Point3::new(x.x, x.y, z),
+                    point_m: spur.pinion_point(&f, k, t, z),
                     pinion_tooth: k,
                 });
             }
@@ -803,197 +719,5 @@ pub fn cycle_table(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use geometry::spur::SpurGearDesign;
-    use geometry::Material;
-
-    fn validation_pair() -> SpurPair {
-        let gear = |teeth| SpurGearDesign {
-            teeth,
-            module_m: 0.004,
-            pressure_angle_rad: 20f64.to_radians(),
-            face_width_m: 0.020,
-            addendum_coefficient: 1.0,
-            dedendum_coefficient: 1.25,
-            rack_tip_radius_coefficient: 0.38,
-            profile_shift_coefficient: 0.0,
-        };
-        let material = Material {
-            youngs_modulus_pa: 206e9,
-            poisson_ratio: 0.3,
-            density_kg_m3: 7850.0,
-        };
-        match SpurPair::new(gear(25), gear(40), material) {
-            Ok(p) => p,
-            Err(e) => panic!("validation pair: {e}"),
-        }
-    }
-
-    fn half_space_flank(
-        g: &SpurGearDesign,
-        teeth: std::ops::RangeInclusive<i32>,
-    ) -> FlankCompliance {
-        let (tf, ta) = (g.form_roll_rad(), g.tip_roll_rad());
-        let rolls: Vec<f64> = (0..=10).map(|i| tf + (ta - tf) * i as f64 / 10.0).collect();
-        let zs: Vec<f64> = (0..=6).map(|i| -0.01 + 0.02 * i as f64 / 6.0).collect();
-        FlankCompliance::half_space(
-            g.base_radius_m(),
-            teeth.collect(),
-            g.teeth,
-            rolls,
-            zs,
-            206e9,
-            0.3,
-        )
-    }
-
-    /// On the line of centres' symmetric position (φ₁ = φ₂ = 0) the pinion's loaded flank and the
-    /// gear's loaded flank touch where the line of action crosses them, and turning the pinion
-    /// forward (gear held) closes the gap at the rate r_b1 (involute: the normal is tangent to
-    /// the base circle).
-    #[test]
-    fn mating_flank_touches_at_the_pitch_point() {
-        let pair = validation_pair();
-        let spur = Spur {
-            pair: &pair,
-            pinion_pitch: 2.0 * std::f64::consts::PI / 25.0,
-            gear_pitch: 2.0 * std::f64::consts::PI / 40.0,
-        };
-        let mut best = (f64::INFINITY, 0.0, 0);
-        for s in 0..=2000 {
-            let t = pair.pinion.form_roll_rad()
-                + (pair.pinion.tip_roll_rad() - pair.pinion.form_roll_rad()) * s as f64 / 2000.0;
-            for j in -2..=2 {
-                if let Ok(Some((d, _))) = spur.pinion_gap([0.0, 0.0], 0, t, j) {
-                    if d.abs() < best.0.abs() {
-                        best = (d, t, j);
-                    }
-                }
-            }
-        }
-        // Zero backlash, perfect involutes: the gap closes to the sampling resolution
-        // (Δt = 3e-4 rad: the curvature term (r_b Δt)²/(2R*) < 1e-7 m).
-        assert!(best.0.abs() < 1e-7, "closest gap {best:?}");
-        let (t, j) = (best.1, best.2);
-        let eps = 1e-6;
-        let hp = spur
-            .pinion_gap([eps, 0.0], 0, t, j)
-            .ok()
-            .flatten()
-            .map(|v| v.0)
-            .unwrap_or(f64::NAN);
-        let hm = spur
-            .pinion_gap([-eps, 0.0], 0, t, j)
-            .ok()
-            .flatten()
-            .map(|v| v.0)
-            .unwrap_or(f64::NAN);
-        let a = (hm - hp) / (2.0 * eps);
-        // a = r_b1 exactly where the two normals coincide (on the line of action); the sampled
-        // point is within Δt of it, where the normals differ by O(Δt) rad: 1e-4 relative.
-        approx::assert_relative_eq!(a, pair.pinion.base_radius_m(), max_relative = 1e-4);
-    }
-
-    /// The half-space bodies: every position satisfies equilibrium and complementarity to 1e-8,
-    /// perfect involutes close all pairs at once (unloaded TE 0), and the number of loaded pairs
-    /// follows the contact ratio.
-    #[test]
-    fn half_space_spur_cycle() {
-        let pair = validation_pair();
-        let pin = half_space_flank(&pair.pinion, -3..=3);
-        let gear = half_space_flank(&pair.gear, -6..=6);
-        let settings = MeshCycleSettings {
-            positions: 10,
-            ..MeshCycleSettings::default()
-        };
-        let res = match spur_mesh_cycle(&pair, &pin, &gear, 206e9, 0.3, &settings) {
-            Ok(r) => r,
-            Err(e) => panic!("{e}"),
-        };
-        let mut two = 0;
-        for r in &res {
-            eprintln!(
-                "phase {:.2}: k {:.3e} N/m, TE0 {:.2e}, TE {:.3e} m, pairs {}, pmax {:.0} MPa, forces {:?}, n {}, it {}",
-                r.mesh_phase, r.k_mesh_n_per_m, r.unloaded_te_m, r.loaded_te_m, r.pairs_in_contact,
-                r.max_pressure_pa * 1e-6, r.tooth_force_n, r.candidates, r.iterations
-            );
-            // The 1e-8 on equilibrium and complementarity.
-            assert!(r.residuals.max() < 1e-8, "{:?}", r.residuals);
-            // Torque carried: Σ a_i p_i = T is in the residual. The normal forces sum to T / r_b1
-            // up to the lever arms of the loaded points: on the flanks within ±3 b (≈ 0.8 mm) of
-            // the line of action they differ from r_b1 by < 1e-3; at a tip edge (contact off the
-            // line of action, along the mating flank's normal) by up to 1 %.
-            let total: f64 = r.tooth_force_n.iter().map(|t| t.1).sum();
-            let f_nominal = settings.pinion_torque_n_m / pair.pinion.base_radius_m();
-            approx::assert_relative_eq!(total, f_nominal, max_relative = 1e-2);
-            // Perfect involutes: the first contact is at θ₀ = 0 to the golden-section tolerance.
-            assert!(
-                r.unloaded_te_m.abs() < 1e-9,
-                "unloaded TE {}",
-                r.unloaded_te_m
-            );
-            if r.pairs_in_contact == 2 {
-                two += 1;
-            }
-        }
-        // ε_α = 1.663: two pairs over 66 % of the cycle unloaded, loaded a bit more (early entry,
-        // late exit): 6..=8 of 10 positions.
-        assert!((6..=8).contains(&two), "{two} positions with two pairs");
-    }
-
-    /// The spur validation case with the FE compliance of whole bodies at the mesh of
-    /// `examples/spur-validation.toml` (8 positions to keep the test short; the compliance
-    /// dominates): equilibrium and complementarity to 1e-8 at every position, zero unloaded TE,
-    /// and the mean k_m within the 20 % of ISO 6336-1 Method B c_γα·b = 3.90e8 N/m
-    /// (measured: −2.3 % at 20 positions).
-    #[test]
-    fn fe_spur_cycle_against_iso() {
-        let pair = validation_pair();
-        let text = include_str!("../../examples/spur-validation.toml");
-        let mesh = match crate::mesh::settings::MeshSettings::from_toml_str(text) {
-            Ok(m) => m,
-            Err(e) => panic!("{e}"),
-        };
-        let (pc, gc, stats) = match spur_fe_compliance(&pair, &mesh, [1, 1]) {
-            Ok(v) => v,
-            Err(e) => panic!("{e}"),
-        };
-        // 5 fine teeth × (10 profile × 6 axial) flank facets on each body.
-        assert_eq!(stats.patches, [300, 300]);
-        let settings = MeshCycleSettings {
-            positions: 8,
-            ..MeshCycleSettings::default()
-        };
-        let res = match spur_mesh_cycle(&pair, &pc, &gc, 206e9, 0.3, &settings) {
-            Ok(r) => r,
-            Err(e) => panic!("{e}"),
-        };
-        for r in &res {
-            assert!(
-                r.residuals.max() < 1e-8,
-                "position {}: {:?}",
-                r.position,
-                r.residuals
-            );
-            assert!(r.unloaded_te_m.abs() < 1e-9);
-        }
-        let table = match cycle_table(&res, vec![("units".into(), "SI".into())]) {
-            Ok(t) => t,
-            Err(e) => panic!("{e}"),
-        };
-        let iso = 3.90e8; // data/reference: ISO 6336-1 B c_γα·b of this pair
-        let mean = table.mean_k_mesh_n_per_m();
-        approx::assert_relative_eq!(mean, iso, max_relative = 0.20);
-        // Every load share column sums to 1 at each position (the forces are all counted).
-        for row in 0..res.len() {
-            let s: f64 = table
-                .extra_columns
-                .iter()
-                .filter(|(n, _)| n.starts_with("load_share"))
-                .map(|(_, c)| c[row])
-                .sum();
-            approx::assert_relative_eq!(s, 1.0, max_relative = 1e-12);
-        }
-    }
-}
+#[path = "stiffness_table_tests.rs"]
+mod tests;

@@ -507,7 +507,8 @@ impl FaceGearDrive {
     /// Unloaded TE of the modified flanks on `side` over `cycles` mesh cycles at
     /// `positions_per_cycle` positions from φ1 = 0 (module doc): at each position the face gear
     /// where the nominal flanks touch, and the separation minimised over the tooth pairs that
-    /// engage within half a pitch and over the pinion's active flank.
+    /// engage within half a pitch and over the pinion's active flank
+    /// ([`FaceGearDrive::unloaded_contact_at`]).
     ///
     /// # Errors
     /// From [`FaceGearDrive::tca`] (the nominal positions); [`GeometryError::NotConverged`] if
@@ -519,6 +520,51 @@ impl FaceGearDrive {
         cycles: usize,
     ) -> Result<UnloadedTe> {
         let nominal = self.tca(side, positions_per_cycle, cycles, 2)?;
+        let mut points = Vec::with_capacity(nominal.points.len());
+        for c in &nominal.points {
+            let (phi1, phi2) = (c.phi1_rad, c.phi2_rad);
+            points.push(
+                self.least_separation(side, phi1, phi2, c.transmission_error_rad)?
+                    .ok_or_else(|| GeometryError::NotConverged {
+                        what: format!(
+                            "unloaded TE of the modified flanks at phi1 = {phi1} rad: no pair on both active flanks"
+                        ),
+                        iterations: 0,
+                        residual: f64::NAN,
+                    })?,
+            );
+        }
+        Ok(UnloadedTe::from_points(side, points))
+    }
+
+    /// The unloaded contact of the modified flanks on `side` with the pinion at `phi1_rad` and
+    /// the face gear held at `phi2_rad` (the angle where the nominal flanks touch, as
+    /// [`FaceGearDrive::unloaded_te`] takes it from the TCA, or as a loaded FE position holds
+    /// it): the least separation over the pairs that engage within half a pitch and over the
+    /// pinion's active flank; its Δφ2 is φ2 − (N1/N2)·φ1 ∓ g_min·m_s2/r_bs (module doc).
+    /// `Ok(None)` if no pair has a point on both active flanks.
+    ///
+    /// # Errors
+    /// From [`FaceGearDrive::engagement_interval`].
+    pub fn unloaded_contact_at(
+        &self,
+        side: ToothSide,
+        phi1_rad: f64,
+        phi2_rad: f64,
+    ) -> Result<Option<UnloadedContact>> {
+        let nominal_te =
+            phi2_rad - phi1_rad * f64::from(self.pinion.teeth) / f64::from(self.face_gear.teeth);
+        self.least_separation(side, phi1_rad, phi2_rad, nominal_te)
+    }
+
+    /// [`FaceGearDrive::unloaded_contact_at`] with the nominal Δφ2 given.
+    fn least_separation(
+        &self,
+        side: ToothSide,
+        phi1: f64,
+        phi2: f64,
+        nominal_te_rad: f64,
+    ) -> Result<Option<UnloadedContact>> {
         let (a, b) = self.engagement_interval(side)?;
         let n1 = f64::from(self.pinion.teeth);
         let pitch1 = 2.0 * PI / n1;
@@ -530,58 +576,46 @@ impl FaceGearDrive {
             ToothSide::Left => -1.0,
             ToothSide::Right => 1.0,
         };
-        let mut points = Vec::with_capacity(nominal.points.len());
-        for c in &nominal.points {
-            let (phi1, phi2) = (c.phi1_rad, c.phi2_rad);
-            let mut best: Option<UnloadedContact> = None;
-            for k in -kmax..=kmax {
-                let phi1k = phi1 + pitch1 * f64::from(k);
-                if phi1k < a - 0.5 * pitch1 || phi1k > b + 0.5 * pitch1 {
-                    continue;
-                }
-                let last = std::cell::Cell::new(None);
-                let gap = |z: f64, t: f64| -> f64 {
-                    match self.active_modified_gap(side, k, phi1, phi2, z, t, last.get()) {
-                        Some((root, _)) => {
-                            last.set(Some(root));
-                            root.gap_m
-                        }
-                        None => f64::INFINITY,
-                    }
-                };
-                let min_over_t =
-                    |z: f64| scan_then_golden(|t| gap(z, t), tf, ta, ROLL_SCAN, GOLDEN_ITERATIONS);
-                let (z, g) = golden(|z| min_over_t(z).1, -half_b, half_b, GOLDEN_ITERATIONS);
-                if !g.is_finite() || best.as_ref().is_some_and(|bc| bc.unloaded_te_m <= g) {
-                    continue;
-                }
-                let (t, _) = min_over_t(z);
-                let Some((root, radius)) =
-                    self.active_modified_gap(side, k, phi1, phi2, z, t, None)
-                else {
-                    continue;
-                };
-                let dm = self.modification_gap_m(z, t, &root);
-                best = Some(UnloadedContact {
-                    phi1_rad: phi1,
-                    pair: k,
-                    unloaded_te_m: root.gap_m,
-                    transmission_error_rad: c.transmission_error_rad + sign * root.gap_m * to_rad,
-                    pinion_axial_m: z,
-                    pinion_roll_rad: t,
-                    mate_radius_m: radius,
-                    nominal_gap_m: root.gap_m - dm,
-                    modification_gap_m: dm,
-                });
+        let mut best: Option<UnloadedContact> = None;
+        for k in -kmax..=kmax {
+            let phi1k = phi1 + pitch1 * f64::from(k);
+            if phi1k < a - 0.5 * pitch1 || phi1k > b + 0.5 * pitch1 {
+                continue;
             }
-            points.push(best.ok_or_else(|| GeometryError::NotConverged {
-                what: format!(
-                    "unloaded TE of the modified flanks at phi1 = {phi1} rad: no pair on both active flanks"
-                ),
-                iterations: 0,
-                residual: f64::NAN,
-            })?);
+            let last = std::cell::Cell::new(None);
+            let gap = |z: f64, t: f64| -> f64 {
+                match self.active_modified_gap(side, k, phi1, phi2, z, t, last.get()) {
+                    Some((root, _)) => {
+                        last.set(Some(root));
+                        root.gap_m
+                    }
+                    None => f64::INFINITY,
+                }
+            };
+            let min_over_t =
+                |z: f64| scan_then_golden(|t| gap(z, t), tf, ta, ROLL_SCAN, GOLDEN_ITERATIONS);
+            let (z, g) = golden(|z| min_over_t(z).1, -half_b, half_b, GOLDEN_ITERATIONS);
+            if !g.is_finite() || best.as_ref().is_some_and(|bc| bc.unloaded_te_m <= g) {
+                continue;
+            }
+            let (t, _) = min_over_t(z);
+            let Some((root, radius)) = self.active_modified_gap(side, k, phi1, phi2, z, t, None)
+            else {
+                continue;
+            };
+            let dm = self.modification_gap_m(z, t, &root);
+            best = Some(UnloadedContact {
+                phi1_rad: phi1,
+                pair: k,
+                unloaded_te_m: root.gap_m,
+                transmission_error_rad: nominal_te_rad + sign * root.gap_m * to_rad,
+                pinion_axial_m: z,
+                pinion_roll_rad: t,
+                mate_radius_m: radius,
+                nominal_gap_m: root.gap_m - dm,
+                modification_gap_m: dm,
+            });
         }
-        Ok(UnloadedTe::from_points(side, points))
+        Ok(best)
     }
 }

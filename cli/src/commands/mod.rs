@@ -11,4 +11,5 @@ pub mod mesh;
 pub mod orbit;
 pub mod run;
 pub mod stiffness;
+pub mod stiffness_torques;
 pub mod validate;

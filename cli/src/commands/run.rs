@@ -206,6 +206,7 @@ pub fn run(mut args: RunArgs) -> Result<()> {
         } else {
             vec![0.0, float_mm]
         },
+        torque_n_m: Vec::new(),
         positions: args.positions,
         method: args.method,
         vtk: None,

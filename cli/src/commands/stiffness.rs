@@ -19,9 +19,7 @@ use dynamics::StiffnessTable;
 use fem::analytic::{face_gear_mesh_stiffness, spur_mesh_stiffness, FaceGearOptions, SpurOptions};
 use fem::iso6336::Iso6336Pair;
 use fem::mesh::settings::MeshSettings;
-use fem::stiffness_table::{
-    cycle_table, spur_mesh_cycle_with_progress, MeshCycleSettings, PositionResult,
-};
+use fem::stiffness_table::PositionResult;
 use geometry::Design;
 
 use crate::plot::Figure;
@@ -44,6 +42,11 @@ pub struct StiffnessArgs {
     /// Pinion float offset(s) in mm, comma separated (face-gear designs): one table per value.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub float_mm: Vec<f64>,
+    /// Pinion torque(s) in N·m, comma separated (`--method fe`): one table per torque from the
+    /// compliance computed once (it does not depend on the load), and `lte_summary.csv` with the
+    /// loaded TE over load beside them (default: `[operating] pinion_torque_n_m`, one table).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub torque_n_m: Vec<f64>,
     /// Positions over one mesh cycle (default: `[fem] positions`, else 20).
     #[arg(allow_negative_numbers = true, long)]
     pub positions: Option<usize>,
@@ -89,7 +92,7 @@ pub fn float_tag(float_mm: f64) -> String {
     format!("{sign}{body}")
 }
 
-fn plot_table(
+pub(crate) fn plot_table(
     table: &StiffnessTable,
     out: &Path,
     title: &str,
@@ -139,7 +142,7 @@ fn plot_table(
     Ok(())
 }
 
-fn write_points_vtk(dir: &Path, results: &[PositionResult]) -> Result<()> {
+pub(crate) fn write_points_vtk(dir: &Path, results: &[PositionResult]) -> Result<()> {
     crate::io::ensure_dir(dir)?;
     for r in results {
         let mut s = String::new();
@@ -187,7 +190,11 @@ fn write_points_vtk(dir: &Path, results: &[PositionResult]) -> Result<()> {
 
 /// Prints what `--vtk` wrote: file count, total size, time, and the largest nodal pressure and
 /// displacement over the cycle.
-fn report_fields(dir: &Path, written: &fem::position_fields::WrittenFields, seconds: f64) {
+pub(crate) fn report_fields(
+    dir: &Path,
+    written: &fem::position_fields::WrittenFields,
+    seconds: f64,
+) {
     let bytes: u64 = written
         .files
         .iter()
@@ -227,16 +234,17 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
     let cfg = crate::config::ConfigFile::read(&args.config)?;
     let text = cfg.text();
     let cfg_name = args.config.display().to_string();
-    // The FE contact's initial gaps do not yet apply tooth modifications: refuse the section
-    // rather than give the nominal flanks' stiffness for a modified design.
-    if cfg.has_modification()? {
-        anyhow::bail!(
-            "{cfg_name}: [modification] is not yet applied by the FE contact (its initial gaps are the nominal flanks'); `facegear geometry` gives the unloaded TE of the modified flanks; remove the section to compute the nominal stiffness"
-        );
-    }
     let design =
         Design::from_toml_str(text, &cfg_name).with_context(|| format!("design in {cfg_name}"))?;
+    // The potential-energy model has no initial gaps to modify: refuse the section rather than
+    // give the nominal flanks' stiffness for a modified design (the FE contact applies it).
+    if cfg.has_modification()? && args.method == StiffnessMethod::Analytic {
+        bail!(
+            "{cfg_name}: [modification] is applied by the FE contact's initial gaps (--method fe), not by --method analytic (a potential-energy model of nominal teeth); use --method fe, or remove the section for the nominal analytic stiffness"
+        );
+    }
     let torque = cfg.positive("operating", "pinion_torque_n_m")?;
+    let torques = crate::commands::stiffness_torques::torques(&args, torque)?;
     // Every flag is checked before the compliance (minutes of FE on a fine mesh).
     let positions = match args.positions {
         Some(p) if p < 2 => bail!("--positions {p}: at least 2 positions per mesh cycle (e.g. 20)"),
@@ -284,90 +292,13 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
         ("pinion_torque_n_m".to_string(), format!("{torque}")),
         ("positions".to_string(), format!("{positions}")),
     ];
+    meta.extend(crate::commands::stiffness_torques::modification_metadata(
+        &design,
+    ));
     match (&design, args.method) {
-        (Design::Spur(pair), StiffnessMethod::Fe) => {
-            let mesh = MeshSettings::from_toml_str(text)
-                .with_context(|| format!("[fem] of {cfg_name}"))?;
-            let t0 = std::time::Instant::now();
-            eprintln!("FE compliance of both bodies (computed once)…");
-            // The factorized bodies stay for --vtk's fields; the peak memory is the compliance
-            // phase's (both factors and the right-hand sides) either way.
-            let bodies = fem::fe_bodies::spur_fe_bodies(pair, &mesh, [1, 1])
-                .with_context(|| format!("FE compliance of {cfg_name}"))?;
-            let (pc, gc, stats) = (&bodies.pinion_flank, &bodies.gear_flank, bodies.stats);
-            let settings = MeshCycleSettings {
-                positions,
-                pinion_torque_n_m: torque,
-                ..MeshCycleSettings::default()
-            };
-            let bar = crate::progress::bar(positions as u64, "positions");
-            let tick = || bar.inc(1);
-            let res = spur_mesh_cycle_with_progress(
-                pair,
-                pc,
-                gc,
-                pair.material.youngs_modulus_pa,
-                pair.material.poisson_ratio,
-                &settings,
-                &tick,
-            )
-            .with_context(|| format!("contact cycle of {cfg_name}"))?;
-            bar.finish_and_clear();
-            let wall = t0.elapsed().as_secs_f64();
-            meta.extend([
-                ("method".to_string(), "fe: hex8 incompatible-modes (C3D8I) compliance at flank facet patches, Love half-space near-field correction, exact active-set contact (Conry-Seireg)".to_string()),
-                ("element".to_string(), "C3D8I (8-node hexahedron, Wilson-Taylor incompatible modes)".to_string()),
-                ("model".to_string(), format!("{:?}", mesh.model).to_lowercase()),
-                ("sector_teeth".to_string(), format!("{}", mesh.sector_teeth)),
-                ("mesh_pinion".to_string(), format!("{} nodes, {} elements, {} free dofs", stats.pinion.n_nodes, stats.pinion.n_elements, stats.pinion.n_free_dofs)),
-                ("mesh_gear".to_string(), format!("{} nodes, {} elements, {} free dofs", stats.gear.n_nodes, stats.gear.n_elements, stats.gear.n_free_dofs)),
-                ("flank_patches".to_string(), format!("{} pinion, {} gear", stats.patches[0], stats.patches[1])),
-                ("contact_grid".to_string(), format!("{} profile x {} axial points per pair", settings.profile_points, settings.axial_points)),
-                ("float_offset_m".to_string(), "0".to_string()),
-                ("units".to_string(), "mesh_phase 1, k_mesh_n_per_m N/m, static_te_m m (unloaded TE), loaded_te_m m, unloaded_te_m m, load_share_* 1, pairs_in_contact 1, max_contact_pressure_pa Pa, contact_residual 1".to_string()),
-                ("k_mesh_definition".to_string(), "T_p / (r_b1^2 * (theta - theta_0)), gear held".to_string()),
-                ("wall_time_s".to_string(), format!("{wall:.2}")),
-            ]);
-            let table = cycle_table(&res, meta)?;
-            table
-                .write_csv_atomic(&args.out)
-                .with_context(|| format!("writing {}", args.out.display()))?;
-            let iso = Iso6336Pair::from_spur_pair(pair)?.stiffness()?;
-            plot_table(
-                &table,
-                &args.out,
-                "spur pair, FE contact",
-                Some((iso.single_stiffness_n_per_m, iso.mesh_stiffness_n_per_m)),
-            )?;
-            if let Some(dir) = &args.vtk {
-                write_points_vtk(dir, &res)?;
-                let tv = std::time::Instant::now();
-                let bar = crate::progress::bar(positions as u64, "VTK fields");
-                let tick = || bar.inc(1);
-                let written =
-                    fem::position_fields::write_spur_fields(dir, &bodies, pair, &res, &tick)
-                        .with_context(|| {
-                            format!("writing the VTK fields into {}", dir.display())
-                        })?;
-                bar.finish_and_clear();
-                report_fields(dir, &written, tv.elapsed().as_secs_f64());
-            }
-            let mean = table.mean_k_mesh_n_per_m();
-            println!(
-                "model: {:?} bodies; pinion {} dofs, gear {} dofs; {} positions in {wall:.1} s",
-                mesh.model, stats.pinion.n_free_dofs, stats.gear.n_free_dofs, positions
-            );
-            println!(
-                "mean k_m            {mean:.4e} N/m   ISO 6336-1 B c_γα·b {:.4e} N/m ({:+.1} %)",
-                iso.mesh_stiffness_n_per_m,
-                100.0 * (mean / iso.mesh_stiffness_n_per_m - 1.0)
-            );
-            match fem::single_pair::single_pair_stiffness(&table) {
-                None => println!("single-pair k_m     (no single-pair position among {positions})     ISO 6336-1 B c′·b {:.4e} N/m", iso.single_stiffness_n_per_m),
-                Some((s, how)) => println!("single-pair k_m     {s:.4e} N/m   ISO 6336-1 B c′·b   {:.4e} N/m ({:+.1} %; {})", iso.single_stiffness_n_per_m, 100.0 * (s / iso.single_stiffness_n_per_m - 1.0), how.describe()),
-            }
-            println!("table: {}", args.out.display());
-        }
+        (Design::Spur(pair), StiffnessMethod::Fe) => crate::commands::stiffness_torques::spur_fe(
+            pair, &args, text, &cfg_name, &meta, &torques, positions,
+        )?,
         (Design::Spur(pair), StiffnessMethod::Analytic) => {
             let bore = cfg.number("fem", "bore_radius_ratio")?.unwrap_or(0.5);
             let opts = SpurOptions {
@@ -429,7 +360,7 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
             write_float_study(&args, &summary, "analytic slices")?;
         }
         (Design::FaceGear(drive), StiffnessMethod::Fe) => {
-            face_gear_fe(drive, &args, text, &cfg_name, &meta, torque, positions)?
+            face_gear_fe(drive, &args, text, &cfg_name, &meta, &torques, positions)?
         }
     }
     Ok(())
@@ -444,9 +375,10 @@ fn face_gear_fe(
     text: &str,
     cfg_name: &str,
     meta: &[(String, String)],
-    torque: f64,
+    torques: &[f64],
     positions: usize,
 ) -> Result<()> {
+    use crate::commands::stiffness_torques::{case_path, set_torque, LteStudy};
     use fem::face_gear_stiffness::{face_cycle_table, face_gear_mesh_cycle, FaceCycleSettings};
     let floats = if args.float_mm.is_empty() {
         vec![drive.misalignment.float_offset_m * 1e3]
@@ -463,23 +395,27 @@ fn face_gear_fe(
     let bodies = fem::fe_bodies::face_gear_fe_bodies(drive, &mesh, 1)
         .with_context(|| format!("FE compliance of {cfg_name}"))?;
     let (pc, fc, stats) = (&bodies.pinion_flank, &bodies.face_flank, bodies.stats);
-    let settings = FaceCycleSettings {
-        positions,
-        pinion_torque_n_m: torque,
-        ..FaceCycleSettings::default()
-    };
     let mut summary = Vec::with_capacity(floats.len());
-    for &f_mm in &floats {
+    let mut lte = LteStudy::new(torques.len());
+    for (&f_mm, &torque) in floats
+        .iter()
+        .flat_map(|f| torques.iter().map(move |t| (f, t)))
+    {
+        let settings = FaceCycleSettings {
+            positions,
+            pinion_torque_n_m: torque,
+            ..FaceCycleSettings::default()
+        };
         let mut d = drive.clone();
         d.misalignment.float_offset_m = f_mm * 1e-3;
         let bar = crate::progress::bar(positions as u64, "positions");
         let tick = || bar.inc(1);
         let res = face_gear_mesh_cycle(&d, pc, fc, &settings, &tick).with_context(|| {
-            format!("FE face-gear contact cycle of {cfg_name}, float {f_mm} mm")
+            format!("FE face-gear contact cycle of {cfg_name}, float {f_mm} mm, {torque} N·m")
         })?;
         bar.finish_and_clear();
         let wall = t0.elapsed().as_secs_f64();
-        let mut meta_f = meta.to_vec();
+        let mut meta_f = set_torque(meta, torque);
         meta_f.extend([
             ("method".to_string(), "fe: hex8 incompatible-modes (C3D8I) compliance of the spur pinion (flank facet patches) and the face-gear sector (base held, flank facets), Love half-space near-field correction, exact active-set contact (Conry-Seireg), gaps from the geometry's gap_m".to_string()),
             ("element".to_string(), "C3D8I (8-node hexahedron, Wilson-Taylor incompatible modes)".to_string()),
@@ -494,7 +430,10 @@ fn face_gear_fe(
             ("wall_time_s".to_string(), format!("{wall:.2}")),
         ]);
         let table = face_cycle_table(&res, meta_f)?;
-        let out = write_float_table(&table, args, floats.len(), f_mm, "FE contact")?;
+        let out = case_path(&args.out, floats.len(), f_mm, torques.len(), torque);
+        write_table_at(&table, &out, f_mm, "FE contact")?;
+        let base: Vec<PositionResult> = res.iter().map(|r| r.base.clone()).collect();
+        lte.push(torque, &base)?;
         if let Some(dir) = &args.vtk {
             let base: Vec<PositionResult> = res.iter().map(|r| r.base.clone()).collect();
             let sub = if floats.len() > 1 {
@@ -513,9 +452,10 @@ fn face_gear_fe(
             report_fields(&sub, &written, tv.elapsed().as_secs_f64());
         }
         let lc = res.iter().map(|r| r.load_centre_radius_m).sum::<f64>() / res.len() as f64;
-        println!("float {f_mm:.3} mm: mean k_m {:.4e} N/m, mean load centre radius {lc:.5} m ({:.1} s) → {}", table.mean_k_mesh_n_per_m(), t0.elapsed().as_secs_f64(), out.display());
+        println!("float {f_mm:.3} mm, {torque} N·m: mean k_m {:.4e} N/m, mean load centre radius {lc:.5} m ({:.1} s) → {}", table.mean_k_mesh_n_per_m(), t0.elapsed().as_secs_f64(), out.display());
         summary.push(crate::float_study::summarize(f_mm, &table));
     }
+    lte.write(&args.out, cfg_name)?;
     println!(
         "pinion {} dofs, face-gear sector {} dofs; compliance {:.1} s; total {:.1} s",
         stats.pinion.n_free_dofs,
@@ -541,19 +481,24 @@ fn write_float_table(
     } else {
         args.out.clone()
     };
+    write_table_at(table, &out, f_mm, method)?;
+    Ok(out)
+}
+
+/// Writes a face-gear table at `out` with its plots.
+fn write_table_at(table: &StiffnessTable, out: &Path, f_mm: f64, method: &str) -> Result<()> {
     table
-        .write_csv_atomic(&out)
+        .write_csv_atomic(out)
         .with_context(|| format!("writing {}", out.display()))?;
     plot_table(
         table,
-        &out,
+        out,
         &format!(
             "face gear, {method}, float {} mm",
             float_tag(f_mm).replace('m', "−")
         ),
         None,
-    )?;
-    Ok(out)
+    )
 }
 
 /// Writes `float_summary.csv` and its plots beside the tables when several floats were run.

@@ -1,0 +1,335 @@
+//! `facegear stiffness --torque-n-m T1,T2,…`: the FE cycle at several pinion torques from the
+//! compliance computed once (linear-elastic bodies: the compliance does not depend on the load),
+//! one table per torque (`T.csv` → `T_torque50Nm.csv`) and `lte_summary.csv` with the loaded
+//! transmission error over load (`fem::loaded_te`) and its plot; and the spur pair's FE job.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use fem::iso6336::Iso6336Pair;
+use fem::loaded_te::{least_peak_to_peak, lte_summary_csv, LteRow};
+use fem::mesh::settings::MeshSettings;
+use fem::stiffness_table::{
+    cycle_table, spur_mesh_cycle_with_progress, MeshCycleSettings, PositionResult,
+};
+use geometry::spur::SpurPair;
+use geometry::Design;
+
+use super::stiffness::{
+    float_path, plot_table, report_fields, write_points_vtk, StiffnessArgs, StiffnessMethod,
+};
+use crate::plot::Figure;
+
+/// The torques to run: `--torque-n-m` (each finite and > 0, each once), else the config's.
+///
+/// # Errors
+/// A torque that is not finite and positive, one given twice, several torques with
+/// `--method analytic` (it has no compliance to reuse; run it once per torque), or with `--vtk`
+/// (its fields are written for one solved cycle).
+pub fn torques(args: &StiffnessArgs, config_torque_n_m: f64) -> Result<Vec<f64>> {
+    if args.torque_n_m.is_empty() {
+        return Ok(vec![config_torque_n_m]);
+    }
+    for (i, &t) in args.torque_n_m.iter().enumerate() {
+        if !(t.is_finite() && t > 0.0) {
+            bail!("--torque-n-m {t}: each torque must be finite and > 0 N·m (e.g. 50,100,200)");
+        }
+        if args.torque_n_m[..i].contains(&t) {
+            bail!("--torque-n-m lists {t} twice: give each torque once");
+        }
+    }
+    if args.torque_n_m.len() > 1 {
+        if args.method == StiffnessMethod::Analytic {
+            bail!("--torque-n-m with several torques applies to --method fe (the compliance computed once); run --method analytic once per torque");
+        }
+        if args.vtk.is_some() {
+            bail!("--vtk writes the fields of one solved cycle: give one --torque-n-m with it");
+        }
+        if args.float_mm.len() > 1 {
+            bail!("--torque-n-m with several torques takes at most one --float-mm (one loaded-TE study per run)");
+        }
+    }
+    Ok(args.torque_n_m.clone())
+}
+
+/// The torque's tag in a table name: `50Nm`, `12.5Nm` (the value to 1e-9 N·m).
+pub fn torque_tag(torque_n_m: f64) -> String {
+    let body = format!("{torque_n_m:.9}")
+        .trim_end_matches('0')
+        .trim_end_matches('.')
+        .to_string();
+    format!("{body}Nm")
+}
+
+/// The table of one (float, torque) case: `T.csv` for a single case, `T_float0.10mm.csv` over
+/// several floats, `T_torque50Nm.csv` over several torques.
+pub fn case_path(
+    out: &Path,
+    n_floats: usize,
+    float_mm: f64,
+    n_torques: usize,
+    torque: f64,
+) -> PathBuf {
+    if n_floats > 1 {
+        float_path(out, float_mm)
+    } else if n_torques > 1 {
+        let stem = out
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_default();
+        out.with_file_name(format!("{stem}_torque{}.csv", torque_tag(torque)))
+    } else {
+        out.to_path_buf()
+    }
+}
+
+/// The table metadata with `pinion_torque_n_m` set to `torque`.
+pub fn set_torque(meta: &[(String, String)], torque: f64) -> Vec<(String, String)> {
+    meta.iter()
+        .map(|(k, v)| {
+            if k == "pinion_torque_n_m" {
+                (k.clone(), format!("{torque}"))
+            } else {
+                (k.clone(), v.clone())
+            }
+        })
+        .collect()
+}
+
+/// The metadata rows that state a design's tooth modifications (none for nominal flanks, so
+/// their tables stay as they were).
+pub fn modification_metadata(design: &Design) -> Vec<(String, String)> {
+    let (pinion, shaper) = match design {
+        Design::Spur(p) => (p.pinion_modification, None),
+        Design::FaceGear(d) => (d.pinion_modification, Some(d.shaper_modification)),
+    };
+    let mut rows = Vec::new();
+    if !pinion.is_none() {
+        rows.push(("modification_pinion".to_string(), format!("{pinion:?}")));
+    }
+    if let Some(s) = shaper.filter(|s| !s.is_none()) {
+        rows.push(("modification_shaper".to_string(), format!("{s:?}")));
+    }
+    if !rows.is_empty() {
+        rows.push(("modification_units".to_string(), "removal along the flank normal in m, rolls in rad, from [modification.*] (geometry::modification); the initial gaps of the FE contact include it".to_string()));
+    }
+    rows
+}
+
+/// The rows of a loaded-TE study, written when it has more than one torque.
+pub struct LteStudy {
+    rows: Vec<LteRow>,
+    torques: usize,
+}
+
+impl LteStudy {
+    /// A study of `torques` torques.
+    pub fn new(torques: usize) -> Self {
+        Self {
+            rows: Vec::new(),
+            torques,
+        }
+    }
+
+    /// Adds the cycle solved at `torque`.
+    ///
+    /// # Errors
+    /// As [`LteRow::from_cycle`] (too few positions for the harmonics).
+    pub fn push(&mut self, torque: f64, results: &[PositionResult]) -> Result<()> {
+        if self.torques > 1 {
+            self.rows.push(
+                LteRow::from_cycle(torque, results)
+                    .with_context(|| format!("loaded TE at {torque} N·m"))?,
+            );
+        }
+        Ok(())
+    }
+
+    /// Writes `lte_summary.csv` and its plot `lte_summary.png/.svg` beside the tables (nothing
+    /// for a single torque) and prints where the peak-to-peak loaded TE is least.
+    ///
+    /// # Errors
+    /// Unwritable outputs.
+    pub fn write(&self, out: &Path, design: &str) -> Result<()> {
+        if self.rows.len() < 2 {
+            return Ok(());
+        }
+        let dir = out
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        crate::io::ensure_dir(dir)?;
+        let csv = dir.join("lte_summary.csv");
+        crate::io::write_atomic(&csv, lte_summary_csv(&self.rows, design).as_bytes())?;
+        let um = |f: fn(&LteRow) -> f64| -> Vec<(f64, f64)> {
+            self.rows
+                .iter()
+                .map(|r| (r.torque_n_m, f(r) * 1e6))
+                .collect()
+        };
+        Figure::new(
+            &format!("Loaded transmission error over load: {design}"),
+            "pinion torque (N·m)",
+            "TE along the line of action (µm)",
+        )
+        .line("peak-to-peak loaded TE", um(|r| r.loaded_te_peak_to_peak_m))
+        .line("1st mesh harmonic", um(|r| r.loaded_te_harmonics_m[0]))
+        .line("2nd mesh harmonic", um(|r| r.loaded_te_harmonics_m[1]))
+        .line(
+            "peak-to-peak unloaded TE",
+            um(|r| r.unloaded_te_peak_to_peak_m),
+        )
+        .save(&dir.join("lte_summary"))?;
+        for r in &self.rows {
+            println!(
+                "{:>9.1} N·m: p-p loaded TE {:.3} µm (h1 {:.3}, h2 {:.3}, h3 {:.3} µm), mean k_m {:.4e} N/m, two-pair share {:.2}, max pressure {:.0} MPa",
+                r.torque_n_m,
+                r.loaded_te_peak_to_peak_m * 1e6,
+                r.loaded_te_harmonics_m[0] * 1e6,
+                r.loaded_te_harmonics_m[1] * 1e6,
+                r.loaded_te_harmonics_m[2] * 1e6,
+                r.mean_k_mesh_n_per_m,
+                r.two_pair_share,
+                r.max_contact_pressure_pa * 1e-6
+            );
+        }
+        if let Some((t, interior)) = least_peak_to_peak(&self.rows) {
+            println!(
+                "least p-p loaded TE at {t} N·m ({}); LTE over load: {}",
+                if interior {
+                    "an interior minimum of the torques run"
+                } else {
+                    "at an end of the torques run: no interior minimum"
+                },
+                csv.display()
+            );
+        }
+        Ok(())
+    }
+}
+
+/// `--method fe` for a spur pair: the FE compliance of both bodies once, then the contact cycle
+/// at each torque, one table each, and the loaded-TE study over them.
+///
+/// # Errors
+/// Invalid `[fem]`, FE or contact failures, unwritable outputs.
+#[allow(clippy::too_many_arguments)]
+pub fn spur_fe(
+    pair: &SpurPair,
+    args: &StiffnessArgs,
+    text: &str,
+    cfg_name: &str,
+    meta: &[(String, String)],
+    torques: &[f64],
+    positions: usize,
+) -> Result<()> {
+    let mesh = MeshSettings::from_toml_str(text).with_context(|| format!("[fem] of {cfg_name}"))?;
+    let t0 = std::time::Instant::now();
+    eprintln!("FE compliance of both bodies (computed once)…");
+    // The factorized bodies stay for --vtk's fields; the peak memory is the compliance phase's
+    // (both factors and the right-hand sides) either way.
+    let bodies = fem::fe_bodies::spur_fe_bodies(pair, &mesh, [1, 1])
+        .with_context(|| format!("FE compliance of {cfg_name}"))?;
+    let (pc, gc, stats) = (&bodies.pinion_flank, &bodies.gear_flank, bodies.stats);
+    let iso = Iso6336Pair::from_spur_pair(pair)?.stiffness()?;
+    let mut lte = LteStudy::new(torques.len());
+    for &torque in torques {
+        let settings = MeshCycleSettings {
+            positions,
+            pinion_torque_n_m: torque,
+            ..MeshCycleSettings::default()
+        };
+        let bar = crate::progress::bar(positions as u64, "positions");
+        let tick = || bar.inc(1);
+        let res = spur_mesh_cycle_with_progress(
+            pair,
+            pc,
+            gc,
+            pair.material.youngs_modulus_pa,
+            pair.material.poisson_ratio,
+            &settings,
+            &tick,
+        )
+        .with_context(|| format!("contact cycle of {cfg_name} at {torque} N·m"))?;
+        bar.finish_and_clear();
+        let wall = t0.elapsed().as_secs_f64();
+        let mut meta_t = set_torque(meta, torque);
+        meta_t.extend([
+            ("method".to_string(), "fe: hex8 incompatible-modes (C3D8I) compliance at flank facet patches, Love half-space near-field correction, exact active-set contact (Conry-Seireg)".to_string()),
+            ("element".to_string(), "C3D8I (8-node hexahedron, Wilson-Taylor incompatible modes)".to_string()),
+            ("model".to_string(), format!("{:?}", mesh.model).to_lowercase()),
+            ("sector_teeth".to_string(), format!("{}", mesh.sector_teeth)),
+            ("mesh_pinion".to_string(), format!("{} nodes, {} elements, {} free dofs", stats.pinion.n_nodes, stats.pinion.n_elements, stats.pinion.n_free_dofs)),
+            ("mesh_gear".to_string(), format!("{} nodes, {} elements, {} free dofs", stats.gear.n_nodes, stats.gear.n_elements, stats.gear.n_free_dofs)),
+            ("flank_patches".to_string(), format!("{} pinion, {} gear", stats.patches[0], stats.patches[1])),
+            ("contact_grid".to_string(), format!("{} profile x {} axial points per pair", settings.profile_points, settings.axial_points)),
+            ("float_offset_m".to_string(), "0".to_string()),
+            ("units".to_string(), "mesh_phase 1, k_mesh_n_per_m N/m, static_te_m m (unloaded TE), loaded_te_m m, unloaded_te_m m, load_share_* 1, pairs_in_contact 1, max_contact_pressure_pa Pa, contact_residual 1".to_string()),
+            ("k_mesh_definition".to_string(), "T_p / (r_b1^2 * (theta - theta_0)), gear held".to_string()),
+            ("wall_time_s".to_string(), format!("{wall:.2}")),
+        ]);
+        let table = cycle_table(&res, meta_t)?;
+        let out = case_path(&args.out, 1, 0.0, torques.len(), torque);
+        table
+            .write_csv_atomic(&out)
+            .with_context(|| format!("writing {}", out.display()))?;
+        plot_table(
+            &table,
+            &out,
+            "spur pair, FE contact",
+            Some((iso.single_stiffness_n_per_m, iso.mesh_stiffness_n_per_m)),
+        )?;
+        if let Some(dir) = &args.vtk {
+            write_points_vtk(dir, &res)?;
+            let tv = std::time::Instant::now();
+            let bar = crate::progress::bar(positions as u64, "VTK fields");
+            let tick = || bar.inc(1);
+            let written = fem::position_fields::write_spur_fields(dir, &bodies, pair, &res, &tick)
+                .with_context(|| format!("writing the VTK fields into {}", dir.display()))?;
+            bar.finish_and_clear();
+            report_fields(dir, &written, tv.elapsed().as_secs_f64());
+        }
+        let mean = table.mean_k_mesh_n_per_m();
+        println!(
+            "model: {:?} bodies; pinion {} dofs, gear {} dofs; {} positions at {torque} N·m in {wall:.1} s",
+            mesh.model, stats.pinion.n_free_dofs, stats.gear.n_free_dofs, positions
+        );
+        println!(
+            "mean k_m            {mean:.4e} N/m   ISO 6336-1 B c_γα·b {:.4e} N/m ({:+.1} %)",
+            iso.mesh_stiffness_n_per_m,
+            100.0 * (mean / iso.mesh_stiffness_n_per_m - 1.0)
+        );
+        match fem::single_pair::single_pair_stiffness(&table) {
+            None => println!("single-pair k_m     (no single-pair position among {positions})     ISO 6336-1 B c′·b {:.4e} N/m", iso.single_stiffness_n_per_m),
+            Some((s, how)) => println!("single-pair k_m     {s:.4e} N/m   ISO 6336-1 B c′·b   {:.4e} N/m ({:+.1} %; {})", iso.single_stiffness_n_per_m, 100.0 * (s / iso.single_stiffness_n_per_m - 1.0), how.describe()),
+        }
+        println!("table: {}", out.display());
+        lte.push(torque, &res)?;
+    }
+    lte.write(&args.out, cfg_name)?;
+    println!(
+        "total {:.1} s (compliance {:.1} s, computed once)",
+        t0.elapsed().as_secs_f64(),
+        stats.compliance_s
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn torque_tables_are_named_by_their_torque() {
+        assert_eq!(torque_tag(50.0), "50Nm");
+        assert_eq!(torque_tag(12.5), "12.5Nm");
+        assert_eq!(
+            case_path(Path::new("out/k.csv"), 1, 0.0, 3, 100.0),
+            PathBuf::from("out/k_torque100Nm.csv")
+        );
+        assert_eq!(
+            case_path(Path::new("out/k.csv"), 1, 0.0, 1, 100.0),
+            PathBuf::from("out/k.csv")
+        );
+    }
+}

@@ -1,0 +1,188 @@
+//! Loaded transmission error over load: one row per pinion torque of a cycle solved with the
+//! compliance computed once (the compliance of linear-elastic bodies does not depend on the
+//! load; only the contact does), and the CSV that `facegear stiffness --torque-n-m` writes.
+//!
+//! # What a row holds
+//!
+//! The loaded TE of position m is e_m = r_b1·θ_m (along the line of action, the driven member
+//! held where the nominal flanks touch; [`crate::stiffness_table`]): the unloaded TE of the
+//! modified flanks plus the elastic approach. Over the N positions of one mesh cycle (phase
+//! m/N):
+//!
+//! ```text
+//! peak-to-peak   Δe = max_m e_m − min_m e_m
+//! harmonic h     E_h = (2/N)·|Σ_m e_m·exp(−2πi·h·m/N)|      (h = 1, 2, 3; amplitude of the
+//!                                                          h-th mesh harmonic, needs N > 2h)
+//! ```
+//!
+//! For perfect flanks e_m = T_p/(r_b1·k_m(m)), so the peak-to-peak follows from k_m and the load
+//! (the consistency of the two outputs); a profile relief sized for a load flattens e(t) there,
+//! which is why gear engineers read it from the minimum of Δe against the torque (Harris 1958;
+//! Munro 1967: the "Harris map").
+//!
+//! Sources: S. L. Harris, Proc. IMechE 172 (1958) 87–112; R. G. Munro, PhD thesis, Cambridge
+//! 1962 and Proc. IMechE 1967; ISO 21771:2007 §4.5 (the modifications).
+
+use std::f64::consts::PI;
+
+use crate::error::FemError;
+use crate::stiffness_table::PositionResult;
+
+/// The mesh harmonics of the loaded TE that a row reports.
+pub const HARMONICS: usize = 3;
+
+/// One torque of a loaded-TE-over-load study.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LteRow {
+    /// Pinion torque T_p \[N·m\].
+    pub torque_n_m: f64,
+    /// Mean k_m over the cycle \[N/m\].
+    pub mean_k_mesh_n_per_m: f64,
+    /// Mean loaded TE \[m\].
+    pub mean_loaded_te_m: f64,
+    /// Peak-to-peak loaded TE \[m\].
+    pub loaded_te_peak_to_peak_m: f64,
+    /// Amplitudes of the first [`HARMONICS`] mesh harmonics of the loaded TE \[m\].
+    pub loaded_te_harmonics_m: [f64; HARMONICS],
+    /// Peak-to-peak unloaded TE of the same cycle \[m\] (it does not depend on the load).
+    pub unloaded_te_peak_to_peak_m: f64,
+    /// Share of the mesh cycle (of its positions) where two or more pairs carry load \[1\].
+    pub two_pair_share: f64,
+    /// Largest contact pressure over the cycle \[Pa\].
+    pub max_contact_pressure_pa: f64,
+}
+
+/// max − min of a series.
+fn peak_to_peak(v: &[f64]) -> f64 {
+    let (lo, hi) = v
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    hi - lo
+}
+
+/// The amplitude (2/N)·|Σ e_m exp(−2πi h m/N)| of harmonic h of N equally spaced samples of one
+/// period.
+pub fn harmonic_amplitude(samples: &[f64], harmonic: usize) -> f64 {
+    let n = samples.len() as f64;
+    let (mut re, mut im) = (0.0, 0.0);
+    for (m, &e) in samples.iter().enumerate() {
+        let a = -2.0 * PI * harmonic as f64 * m as f64 / n;
+        re += e * a.cos();
+        im += e * a.sin();
+    }
+    2.0 * (re * re + im * im).sqrt() / n
+}
+
+impl LteRow {
+    /// The row of a cycle solved at `torque_n_m` (positions equally spaced over one mesh cycle,
+    /// as [`crate::stiffness_table::spur_mesh_cycle`] and the face-gear cycle give them).
+    ///
+    /// # Errors
+    /// [`FemError::InvalidSetting`] (`fem.positions`) when the cycle has 2·[`HARMONICS`]
+    /// positions or fewer (the third harmonic needs N > 6), or a non-finite result.
+    pub fn from_cycle(torque_n_m: f64, results: &[PositionResult]) -> Result<Self, FemError> {
+        let n = results.len();
+        if n <= 2 * HARMONICS {
+            return Err(FemError::InvalidSetting {
+                key: "fem.positions",
+                value: n as f64,
+                valid: "> 6 for the loaded TE's first three mesh harmonics",
+            });
+        }
+        let lte: Vec<f64> = results.iter().map(|r| r.loaded_te_m).collect();
+        let ute: Vec<f64> = results.iter().map(|r| r.unloaded_te_m).collect();
+        let mut harmonics = [0.0; HARMONICS];
+        for (h, slot) in harmonics.iter_mut().enumerate() {
+            *slot = harmonic_amplitude(&lte, h + 1);
+        }
+        let row = Self {
+            torque_n_m,
+            mean_k_mesh_n_per_m: results.iter().map(|r| r.k_mesh_n_per_m).sum::<f64>() / n as f64,
+            mean_loaded_te_m: lte.iter().sum::<f64>() / n as f64,
+            loaded_te_peak_to_peak_m: peak_to_peak(&lte),
+            loaded_te_harmonics_m: harmonics,
+            unloaded_te_peak_to_peak_m: peak_to_peak(&ute),
+            two_pair_share: results.iter().filter(|r| r.pairs_in_contact >= 2).count() as f64
+                / n as f64,
+            max_contact_pressure_pa: results
+                .iter()
+                .map(|r| r.max_pressure_pa)
+                .fold(0.0, f64::max),
+        };
+        let all = [
+            row.mean_k_mesh_n_per_m,
+            row.mean_loaded_te_m,
+            row.loaded_te_peak_to_peak_m,
+            row.unloaded_te_peak_to_peak_m,
+        ];
+        if all
+            .iter()
+            .chain(&row.loaded_te_harmonics_m)
+            .any(|v| !v.is_finite())
+        {
+            return Err(FemError::InvalidContactProblem {
+                position: 0,
+                reason: format!("loaded TE at {torque_n_m} N·m is not finite: {row:?}"),
+            });
+        }
+        Ok(row)
+    }
+}
+
+/// The `lte_summary.csv` text of a study: a `#` header with the units, then one row per torque.
+pub fn lte_summary_csv(rows: &[LteRow], design: &str) -> String {
+    let mut s = format!(
+        "# loaded transmission error over load: one row per pinion torque, compliance computed once ({design})\n\
+         # units: torque N m, k N/m, TE m (along the line of action), two_pair_share 1 (share of the mesh cycle's positions), pressure Pa\n\
+         # loaded_te_h<k>_m: amplitude of the k-th mesh harmonic of the loaded TE\n\
+         pinion_torque_n_m,mean_k_mesh_n_per_m,mean_loaded_te_m,peak_to_peak_loaded_te_m,loaded_te_h1_m,loaded_te_h2_m,loaded_te_h3_m,peak_to_peak_unloaded_te_m,two_pair_share,max_contact_pressure_pa\n"
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}\n",
+            r.torque_n_m,
+            r.mean_k_mesh_n_per_m,
+            r.mean_loaded_te_m,
+            r.loaded_te_peak_to_peak_m,
+            r.loaded_te_harmonics_m[0],
+            r.loaded_te_harmonics_m[1],
+            r.loaded_te_harmonics_m[2],
+            r.unloaded_te_peak_to_peak_m,
+            r.two_pair_share,
+            r.max_contact_pressure_pa
+        ));
+    }
+    s
+}
+
+/// The torque at which the peak-to-peak loaded TE is least, and whether that minimum is interior
+/// (both neighbours larger): `None` for fewer than one row.
+pub fn least_peak_to_peak(rows: &[LteRow]) -> Option<(f64, bool)> {
+    let (i, _) = rows.iter().enumerate().min_by(|a, b| {
+        a.1.loaded_te_peak_to_peak_m
+            .total_cmp(&b.1.loaded_te_peak_to_peak_m)
+    })?;
+    Some((rows[i].torque_n_m, i > 0 && i + 1 < rows.len()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The DFT amplitude of a sampled cosine of harmonic 2 and amplitude 3 is 3 at h = 2 and 0 at
+    /// h = 1, 3, and its samples' peak-to-peak is 6·cos 0.3 (exact for equally spaced samples of whole periods, to rounding).
+    #[test]
+    fn harmonic_amplitude_of_a_sampled_cosine() {
+        let n = 16;
+        let e: Vec<f64> = (0..n)
+            .map(|m| 5.0 + 3.0 * (2.0 * PI * 2.0 * m as f64 / n as f64 + 0.3).cos())
+            .collect();
+        assert!((harmonic_amplitude(&e, 2) - 3.0).abs() < 1e-13);
+        assert!(harmonic_amplitude(&e, 1).abs() < 1e-13);
+        assert!(harmonic_amplitude(&e, 3).abs() < 1e-13);
+        // The samples' extremes are at phases 0.3 and π + 0.3 (m = 0 and m = 8).
+        assert!((peak_to_peak(&e) - 6.0 * 0.3f64.cos()).abs() < 1e-13);
+    }
+}
