@@ -30,7 +30,11 @@
 //!    cycle (axial strips through the TCA point, the pinion's tip edge and the face gear's top
 //!    edge; gaps from `geometry`'s `gap_m` and `face_top_edge_gap`), and both write k_m(t);
 //!    [`position_fields`] puts a solved position's contact forces back on the FE bodies
-//!    (displacement and nodal pressure, VTK for ParaView).
+//!    (displacement and nodal pressure, VTK for ParaView). Tooth modifications
+//!    (`geometry::modification`) enter the initial gaps of both cycles (the spur pair's modified
+//!    pinion point in closed form, the face gear's `modified_gap_root` and top edge), so the
+//!    tables' `unloaded_te_m` is the unloaded TE of the modified flanks; [`loaded_te`] sums the
+//!    loaded TE over load from cycles solved on the one compliance.
 //! 5. **References beside the FE**: [`analytic`] (potential-energy mesh stiffness),
 //!    [`iso6336`] (ISO 6336-1 Method B), [`validate`] (comparison with published curves),
 //!    [`samples`] (patch test, cantilever against Timoshenko), [`export`] (VTK for ParaView,

@@ -453,7 +453,9 @@ fn face_gear_fe(
         }
         let lc = res.iter().map(|r| r.load_centre_radius_m).sum::<f64>() / res.len() as f64;
         println!("float {f_mm:.3} mm, {torque} N·m: mean k_m {:.4e} N/m, mean load centre radius {lc:.5} m ({:.1} s) → {}", table.mean_k_mesh_n_per_m(), t0.elapsed().as_secs_f64(), out.display());
-        summary.push(crate::float_study::summarize(f_mm, &table));
+        if floats.len() > 1 {
+            summary.push(crate::float_study::summarize(f_mm, &table));
+        }
     }
     lte.write(&args.out, cfg_name)?;
     println!(
