@@ -30,7 +30,11 @@
 //!    cycle (axial strips through the TCA point, the pinion's tip edge and the face gear's top
 //!    edge; gaps from `geometry`'s `gap_m` and `face_top_edge_gap`), and both write k_m(t);
 //!    [`position_fields`] puts a solved position's contact forces back on the FE bodies
-//!    (displacement and nodal pressure, VTK for ParaView).
+//!    (displacement and nodal pressure, VTK for ParaView). Tooth modifications
+//!    (`geometry::modification`) enter the initial gaps of both cycles (the spur pair's modified
+//!    pinion point in closed form, the face gear's `modified_gap_root` and top edge), so the
+//!    tables' `unloaded_te_m` is the unloaded TE of the modified flanks; [`loaded_te`] sums the
+//!    loaded TE over load from cycles solved on the one compliance.
 //! 5. **References beside the FE**: [`analytic`] (potential-energy mesh stiffness),
 //!    [`iso6336`] (ISO 6336-1 Method B), [`validate`] (comparison with published curves),
 //!    [`samples`] (patch test, cantilever against Timoshenko), [`export`] (VTK for ParaView,
@@ -84,13 +88,16 @@ mod face_gear_position;
 pub mod face_gear_stiffness;
 pub mod fe_bodies;
 pub mod iso6336;
+pub mod loaded_te;
 pub mod material;
 pub mod mesh;
+mod modified_gaps;
 pub mod position_fields;
 pub mod quadrature;
 pub mod samples;
 pub mod single_pair;
 pub mod solve;
+mod spur_gaps;
 pub mod stiffness_table;
 pub mod torque_split;
 pub mod validate;

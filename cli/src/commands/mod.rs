@@ -12,4 +12,5 @@ pub mod orbit;
 pub mod regime_map;
 pub mod run;
 pub mod stiffness;
+pub mod stiffness_torques;
 pub mod validate;
