@@ -3,7 +3,8 @@
 //! contact force and moment on each pinion tooth, and from them k_m and the load shares.
 //!
 //! ```text
-//! k_m = T_p / (r_b1² · Δθ)      Δθ = U3 of the rigid body's rotation node at the end of step 2
+//! k_m = T_p / (r_b1² · Δθ)      Δθ = σ·U3 of the rigid body's rotation node at the end of step 2
+//!                                (σ = ContactDeck::loaded_sense, the sense T_p turns the pinion)
 //! F_k = M_z,k / r_b1             M_z,k the moment about the pinion axis of the contact force
 //!                                on pinion tooth k (`*CONTACT PRINT` CF); share_k = F_k / Σ F
 //! ```
@@ -185,12 +186,16 @@ pub fn run_contact_deck(
         source,
     })?;
     let names: Vec<String> = deck.contact_pairs.iter().map(|p| p.1.clone()).collect();
-    let (rotation_rad, moments) = read_dat(
+    let (u3, moments_z) = read_dat(
         &dat,
         &dat_path.display().to_string(),
         deck.rotation_node,
         &names,
     )?;
+    // The deck turns the pinion in the sense σ about z: Δθ = σ·U3, tooth moments σ·(−M_z).
+    let sense = deck.loaded_sense;
+    let rotation_rad = sense * u3;
+    let moments: Vec<f64> = moments_z.iter().map(|m| sense * m).collect();
     if rotation_rad <= 0.0 {
         return Err(FemError::Calculix {
             file,

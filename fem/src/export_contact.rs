@@ -139,6 +139,10 @@ pub struct ContactDeck {
     pub pinion_base_radius_m: f64,
     /// Pinion rotation at the position φ₁ + θ₀ \[rad\].
     pub pinion_angle_rad: f64,
+    /// σ = ±1: the sense about the deck's z axis (the pinion axis) in which T_p turns the
+    /// pinion and Δθ is counted (Δθ = σ·U3, M_k = −σ·M_z of CF): +1 for the spur pair, the
+    /// face-gear cycle's loaded sense for a face-gear drive.
+    pub loaded_sense: f64,
 }
 
 /// The teeth meshed fine, signed (−N/2 < k ≤ N/2).
@@ -170,7 +174,7 @@ fn side_name(side: ToothSide) -> &'static str {
 }
 
 /// The facets of tooth k's `side` flank and top land.
-fn flank_and_tip(
+pub(crate) fn flank_and_tip(
     mesh: &HexMesh,
     k: i32,
     n: u32,
@@ -184,7 +188,7 @@ fn flank_and_tip(
     Ok(f)
 }
 
-fn signed_name(prefix: &str, k: i32) -> String {
+pub(crate) fn signed_name(prefix: &str, k: i32) -> String {
     if k < 0 {
         format!("{prefix}M{}", -k)
     } else {
@@ -192,7 +196,12 @@ fn signed_name(prefix: &str, k: i32) -> String {
     }
 }
 
-fn write_surface(s: &mut String, name: &str, facets: &[crate::mesh::Facet], first_element: usize) {
+pub(crate) fn write_surface(
+    s: &mut String,
+    name: &str,
+    facets: &[crate::mesh::Facet],
+    first_element: usize,
+) {
     let _ = writeln!(s, "*SURFACE, NAME={name}, TYPE=ELEMENT");
     for f in facets {
         let _ = writeln!(s, "{}, S{}", first_element + f.element + 1, f.face + 1);
@@ -201,7 +210,7 @@ fn write_surface(s: &mut String, name: &str, facets: &[crate::mesh::Facet], firs
 
 /// Writes nodes (moved by `pose`, ids from `first_node` + 1) and elements (ids from
 /// `first_element` + 1) of one body.
-fn write_body(
+pub(crate) fn write_body(
     s: &mut String,
     mesh: &HexMesh,
     pose: &Isometry3<f64>,
@@ -232,18 +241,11 @@ fn write_body(
     }
 }
 
-/// The contact deck of a spur pair at one mesh position (see the module doc).
-///
-/// # Errors
-/// [`FemError::InvalidSetting`] for a position out of range, a non-positive torque, penalty or
-/// pre-rotation, or a non-finite θ₀; meshing errors; [`FemError::MissingSet`] if a fine tooth
-/// lacks its flank sets; [`FemError::Geometry`] from the gear's pose.
-pub fn spur_contact_deck(
-    pair: &SpurPair,
-    mesh: &MeshSettings,
+/// The checks every contact deck makes on its position and settings.
+pub(crate) fn check_deck_inputs(
     at: &ContactPosition,
     deck: &ContactDeckSettings,
-) -> Result<ContactDeck, FemError> {
+) -> Result<(), FemError> {
     let bad = |key: &'static str, value: f64, valid: &'static str| FemError::InvalidSetting {
         key,
         value,
@@ -276,6 +278,22 @@ pub fn spur_contact_deck(
     if !(deck.pre_rotation_rad.is_finite() && deck.pre_rotation_rad > 0.0) {
         return Err(bad("pre_rotation_rad", deck.pre_rotation_rad, "> 0 (rad)"));
     }
+    Ok(())
+}
+
+/// The contact deck of a spur pair at one mesh position (see the module doc).
+///
+/// # Errors
+/// [`FemError::InvalidSetting`] for a position out of range, a non-positive torque, penalty or
+/// pre-rotation, or a non-finite θ₀; meshing errors; [`FemError::MissingSet`] if a fine tooth
+/// lacks its flank sets; [`FemError::Geometry`] from the gear's pose.
+pub fn spur_contact_deck(
+    pair: &SpurPair,
+    mesh: &MeshSettings,
+    at: &ContactPosition,
+    deck: &ContactDeckSettings,
+) -> Result<ContactDeck, FemError> {
+    check_deck_inputs(at, deck)?;
     let material = Material::new(pair.material.youngs_modulus_pa, pair.material.poisson_ratio)?;
     let (n1, n2) = (pair.pinion.teeth, pair.gear.teeth);
     let (p, g) = rayon::join(
@@ -339,42 +357,19 @@ pub fn spur_contact_deck(
         master.extend(flank_and_tip(&g.mesh, j, n2, GEAR_LOADED_FLANK)?);
     }
     write_surface(&mut s, "G_FLANKS", &master, ep);
-    let _ = writeln!(
-        s,
-        "*MATERIAL, NAME=STEEL\n*ELASTIC\n{:.6e}, {}\n*SOLID SECTION, ELSET=EALL, MATERIAL=STEEL",
-        material.youngs_modulus_pa, material.poisson_ratio
-    );
-    let _ = writeln!(
-        s,
-        "*SURFACE INTERACTION, NAME=FLANKS\n*SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=LINEAR\n{:.6e}",
-        deck.penalty_pa_per_m
-    );
-    for (_, name) in &contact_pairs {
-        let _ = writeln!(
-            s,
-            "*CONTACT PAIR, INTERACTION=FLANKS, TYPE=SURFACE TO SURFACE\n{name}, G_FLANKS"
-        );
-    }
-    let _ = writeln!(
-        s,
-        "*RIGID BODY, NSET=P_HUB, REF NODE={ref_node}, ROT NODE={rot_node}"
-    );
-    let supports = format!("G_HUB, 1, 3, 0.\n{ref_node}, 1, 3, 0.\n{rot_node}, 1, 2, 0.\n");
-    let mut outputs = String::from("*NODE PRINT, NSET=NROT\nU\n");
-    for (_, name) in &contact_pairs {
-        let _ = writeln!(outputs, "*CONTACT PRINT, SLAVE={name}, MASTER=G_FLANKS\nCF");
-    }
-    let _ = writeln!(
-        s,
-        "** step 1: turn the pinion hub by {:.6e} rad to close the contact\n\
-         *STEP, INC=200\n*STATIC\n1., 1., 1e-6, 1.\n*BOUNDARY\n{supports}{rot_node}, 3, 3, {:.12e}\n{outputs}*END STEP",
-        deck.pre_rotation_rad, deck.pre_rotation_rad
-    );
-    let _ = writeln!(
-        s,
-        "** step 2: release the hub rotation, apply the pinion torque T_p about z\n\
-         *STEP, INC=200\n*STATIC\n1., 1., 1e-6, 1.\n*BOUNDARY, OP=NEW\n{supports}*CLOAD\n{rot_node}, 3, {:.12e}\n{outputs}*END STEP",
-        at.pinion_torque_n_m
+    write_contact_model(
+        &mut s,
+        &ContactModel {
+            material,
+            contact_pairs: &contact_pairs,
+            master: "G_FLANKS",
+            held_set: "G_HUB",
+            ref_node,
+            rot_node,
+            settings: deck,
+            pinion_torque_n_m: at.pinion_torque_n_m,
+            loaded_sense: 1.0,
+        },
     );
     Ok(ContactDeck {
         inp: s,
@@ -384,5 +379,75 @@ pub fn spur_contact_deck(
         contact_pairs,
         pinion_base_radius_m: pair.pinion.base_radius_m(),
         pinion_angle_rad,
+        loaded_sense: 1.0,
     })
+}
+
+/// What [`write_contact_model`] needs besides the bodies and surfaces already written.
+pub(crate) struct ContactModel<'a> {
+    pub(crate) material: Material,
+    /// (pinion tooth, slave surface name), one `*CONTACT PAIR` each.
+    pub(crate) contact_pairs: &'a [(i32, String)],
+    /// The master surface's name.
+    pub(crate) master: &'a str,
+    /// The node set of the mating body that is held.
+    pub(crate) held_set: &'a str,
+    pub(crate) ref_node: usize,
+    pub(crate) rot_node: usize,
+    pub(crate) settings: &'a ContactDeckSettings,
+    pub(crate) pinion_torque_n_m: f64,
+    /// σ = ±1, the sense about z of the applied torque and the step-1 rotation.
+    pub(crate) loaded_sense: f64,
+}
+
+/// The part of a contact deck after the bodies and surfaces (see the module doc): material,
+/// penalty interaction, one contact pair per pinion tooth, the rigid hub on `P_HUB`, the held
+/// set, and the two steps (σ·pre-rotation, then σ·T_p about z) with their outputs.
+pub(crate) fn write_contact_model(s: &mut String, c: &ContactModel<'_>) {
+    let (ref_node, rot_node, sense) = (c.ref_node, c.rot_node, c.loaded_sense);
+    let _ = writeln!(
+        s,
+        "*MATERIAL, NAME=STEEL\n*ELASTIC\n{:.6e}, {}\n*SOLID SECTION, ELSET=EALL, MATERIAL=STEEL",
+        c.material.youngs_modulus_pa, c.material.poisson_ratio
+    );
+    let _ = writeln!(
+        s,
+        "*SURFACE INTERACTION, NAME=FLANKS\n*SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=LINEAR\n{:.6e}",
+        c.settings.penalty_pa_per_m
+    );
+    for (_, name) in c.contact_pairs {
+        let _ = writeln!(
+            s,
+            "*CONTACT PAIR, INTERACTION=FLANKS, TYPE=SURFACE TO SURFACE\n{name}, {}",
+            c.master
+        );
+    }
+    let _ = writeln!(
+        s,
+        "*RIGID BODY, NSET=P_HUB, REF NODE={ref_node}, ROT NODE={rot_node}"
+    );
+    let supports = format!(
+        "{}, 1, 3, 0.\n{ref_node}, 1, 3, 0.\n{rot_node}, 1, 2, 0.\n",
+        c.held_set
+    );
+    let mut outputs = String::from("*NODE PRINT, NSET=NROT\nU\n");
+    for (_, name) in c.contact_pairs {
+        let _ = writeln!(
+            outputs,
+            "*CONTACT PRINT, SLAVE={name}, MASTER={}\nCF",
+            c.master
+        );
+    }
+    let pre = sense * c.settings.pre_rotation_rad;
+    let _ = writeln!(
+        s,
+        "** step 1: turn the pinion hub by {pre:.6e} rad about z to close the contact\n\
+         *STEP, INC=200\n*STATIC\n1., 1., 1e-6, 1.\n*BOUNDARY\n{supports}{rot_node}, 3, 3, {pre:.12e}\n{outputs}*END STEP"
+    );
+    let _ = writeln!(
+        s,
+        "** step 2: release the hub rotation, apply the pinion torque T_p about z (sense {sense:+})\n\
+         *STEP, INC=200\n*STATIC\n1., 1., 1e-6, 1.\n*BOUNDARY, OP=NEW\n{supports}*CLOAD\n{rot_node}, 3, {:.12e}\n{outputs}*END STEP",
+        sense * c.pinion_torque_n_m
+    );
 }

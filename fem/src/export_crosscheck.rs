@@ -1,4 +1,5 @@
-//! The CalculiX cross-check of a spur pair's contact model as a job: facegear's own FE cycle on a
+//! The CalculiX cross-check of the contact model as a job (a spur pair, or a face-gear drive:
+//! [`face_crosscheck_reference`], whose contact mesh [`face_contact_mesh`] describes): facegear's own FE cycle on a
 //! mesh refined for CalculiX's contact, then one contact deck per position
 //! ([`crate::export_contact`]) placed where that cycle placed the bodies.
 //!
@@ -24,11 +25,13 @@
 
 use crate::error::FemError;
 use crate::export_contact::{spur_contact_deck, ContactDeck, ContactDeckSettings, ContactPosition};
-use crate::fe_bodies::spur_fe_bodies;
+use crate::export_contact_face_gear::{face_gear_contact_deck, loaded_sense, FacePlacement};
+use crate::face_gear_stiffness::{face_gear_mesh_cycle, FaceCycleSettings, FacePositionResult};
+use crate::fe_bodies::{face_gear_fe_bodies, spur_fe_bodies};
 use crate::material::Material;
 use crate::mesh::settings::MeshSettings;
 use crate::stiffness_table::{spur_mesh_cycle_with_progress, MeshCycleSettings, PositionResult};
-use geometry::{SpurGearDesign, SpurPair};
+use geometry::{FaceGearDrive, SpurGearDesign, SpurPair};
 
 /// The involute's arc length from the form point to the tip \[m\].
 pub fn flank_length_m(g: &SpurGearDesign) -> f64 {
@@ -161,5 +164,171 @@ impl SpurCrosscheck {
             pinion_torque_n_m: self.pinion_torque_n_m,
         };
         spur_contact_deck(pair, &self.mesh, &at, &s)
+    }
+}
+
+/// The face-gear contact mesh: `mesh` with `flank_elements` raised so that no profile element
+/// of the pinion's involute (form to tip) or of the face gear's tooth height (root to top land,
+/// an upper bound of its flank) is longer than `flank_element_m`, and `face_width_elements`
+/// (pinion, b) and `face_radial_elements` (face gear, R_out − R_in) raised so that no element
+/// along the contact's long axis is longer than `axial_element_m`. Along that axis the unloaded
+/// gap of the localized contact grows as z²/(2R) and the facets interpolate it linearly between
+/// nodes, off by up to h²/(8R): the seed's gap grows to the loaded approach (≈ 25 µm) about
+/// 5 mm from the contact centre, R ≈ 0.5 m, so h = 2 mm is off by 1 µm (4 % of the approach) at
+/// most, and less where the pressure is.
+///
+/// # Errors
+/// [`FemError::InvalidSetting`] for a non-positive or non-finite element size.
+pub fn face_contact_mesh(
+    drive: &FaceGearDrive,
+    mesh: &MeshSettings,
+    flank_element_m: f64,
+    axial_element_m: f64,
+) -> Result<MeshSettings, FemError> {
+    for (key, h) in [
+        ("--flank-element-mm", flank_element_m),
+        ("--axial-element-mm", axial_element_m),
+    ] {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(FemError::InvalidSetting {
+                key,
+                value: h * 1e3,
+                valid: "> 0 (mm)",
+            });
+        }
+    }
+    let profile = face_profile_length_m(drive);
+    let n = |len: f64, h: f64| (len / h).ceil() as usize;
+    let out = MeshSettings {
+        flank_elements: mesh.flank_elements.max(n(profile, flank_element_m)),
+        face_width_elements: mesh
+            .face_width_elements
+            .max(n(drive.pinion.face_width_m, axial_element_m)),
+        face_radial_elements: mesh.face_radial_elements.max(n(
+            drive.face_gear.outer_radius_m - drive.face_gear.inner_radius_m,
+            axial_element_m,
+        )),
+        ..*mesh
+    };
+    out.validate()?;
+    Ok(out)
+}
+
+/// The longer of the pinion's involute (form to tip) and the face gear's tooth height \[m\].
+fn face_profile_length_m(drive: &FaceGearDrive) -> f64 {
+    flank_length_m(&drive.pinion).max(drive.top_land_z_m() - drive.root_z_m())
+}
+
+/// The tooth both face-gear bodies are centred on, as `facegear stiffness` centres them
+/// (pairs −1..=3 in the fine teeth).
+pub const FACE_CENTRE_TOOTH: i32 = 1;
+
+/// facegear's side of a face-gear cross-check: the refined mesh, the drive (its float set) and
+/// its cycle.
+#[derive(Debug, Clone)]
+pub struct FaceCrosscheck {
+    /// The drive, its `float_offset_m` the one cross-checked.
+    pub drive: FaceGearDrive,
+    /// The mesh both codes use ([`face_contact_mesh`]).
+    pub mesh: MeshSettings,
+    /// The longest profile element of that mesh \[m\].
+    pub flank_element_m: f64,
+    /// The longest element along the contact's long axis (pinion face width, face-gear radius) \[m\].
+    pub axial_element_m: f64,
+    /// facegear's solution at every position of the cycle.
+    pub facegear: Vec<FacePositionResult>,
+    /// Positions N of the cycle.
+    pub positions: usize,
+    /// Pinion torque T_p \[N·m\].
+    pub pinion_torque_n_m: f64,
+    /// Pinion and face-gear sector free dofs of facegear's FE bodies.
+    pub free_dofs: [usize; 2],
+}
+
+/// Runs facegear's face-gear FE cycle on the contact mesh ([`face_contact_mesh`]);
+/// `progress` is called after each solved position.
+///
+/// # Errors
+/// As [`face_contact_mesh`], [`face_gear_fe_bodies`] and [`face_gear_mesh_cycle`].
+pub fn face_crosscheck_reference(
+    drive: &FaceGearDrive,
+    mesh: &MeshSettings,
+    element_m: [f64; 2],
+    positions: usize,
+    pinion_torque_n_m: f64,
+    progress: &(dyn Fn() + Sync),
+) -> Result<FaceCrosscheck, FemError> {
+    let mesh = face_contact_mesh(drive, mesh, element_m[0], element_m[1])?;
+    let bodies = face_gear_fe_bodies(drive, &mesh, FACE_CENTRE_TOOTH)?;
+    let settings = FaceCycleSettings {
+        positions,
+        pinion_torque_n_m,
+        ..FaceCycleSettings::default()
+    };
+    let facegear = face_gear_mesh_cycle(
+        drive,
+        &bodies.pinion_flank,
+        &bodies.face_flank,
+        &settings,
+        progress,
+    )?;
+    Ok(FaceCrosscheck {
+        drive: drive.clone(),
+        flank_element_m: face_profile_length_m(drive) / mesh.flank_elements as f64,
+        axial_element_m: (drive.pinion.face_width_m / mesh.face_width_elements as f64).max(
+            (drive.face_gear.outer_radius_m - drive.face_gear.inner_radius_m)
+                / mesh.face_radial_elements as f64,
+        ),
+        mesh,
+        facegear,
+        positions,
+        pinion_torque_n_m,
+        free_dofs: [
+            bodies.stats.pinion.n_free_dofs,
+            bodies.stats.gear.n_free_dofs,
+        ],
+    })
+}
+
+impl FaceCrosscheck {
+    /// The CalculiX deck of position m: the bodies placed at facegear's unloaded contact
+    /// ([`crate::export_contact_face_gear`]), K = `penalty_factor`·100·E/h, step 1 started
+    /// from facegear's k_m.
+    ///
+    /// # Errors
+    /// [`FemError::InvalidSetting`] for m out of range or a non-positive `penalty_factor`;
+    /// as [`loaded_sense`] and [`face_gear_contact_deck`].
+    pub fn deck(&self, m: usize, penalty_factor: f64) -> Result<ContactDeck, FemError> {
+        let r = self.facegear.get(m).ok_or(FemError::InvalidSetting {
+            key: "--position",
+            value: m as f64,
+            valid: "0 <= position < positions",
+        })?;
+        if !(penalty_factor.is_finite() && penalty_factor > 0.0) {
+            return Err(FemError::InvalidSetting {
+                key: "--penalty-factor",
+                value: penalty_factor,
+                valid: "> 0",
+            });
+        }
+        let d = &self.drive;
+        let material = Material::new(d.material.youngs_modulus_pa, d.material.poisson_ratio)?;
+        let rb = d.pinion.base_radius_m();
+        let expected = self.pinion_torque_n_m / (rb * rb * r.base.k_mesh_n_per_m);
+        let mut s = ContactDeckSettings::for_load(material, self.flank_element_m, expected)?;
+        s.penalty_pa_per_m *= penalty_factor;
+        let place = FacePlacement {
+            at: ContactPosition {
+                position: m,
+                positions: self.positions,
+                unloaded_rotation_rad: r.base.unloaded_te_m / rb,
+                pinion_torque_n_m: self.pinion_torque_n_m,
+            },
+            pinion_angle_rad: r.base.pinion_angle_rad,
+            face_gear_angle_rad: r.face_gear_angle_rad,
+            loaded_sense: loaded_sense(d, r.base.pinion_angle_rad, r.face_gear_angle_rad)?,
+            centre: FACE_CENTRE_TOOTH,
+        };
+        face_gear_contact_deck(d, &self.mesh, &place, &s)
     }
 }

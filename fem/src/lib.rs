@@ -79,6 +79,7 @@ pub mod error;
 pub mod export;
 pub mod export_ccx;
 pub mod export_contact;
+pub mod export_contact_face_gear;
 pub mod export_crosscheck;
 mod face_gear_position;
 pub mod face_gear_stiffness;

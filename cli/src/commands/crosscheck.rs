@@ -1,11 +1,13 @@
 //! `facegear crosscheck`: facegear's FE mesh stiffness beside CalculiX's, position by position.
 //!
 //! facegear's cycle runs on the config's mesh refined for CalculiX's contact
-//! (`fem::export_crosscheck::contact_mesh`), then each selected position is written as a contact
-//! deck (`fem::export_contact`: both bodies placed at facegear's unloaded contact, penalty
-//! surface-to-surface contact, the pinion torque on a rigid hub, the gear hub held) and solved by
-//! `ccx`, one position after another (ccx uses the threads itself). Writes into `--out`:
-//! `crosscheck.csv` (units in its header), `crosscheck_k_mesh.png/.svg`, and each position's
+//! (`fem::export_crosscheck::contact_mesh` for a spur pair, `face_contact_mesh` for a face-gear
+//! drive), then each selected position is written as a contact deck (`fem::export_contact`,
+//! `fem::export_contact_face_gear`: both bodies placed at facegear's unloaded contact, penalty
+//! surface-to-surface contact, the pinion torque on a rigid hub, the gear hub or the face-gear
+//! sector's base held) and solved by `ccx`, one position after another (ccx uses the threads
+//! itself). Writes into `--out`: `crosscheck.csv` (units in its header),
+//! `crosscheck_k_mesh.png/.svg`, `crosscheck_load_share.png/.svg`, and each position's
 //! `position_NNN.inp/.dat/.log` so that any of them can be rerun or inspected.
 
 use std::path::PathBuf;
@@ -13,9 +15,13 @@ use std::path::PathBuf;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use fem::export_ccx::{ccx_version, run_contact_deck, CcxContactResult};
-use fem::export_crosscheck::spur_crosscheck_reference;
+use fem::export_contact::ContactDeck;
+use fem::export_crosscheck::{
+    face_crosscheck_reference, spur_crosscheck_reference, FaceCrosscheck, SpurCrosscheck,
+};
 use fem::mesh::settings::MeshSettings;
-use geometry::Design;
+use fem::stiffness_table::PositionResult;
+use geometry::{Design, SpurPair};
 
 use crate::io::{ensure_dir, write_atomic};
 use crate::plot::{Figure, Mark, Series};
@@ -23,11 +29,11 @@ use crate::plot::{Figure, Mark, Series};
 /// Options of `facegear crosscheck`.
 #[derive(Debug, Clone, Args)]
 #[command(
-    after_help = "Example (the README's table; about 2 min of ccx per position on two cores):\n  facegear crosscheck --config examples/spur-validation.toml --positions 10 --sector-teeth 5 --face-width-elements 1 --out out/crosscheck"
+    after_help = "Examples (the README's tables; minutes of ccx per position on two cores):\n  facegear crosscheck --config examples/spur-validation.toml --positions 10 --sector-teeth 5 --face-width-elements 1 --out out/crosscheck\n  facegear crosscheck --config examples/seed-helicopter.toml --positions 8 --only 0,4 --sector-teeth 5 --out out/crosscheck-seed"
 )]
 pub struct CrosscheckArgs {
-    /// The design file (TOML, a spur pair); its `[fem]` section sets the mesh, refined on the
-    /// flanks for CalculiX.
+    /// The design file (TOML, a spur pair or a face-gear drive); its `[fem]` section sets the
+    /// mesh, refined on the flanks for CalculiX.
     #[arg(long)]
     pub config: PathBuf,
     /// Positions N over one mesh cycle (default: `[fem] positions`, else 20).
@@ -39,10 +45,19 @@ pub struct CrosscheckArgs {
     /// Longest flank element along the profile (mm) of the mesh both codes use.
     #[arg(long, default_value_t = 0.2)]
     pub flank_element_mm: f64,
+    /// Face-gear drives: longest element (mm) along the contact's long axis (the pinion's face
+    /// width and the face gear's radius).
+    #[arg(long, default_value_t = 2.0)]
+    pub axial_element_mm: f64,
+    /// Face-gear drives: the pinion float (mm) to cross-check (default: the config's
+    /// `[misalignment] float_offset_m`).
+    #[arg(long)]
+    pub float_mm: Option<f64>,
     /// Penalty stiffness over its default 100·E/h (a penalty study: run 1 and 4).
     #[arg(long, default_value_t = 1.0)]
     pub penalty_factor: f64,
-    /// Reduce both bodies to sectors of this many teeth, all fine (a reduced model for ccx).
+    /// Reduce the pinion (and a spur pair's gear) to a sector of this many teeth, all fine (a
+    /// reduced model for ccx; the face gear is a `face_sector_teeth` sector already).
     #[arg(long)]
     pub sector_teeth: Option<usize>,
     /// Override `[fem] face_width_elements` (the spur contact is a uniform line along it).
@@ -63,15 +78,59 @@ struct Row {
     k_facegear: f64,
     k_ccx: f64,
     pairs_facegear: usize,
+    /// Share of the pinion teeth of the deck's contact pairs, in their order.
     shares_facegear: Vec<f64>,
     ccx: CcxContactResult,
 }
 
+/// facegear's side: the spur or the face-gear cycle on the contact mesh.
+enum Reference {
+    Spur(Box<SpurPair>, SpurCrosscheck),
+    Face(FaceCrosscheck),
+}
+
+impl Reference {
+    fn results(&self) -> Vec<PositionResult> {
+        match self {
+            Reference::Spur(_, r) => r.facegear.clone(),
+            Reference::Face(r) => r.facegear.iter().map(|f| f.base.clone()).collect(),
+        }
+    }
+
+    fn deck(&self, m: usize, penalty_factor: f64) -> Result<ContactDeck, fem::error::FemError> {
+        match self {
+            Reference::Spur(pair, r) => r.deck(pair, m, penalty_factor),
+            Reference::Face(r) => r.deck(m, penalty_factor),
+        }
+    }
+
+    /// The mesh as one line (the CSV header and the log).
+    fn mesh_line(&self) -> String {
+        match self {
+            Reference::Spur(_, r) => format!(
+                "spur {:?} bodies (sector_teeth {}), face_width_elements {}, flank_elements {}, longest flank element {:.4e} m, free dofs {} + {}",
+                r.mesh.model, r.mesh.sector_teeth, r.mesh.face_width_elements, r.mesh.flank_elements,
+                r.flank_element_m, r.free_dofs[0], r.free_dofs[1]
+            ),
+            Reference::Face(r) => format!(
+                "pinion {:?} (sector_teeth {}), face gear {}-tooth sector (base {} modules below the root held), face_width_elements {}, face_radial_elements {}, flank_elements {}, longest profile element {:.4e} m, longest axial element {:.4e} m, free dofs {} + {}; float_offset_m {:e}",
+                r.mesh.model, r.mesh.sector_teeth, r.mesh.face_sector_teeth, r.mesh.face_rim_depth_modules,
+                r.mesh.face_width_elements, r.mesh.face_radial_elements, r.mesh.flank_elements,
+                r.flank_element_m, r.axial_element_m, r.free_dofs[0], r.free_dofs[1],
+                r.drive.misalignment.float_offset_m
+            ),
+        }
+    }
+}
+
+/// A pair "bears" in either code when its share is at least this (1 %): facegear's solver gives
+/// exact zeros off contact, CalculiX's penalty contact tiny forces at touching facets.
+const BEARING_SHARE: f64 = 0.01;
+
 /// Runs `facegear crosscheck`.
 ///
 /// # Errors
-/// ccx not installed, a config that is not a spur pair or is invalid, a failed ccx run, an
-/// unwritable output folder.
+/// ccx not installed, an invalid config, a failed ccx run, an unwritable output folder.
 pub fn run(args: CrosscheckArgs) -> Result<()> {
     let Some(version) = ccx_version() else {
         bail!("`ccx` (CalculiX) is not on PATH: the cross-check needs CalculiX 2.20 (Debian: apt-get install calculix-ccx)");
@@ -80,9 +139,6 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
     let text = cfg.text();
     let name = args.config.display().to_string();
     let design = Design::from_toml_str(text, &name)?;
-    let Design::Spur(pair) = &design else {
-        bail!("{name} is a face-gear drive: the CalculiX cross-check is built for spur pairs (the face-gear contact deck is not written yet)");
-    };
     let torque = cfg.positive("operating", "pinion_torque_n_m")?;
     let positions = match args.positions {
         Some(p) => p,
@@ -111,47 +167,57 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
     eprintln!("{version}; facegear FE cycle on the contact mesh…");
     let bar = crate::progress::bar(positions as u64, "facegear");
     let tick = || bar.inc(1);
-    let reference = spur_crosscheck_reference(
-        pair,
-        &mesh,
-        1e-3 * args.flank_element_mm,
-        positions,
-        torque,
-        &tick,
-    )
-    .with_context(|| format!("facegear's FE cycle of {name}"))?;
+    let reference = match &design {
+        Design::Spur(pair) => {
+            if args.float_mm.is_some() {
+                bail!("--float-mm: {name} is a spur pair (the float is a face-gear drive's)");
+            }
+            let r = spur_crosscheck_reference(
+                pair,
+                &mesh,
+                1e-3 * args.flank_element_mm,
+                positions,
+                torque,
+                &tick,
+            )
+            .with_context(|| format!("facegear's FE cycle of {name}"))?;
+            Reference::Spur(Box::new(pair.clone()), r)
+        }
+        Design::FaceGear(drive) => {
+            let mut d = drive.clone();
+            if let Some(f) = args.float_mm {
+                if !f.is_finite() {
+                    bail!("--float-mm {f}: must be a finite number of millimetres");
+                }
+                d.misalignment.float_offset_m = 1e-3 * f;
+            }
+            let r = face_crosscheck_reference(
+                &d,
+                &mesh,
+                [1e-3 * args.flank_element_mm, 1e-3 * args.axial_element_mm],
+                positions,
+                torque,
+                &tick,
+            )
+            .with_context(|| format!("facegear's FE face-gear cycle of {name}"))?;
+            Reference::Face(r)
+        }
+    };
     bar.finish_and_clear();
-    eprintln!(
-        "mesh: {:?}, {} flank elements (longest {:.3} mm); {} + {} free dofs",
-        reference.mesh.model,
-        reference.mesh.flank_elements,
-        1e3 * reference.flank_element_m,
-        reference.free_dofs[0],
-        reference.free_dofs[1]
-    );
+    eprintln!("mesh: {}", reference.mesh_line());
+    let results = reference.results();
     let bar = crate::progress::bar(selected.len() as u64, "ccx positions");
     let mut rows = Vec::new();
     for &m in &selected {
-        let r = &reference.facegear[m];
+        let r = &results[m];
         bar.set_message(format!("ccx position {m}"));
-        let deck = reference.deck(pair, m, args.penalty_factor)?;
+        let deck = reference.deck(m, args.penalty_factor)?;
         let stem = format!("position_{m:03}");
         let ccx = run_contact_deck(&deck, torque, &args.out, &stem, args.threads)
             .with_context(|| format!("CalculiX at position {m}"))?;
         bar.inc(1);
-        // Printed above the bar, and also when stderr is not a terminal (the bar is hidden then).
-        bar.suspend(|| {
-            eprintln!(
-                "position {m:>3} (phase {:.3}): k_m facegear {:.4e}, CalculiX {:.4e} N/m ({:+.2} %), ccx {:.0} s",
-                r.mesh_phase,
-                r.k_mesh_n_per_m,
-                ccx.k_mesh_n_per_m,
-                100.0 * (ccx.k_mesh_n_per_m / r.k_mesh_n_per_m - 1.0),
-                ccx.wall_s
-            );
-        });
         let total: f64 = r.tooth_force_n.iter().map(|t| t.1).sum();
-        let shares_facegear = ccx
+        let shares_facegear: Vec<f64> = ccx
             .tooth_moment_n_m
             .iter()
             .map(|(k, _)| {
@@ -167,6 +233,19 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
                 }
             })
             .collect();
+        // Printed above the bar, and also when stderr is not a terminal (the bar is hidden then).
+        bar.suspend(|| {
+            eprintln!(
+                "position {m:>3} (phase {:.3}): k_m facegear {:.4e}, CalculiX {:.4e} N/m ({:+.2} %); shares facegear {}, CalculiX {}; ccx {:.0} s",
+                r.mesh_phase,
+                r.k_mesh_n_per_m,
+                ccx.k_mesh_n_per_m,
+                100.0 * (ccx.k_mesh_n_per_m / r.k_mesh_n_per_m - 1.0),
+                share_list(ccx.tooth_moment_n_m.iter().map(|t| t.0).zip(shares_facegear.iter().copied())),
+                share_list(ccx.tooth_moment_n_m.iter().map(|t| (t.0, ccx.load_share(t.0)))),
+                ccx.wall_s
+            );
+        });
         rows.push(Row {
             position: m,
             phase: r.mesh_phase,
@@ -193,6 +272,15 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
     Ok(())
 }
 
+/// "k: share" for the teeth whose share is at least [`BEARING_SHARE`].
+fn share_list(shares: impl Iterator<Item = (i32, f64)>) -> String {
+    let v: Vec<String> = shares
+        .filter(|s| s.1 >= BEARING_SHARE)
+        .map(|(k, f)| format!("{k}: {f:.3}"))
+        .collect();
+    format!("[{}]", v.join(", "))
+}
+
 fn tooth_label(k: i32) -> String {
     if k < 0 {
         format!("m{}", -k)
@@ -204,32 +292,29 @@ fn tooth_label(k: i32) -> String {
 fn write_csv(
     args: &CrosscheckArgs,
     rows: &[Row],
-    reference: &fem::export_crosscheck::SpurCrosscheck,
+    reference: &Reference,
     version: &str,
     torque: f64,
 ) -> Result<()> {
     use std::fmt::Write as _;
+    let (held, positions) = match reference {
+        Reference::Spur(_, r) => ("gear hub held", r.positions),
+        Reference::Face(r) => ("face-gear sector base held", r.positions),
+    };
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "# facegear {} crosscheck of {}\n# solver: {version}, C3D8I both bodies, surface-to-surface penalty contact (linear, K = {} x 100 E/h), gear hub held, pinion hub rigid under T_p\n# pinion_torque_n_m: {torque}\n# positions: {}\n# mesh: {:?} (sector_teeth {}), face_width_elements {}, flank_elements {}, longest flank element {:.4e} m, free dofs {} + {}\n# k_mesh_definition: T_p / (r_b1^2 * (theta - theta_0)), both codes\n# units: mesh_phase 1, k_mesh_* N/m, relative_difference 1 (CalculiX/facegear - 1), pairs_in_contact_facegear 1, load_share_* 1, torque_balance_calculix 1 (sum of tooth moments / T_p), calculix_wall_s s",
+        "# facegear {} crosscheck of {}\n# solver: {version}, C3D8I both bodies, surface-to-surface penalty contact (linear, K = {} x 100 E/h), {held}, pinion hub rigid under T_p\n# pinion_torque_n_m: {torque}\n# positions: {positions}\n# mesh: {}\n# k_mesh_definition: T_p / (r_b1^2 * (theta - theta_0)), both codes\n# pairs bearing: load share >= {BEARING_SHARE}\n# units: mesh_phase 1, k_mesh_* N/m, relative_difference 1 (CalculiX/facegear - 1), pairs_in_contact_facegear 1, pairs_bearing_* 1, load_share_* 1, torque_balance_calculix 1 (sum of tooth moments / T_p), calculix_wall_s s",
         env!("CARGO_PKG_VERSION"),
         args.config.display(),
         args.penalty_factor,
-        reference.positions,
-        reference.mesh.model,
-        reference.mesh.sector_teeth,
-        reference.mesh.face_width_elements,
-        reference.mesh.flank_elements,
-        reference.flank_element_m,
-        reference.free_dofs[0],
-        reference.free_dofs[1],
+        reference.mesh_line(),
     );
     let teeth: Vec<i32> = rows
         .first()
         .map(|r| r.ccx.tooth_moment_n_m.iter().map(|t| t.0).collect())
         .unwrap_or_default();
-    s.push_str("position,mesh_phase,k_mesh_facegear_n_per_m,k_mesh_calculix_n_per_m,relative_difference,pairs_in_contact_facegear");
+    s.push_str("position,mesh_phase,k_mesh_facegear_n_per_m,k_mesh_calculix_n_per_m,relative_difference,pairs_in_contact_facegear,pairs_bearing_facegear,pairs_bearing_calculix");
     for &k in &teeth {
         let _ = write!(
             s,
@@ -239,9 +324,18 @@ fn write_csv(
     }
     s.push_str(",torque_balance_calculix,calculix_wall_s\n");
     for r in rows {
+        let bearing_fg = r
+            .shares_facegear
+            .iter()
+            .filter(|&&f| f >= BEARING_SHARE)
+            .count();
+        let bearing_ccx = teeth
+            .iter()
+            .filter(|&&k| r.ccx.load_share(k) >= BEARING_SHARE)
+            .count();
         let _ = write!(
             s,
-            "{},{:.6},{:.6e},{:.6e},{:.6e},{}",
+            "{},{:.6},{:.6e},{:.6e},{:.6e},{},{bearing_fg},{bearing_ccx}",
             r.position,
             r.phase,
             r.k_facegear,
@@ -291,5 +385,38 @@ fn plot(args: &CrosscheckArgs, rows: &[Row], name: &str) -> Result<()> {
         color: 1,
     });
     fig.save(&args.out.join("crosscheck_k_mesh"))?;
+    let teeth: Vec<i32> = rows
+        .first()
+        .map(|r| r.ccx.tooth_moment_n_m.iter().map(|t| t.0).collect())
+        .unwrap_or_default();
+    let mut shares = Figure::new(
+        &format!("Load share per pinion tooth: facegear FE contact (lines) vs CalculiX 2.20 (dots) ({name})"),
+        "mesh phase (1)",
+        "load share (1)",
+    )
+    .x_range(0.0, 1.0)
+    .y_range(0.0, 1.0);
+    for (i, &k) in teeth.iter().enumerate() {
+        shares = shares
+            .series(Series {
+                label: Some(format!("tooth {k}, facegear")),
+                points: rows
+                    .iter()
+                    .map(|r| (r.phase, r.shares_facegear.get(i).copied().unwrap_or(0.0)))
+                    .collect(),
+                mark: Mark::Line,
+                color: i,
+            })
+            .series(Series {
+                label: Some(format!("tooth {k}, CalculiX")),
+                points: rows
+                    .iter()
+                    .map(|r| (r.phase, r.ccx.load_share(k)))
+                    .collect(),
+                mark: Mark::Dots(5),
+                color: i,
+            });
+    }
+    shares.save(&args.out.join("crosscheck_load_share"))?;
     Ok(())
 }

@@ -11,13 +11,16 @@
 //! CalculiX 2.20 solves it as written (`ccx -i stem`). With `--format vtk --solve` the VTK file
 //! also holds the displacement under that load (facegear's own solution).
 //!
-//! With `--position I` (spur pairs, `--format inp`) the file is instead the contact model of the
-//! pair at mesh position I of `--positions` N (`fem::export_contact`): both bodies, on the
-//! config's mesh refined on the flanks to `--flank-element-mm`, placed at the unloaded contact
-//! that facegear's FE cycle finds at that position (the cycle is run for it), the driving flanks
-//! as surfaces in surface-to-surface penalty contact, the pinion torque on a rigid reference node
-//! tied to the pinion bore, the gear bore held; `ccx -i stem` solves it and its `.dat` gives the
-//! pinion's rotation and the force on each tooth. `facegear crosscheck` runs the same decks.
+//! With `--position I` (`--format inp`) the file is instead the contact model of the pair at mesh
+//! position I of `--positions` N (`fem::export_contact` for a spur pair,
+//! `fem::export_contact_face_gear` for a face-gear drive): both bodies, on the config's mesh
+//! refined on the flanks to `--flank-element-mm` (and, for a face gear, along the contact's long
+//! axis to `--axial-element-mm`), placed at the unloaded contact that facegear's FE cycle finds
+//! at that position (the cycle is run for it), the loaded flanks and top lands as surfaces in
+//! surface-to-surface penalty contact, the pinion torque on a rigid reference node tied to the
+//! pinion bore, the gear bore or the face-gear sector's base held; `ccx -i stem` solves it and
+//! its `.dat` gives the pinion's rotation and the force on each tooth. `facegear crosscheck`
+//! runs the same decks.
 
 use std::path::PathBuf;
 
@@ -73,7 +76,7 @@ pub struct MeshArgs {
     /// VTK only: solve the pitch-point load and write the displacement field.
     #[arg(long)]
     pub solve: bool,
-    /// Write the contact model of the pair at this mesh position instead (spur pairs, inp).
+    /// Write the contact model of the pair at this mesh position instead (inp).
     #[arg(long)]
     pub position: Option<usize>,
     /// Positions N of the cycle that `--position` indexes (default `[fem] positions`, else 20).
@@ -82,6 +85,9 @@ pub struct MeshArgs {
     /// With `--position`: longest flank element along the profile (mm).
     #[arg(long, default_value_t = 0.2)]
     pub flank_element_mm: f64,
+    /// With `--position`, face-gear drives: longest element along the contact's long axis (mm).
+    #[arg(long, default_value_t = 2.0)]
+    pub axial_element_mm: f64,
 }
 
 /// `--position I`: the contact deck of the pair at position I (see the module doc).
@@ -98,11 +104,7 @@ fn contact_pair_deck(args: &MeshArgs, position: usize) -> Result<()> {
     let cfg = crate::config::ConfigFile::read(&args.config)?;
     let text = cfg.text();
     let file = args.config.display().to_string();
-    let Design::Spur(pair) = Design::from_toml_str(text, &file)? else {
-        bail!(
-            "--position: the contact deck is written for spur pairs; {file} is a face-gear drive"
-        );
-    };
+    let design = Design::from_toml_str(text, &file)?;
     let torque = cfg.positive("operating", "pinion_torque_n_m")?;
     let positions = match args.positions {
         Some(p) => p,
@@ -115,32 +117,59 @@ fn contact_pair_deck(args: &MeshArgs, position: usize) -> Result<()> {
     eprintln!("facegear FE cycle ({positions} positions) for the unloaded contact…");
     let bar = crate::progress::bar(positions as u64, "positions");
     let tick = || bar.inc(1);
-    let reference = fem::export_crosscheck::spur_crosscheck_reference(
-        &pair,
-        &mesh,
-        1e-3 * args.flank_element_mm,
-        positions,
-        torque,
-        &tick,
-    )
-    .with_context(|| format!("facegear's FE cycle of {file}"))?;
+    let (deck, r, mesh_line) = match &design {
+        Design::Spur(pair) => {
+            let reference = fem::export_crosscheck::spur_crosscheck_reference(
+                pair,
+                &mesh,
+                1e-3 * args.flank_element_mm,
+                positions,
+                torque,
+                &tick,
+            )
+            .with_context(|| format!("facegear's FE cycle of {file}"))?;
+            let deck = reference.deck(pair, position, 1.0)?;
+            let line = format!("{} flank elements", reference.mesh.flank_elements);
+            (deck, reference.facegear[position].clone(), line)
+        }
+        Design::FaceGear(drive) => {
+            let reference = fem::export_crosscheck::face_crosscheck_reference(
+                drive,
+                &mesh,
+                [1e-3 * args.flank_element_mm, 1e-3 * args.axial_element_mm],
+                positions,
+                torque,
+                &tick,
+            )
+            .with_context(|| format!("facegear's FE face-gear cycle of {file}"))?;
+            let deck = reference.deck(position, 1.0)?;
+            let m = &reference.mesh;
+            let line = format!(
+                "{} flank, {} face-width, {} face-radial elements",
+                m.flank_elements, m.face_width_elements, m.face_radial_elements
+            );
+            (deck, reference.facegear[position].base.clone(), line)
+        }
+    };
     bar.finish_and_clear();
-    let deck = reference.deck(&pair, position, 1.0)?;
-    let r = &reference.facegear[position];
     eprintln!(
-        "pair at position {position}/{positions} (phase {:.3}): {} nodes, {} C3D8I elements, {} flank elements, contact pairs {:?}; facegear k_m {:.4e} N/m, theta_0 {:.3e} rad",
+        "pair at position {position}/{positions} (phase {:.3}): {} nodes, {} C3D8I elements, {mesh_line}, contact pairs {:?}; facegear k_m {:.4e} N/m, theta_0 {:.3e} rad",
         r.mesh_phase,
         deck.n_nodes,
         deck.n_elements,
-        reference.mesh.flank_elements,
         deck.contact_pairs.iter().map(|p| p.0).collect::<Vec<_>>(),
         r.k_mesh_n_per_m,
-        r.unloaded_te_m / pair.pinion.base_radius_m()
+        r.unloaded_te_m / deck.pinion_base_radius_m
     );
     write_atomic(&args.out, deck.inp.as_bytes())?;
     eprintln!(
-        "wrote {} (pinion rotation: U3 of node {} in the .dat)",
+        "wrote {} (pinion rotation: {}U3 of node {} in the .dat)",
         args.out.display(),
+        if deck.loaded_sense < 0.0 {
+            "minus "
+        } else {
+            ""
+        },
         deck.rotation_node
     );
     Ok(())
