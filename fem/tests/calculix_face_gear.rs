@@ -137,8 +137,16 @@ const POSITIONS: usize = 8;
 /// Phase 0.75: in the last third of the cycle, where the pair entering early at the pinion tip
 /// and the pair leaving through the face gear's top edge bear beside the theoretical one.
 const POSITION: usize = 6;
-/// Bound on |k_m CalculiX / facegear − 1| at the reduced mesh (see the test).
-const TOLERANCE: f64 = 0.05;
+/// Bound on |k_m CalculiX / facegear − 1| at this reduced contact mesh: CalculiX meets the
+/// flanks as facets, and with 9 mm facets along the contact's long axis (4 across the pinion's
+/// face, 4 across the annulus) it is softer by 13.3 % at phase 0 and 14.4 % at phase 0.75
+/// (measured); halving the axial elements (8 and 10, `facegear mesh --position 0
+/// --axial-element-mm 4.5`) brings phase 0 to −3.7 %, so the difference is the contact mesh's,
+/// falling about as h². The bound is the measured 14.4 % plus 2.6 points: what this CI-sized
+/// case checks is the placement, the surfaces, the loaded sense and the bearing pairs (a wrong
+/// placement or sense changes the rotation by orders, a missed pair its share by more than
+/// 0.05), not the contact model to the 5 % the finer mesh shows.
+const TOLERANCE: f64 = 0.17;
 
 #[test]
 fn seed_face_gear_k_mesh_matches_calculix() {
@@ -151,7 +159,7 @@ fn seed_face_gear_k_mesh_matches_calculix() {
     let t0 = std::time::Instant::now();
     // The contact mesh as `facegear crosscheck` refines it, here to 0.5 mm profile elements
     // (12 along the profile) and 9 mm along the contact's long axis (the 4 + 4 of the reduced
-    // mesh): coarse for CI, its error measured against the finer meshes (README).
+    // mesh): coarse for CI, its error measured against a finer mesh (TOLERANCE, README).
     let reference = face_crosscheck_reference(
         &drive,
         &reduced_mesh(),
@@ -182,4 +190,27 @@ fn seed_face_gear_k_mesh_matches_calculix() {
     // CalculiX's equilibrium: the tooth moments carry T_p.
     assert!((c.torque_balance - 1.0).abs() < 1e-3);
     assert!(diff.abs() < TOLERANCE, "{:+.2} %", 100.0 * diff);
+    // The same pairs bear in both codes (share ≥ 1 %: at this phase the early pair −1 at the
+    // pinion tip, the theoretical pair 0 and the leaving pair 1), with the same split: measured
+    // within 0.041 on this mesh; bound 0.05, the load-share tolerance.
+    let total: f64 = r.tooth_force_n.iter().map(|t| t.1).sum();
+    let share_fg = |k: i32| {
+        r.tooth_force_n
+            .iter()
+            .find(|t| t.0 == k)
+            .map_or(0.0, |t| t.1 / total)
+    };
+    let bearing = |f: &dyn Fn(i32) -> f64| {
+        c.tooth_moment_n_m
+            .iter()
+            .filter(|t| f(t.0) >= 0.01)
+            .map(|t| t.0)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(bearing(&share_fg), vec![-1, 0, 1]);
+    assert_eq!(bearing(&|k| c.load_share(k)), vec![-1, 0, 1]);
+    for &(k, _) in &c.tooth_moment_n_m {
+        let d = c.load_share(k) - share_fg(k);
+        assert!(d.abs() < 0.05, "pinion tooth {k}: shares differ by {d:.3}");
+    }
 }
