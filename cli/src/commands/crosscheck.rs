@@ -85,8 +85,8 @@ struct Row {
 
 /// facegear's side: the spur or the face-gear cycle on the contact mesh.
 enum Reference {
-    Spur(Box<SpurPair>, SpurCrosscheck),
-    Face(FaceCrosscheck),
+    Spur(Box<SpurPair>, Box<SpurCrosscheck>),
+    Face(Box<FaceCrosscheck>),
 }
 
 impl Reference {
@@ -181,7 +181,7 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
                 &tick,
             )
             .with_context(|| format!("facegear's FE cycle of {name}"))?;
-            Reference::Spur(Box::new(pair.clone()), r)
+            Reference::Spur(Box::new(pair.clone()), Box::new(r))
         }
         Design::FaceGear(drive) => {
             let mut d = drive.clone();
@@ -200,7 +200,7 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
                 &tick,
             )
             .with_context(|| format!("facegear's FE face-gear cycle of {name}"))?;
-            Reference::Face(r)
+            Reference::Face(Box::new(r))
         }
     };
     bar.finish_and_clear();
