@@ -89,7 +89,7 @@ fn mesh_position_writes_the_contact_pair() {
 }
 
 #[test]
-fn crosscheck_refuses_a_face_gear_drive_or_names_ccx() {
+fn crosscheck_checks_a_face_gear_run_before_it_starts_or_names_ccx() {
     let dir = tempfile::tempdir().expect("temp dir");
     let o = facegear(&[
         "crosscheck",
@@ -98,14 +98,20 @@ fn crosscheck_refuses_a_face_gear_drive_or_names_ccx() {
             .join("examples/seed-helicopter.toml")
             .to_str()
             .expect("utf-8"),
+        "--positions",
+        "8",
+        "--only",
+        "9",
         "--out",
         dir.path().to_str().expect("utf-8"),
     ]);
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
-    // Without ccx the first thing said is that ccx is missing; with it, the design kind.
+    // Without ccx the first thing said is that ccx is missing; with it, the position out of
+    // range, before any FE work (face-gear drives are cross-checked since the face-gear deck).
     assert!(
-        e.contains("`ccx` (CalculiX) is not on PATH") || e.contains("is a face-gear drive"),
+        e.contains("`ccx` (CalculiX) is not on PATH")
+            || e.contains("--only 9: a position index must be below --positions 8"),
         "{e}"
     );
 }
