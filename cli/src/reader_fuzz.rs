@@ -70,7 +70,7 @@ fn read_all(dir: &Path) -> Result<(), TestCaseError> {
                 .kept
                 .bifurcation
                 .iter()
-                .all(|(p, l)| GRID.contains(p) && l.is_finite()));
+                .all(|(p, _attractor, l)| GRID.contains(p) && l.is_finite()));
         }
         Err(e) => prop_assert!(format!("{e:#}").contains(&shown), "{:#}", e),
     }

@@ -169,19 +169,13 @@ impl SweepSpec {
                 },
             });
         }
-        if self.steps == 1 {
-            return Ok(vec![self.from]);
+        // The grid itself is a map axis's (the same values, bit for bit).
+        crate::regime_map::MapAxis {
+            from: self.from,
+            to: self.to,
+            steps: self.steps,
         }
-        let d = (self.to - self.from) / (self.steps - 1) as f64;
-        Ok((0..self.steps)
-            .map(|i| {
-                if i + 1 == self.steps {
-                    self.to
-                } else {
-                    self.from + i as f64 * d
-                }
-            })
-            .collect())
+        .values("steps")
     }
 
     /// The indices of the values this shard runs, in sweep order.
