@@ -21,8 +21,8 @@ use std::time::Instant;
 
 use approx::assert_relative_eq;
 use dynamics::{
-    run_regime, DynamicsParams, IntegratorSettings, Model, Motion, RegimeSettings, RunLabel,
-    RunOutput, StiffnessTable, NSTATE,
+    gear_radius, run_regime, DynamicsParams, DynamicsSections, IntegratorSettings, MeshGeometry,
+    Model, Motion, RegimeSettings, RunLabel, RunOutput, StiffnessTable, NSTATE,
 };
 use fem::analytic::{face_gear_mesh_stiffness, FaceGearOptions, FaceMeshStiffness};
 use fem::iso6336::Iso6336Pair;
@@ -273,8 +273,21 @@ fn spur_fe_chain_on_a_coarse_mesh() {
     // Dynamics on that table: the seed example's [dynamics] support stiffnesses, damping and
     // backlash, with the spur pair's own radii, pressure angle, torque and solid-disc masses.
     let (_, seed_text) = seed_drive();
-    let seed = match DynamicsParams::from_toml_str(&seed_text, "seed-helicopter.toml") {
-        Ok(p) => p,
+    let seed = match DynamicsSections::from_toml_str(&seed_text, "seed-helicopter.toml") {
+        Ok(s) => match DynamicsParams::new(
+            &MeshGeometry {
+                pinion_teeth: pair.pinion.teeth,
+                pinion_pitch_radius_m: pair.pinion.pitch_radius_m(),
+                mesh_angle_rad: pair.pinion.pressure_angle_rad,
+            },
+            &s.operating,
+            &s.dynamics,
+            pair.gear.pitch_radius_m(),
+            "seed-helicopter.toml",
+        ) {
+            Ok(p) => p,
+            Err(e) => panic!("{e}"),
+        },
         Err(e) => panic!("{e}"),
     };
     let disc = |r: f64| {
@@ -425,11 +438,11 @@ fn face_gear_chain_standard_and_floated() {
     let (drive, text) = seed_drive();
     let float_m = drive.misalignment.float_offset_m;
     assert_eq!(float_m, 1.0e-4, "the example's float");
-    let params = match DynamicsParams::from_toml_str(&text, "seed-helicopter.toml") {
-        Ok(p) => p,
+    let sections = match DynamicsSections::from_toml_str(&text, "seed-helicopter.toml") {
+        Ok(s) => s,
         Err(e) => panic!("{e}"),
     };
-    let torque = params.pinion_torque_n_m;
+    let torque = sections.operating.pinion_torque_n_m;
     let positions = 16;
     let standard = face_stiffness(&drive, 0.0, torque, positions);
     let floated = face_stiffness(&drive, float_m, torque, positions);
@@ -545,6 +558,26 @@ fn face_gear_chain_standard_and_floated() {
     assert_eq!(back.metadata, table.metadata);
     assert_eq!(back.k_mesh_n_per_m, table.k_mesh_n_per_m);
     assert_eq!(back.metadata_value("float_offset_m"), Some("1e-4"));
+    // N_p, R_p and γ from the design, R_g from the floated table's load centre (issue 10).
+    let rg = match gear_radius(&back, "floated table", &sections.dynamics, "seed") {
+        Ok((r, _)) => r,
+        Err(e) => panic!("{e}"),
+    };
+    assert_relative_eq!(rg, lc1, max_relative = 1e-12);
+    let params = match DynamicsParams::new(
+        &MeshGeometry {
+            pinion_teeth: drive.pinion.teeth,
+            pinion_pitch_radius_m: drive.pinion.pitch_radius_m(),
+            mesh_angle_rad: drive.pinion.pressure_angle_rad,
+        },
+        &sections.operating,
+        &sections.dynamics,
+        rg,
+        "seed-helicopter.toml",
+    ) {
+        Ok(p) => p,
+        Err(e) => panic!("{e}"),
+    };
     let model = match Model::new(&params, &back, "floated table") {
         Ok(m) => m,
         Err(e) => panic!("{e}"),
@@ -655,6 +688,7 @@ fn float_equilibrium_on_the_floated_curve() {
     let k_upper = num("torque_split", "upper_path_torsional_stiffness_n_m_per_rad");
     let k_lower = num("torque_split", "lower_path_torsional_stiffness_n_m_per_rad");
     let max_float_m = num("torque_split", "max_float_m");
+    // The fallback R_g of the config (float-equilibrium's, for a table without a load centre).
     let rg = num("dynamics", "gear_mean_contact_radius_m");
     let samples = 7;
     let floats: Vec<f64> = (0..samples)

@@ -53,6 +53,8 @@ enum Command {
     Crosscheck(commands::crosscheck::CrosscheckArgs),
     /// Computed mesh stiffness against a published curve and (spur pairs) ISO 6336-1 Method B.
     Validate(commands::validate::ValidateArgs),
+    /// The config's defaults (--defaults) or a check of a config file (--check FILE).
+    Config(commands::config::ConfigArgs),
 }
 
 fn main() {
@@ -71,6 +73,7 @@ fn main() {
         Command::Stiffness(args) => commands::stiffness::run(args),
         Command::Validate(args) => commands::validate::run(args),
         Command::Crosscheck(args) => commands::crosscheck::run(args),
+        Command::Config(args) => commands::config::run(args),
     };
     if let Err(err) = result {
         eprintln!("error: {}", error_chain(&err));

@@ -293,7 +293,7 @@ fn bad_inputs_name_the_file_and_key_or_row() {
         p(&out),
     ]);
     assert!(
-        e.contains("bad.toml") && e.contains("missing key `dynamics.half_backlash_m`"),
+        e.contains("bad.toml") && e.contains("[dynamics] half_backlash_m is missing"),
         "{e}"
     );
     let bad_tab = tmp.path().join("bad.csv");

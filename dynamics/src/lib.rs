@@ -84,6 +84,7 @@ pub mod continuation;
 pub mod continuation_events;
 pub mod error;
 pub mod floquet;
+pub mod gear_radius;
 pub mod integrate;
 pub mod lyapunov;
 pub mod mesh_excitation;
@@ -111,11 +112,14 @@ pub use continuation::{
 pub use continuation_events::{BifurcationKind, BifurcationPoint};
 pub use error::{DynamicsError, Result, RowLocation};
 pub use floquet::Multiplier;
+pub use gear_radius::{gear_radius, gear_radius_from_table, GearRadiusSource};
 pub use integrate::Integrator;
 pub use mesh_excitation::PeriodicLinear;
 pub use model::{ContactMode, Model, State, NSTATE, STATE_NAMES};
 pub use orbit_statistics::{orbit_statistics, OrbitStatistics};
-pub use params::DynamicsParams;
+pub use params::{
+    DynamicsParams, DynamicsSection, DynamicsSections, MeshGeometry, OperatingSection,
+};
 pub use poincare::PoincareSection;
 pub use regime::{run_regime, AccuracyCheck, Regime, RegimeRun, RegimeSettings};
 pub use relative_coordinates::{RelativeCoordinates, NREL};

@@ -1,25 +1,211 @@
-//! The validated inputs of the 6-DOF model, read from the `[pinion]`, `[operating]` and
-//! `[dynamics]` sections of a facegear TOML configuration (`docs/dynamics-model.md`).
+//! The validated inputs of the 6-DOF model: the config sections the dynamics owns
+//! (`[operating]`, `[dynamics]`), what it takes from the design, and R_g from the table it runs
+//! on (`docs/dynamics-model.md`).
 //!
-//! Every key is SI with its unit in its name; the one angle a user types, `mesh_angle_deg`, is
-//! converted to radians at once. A missing key, a value that is not a number, a non-positive
-//! mass, inertia, radius, stiffness or speed, a negative backlash or damping ratio, or a
-//! non-finite number is a [`DynamicsError`] naming the file and the key and the valid range.
-
-use std::path::Path;
+//! ```text
+//! [operating]  pinion_speed_rpm (> 0, required by the dynamics), pinion_torque_n_m (> 0)
+//! [dynamics]   pinion_mass_kg, gear_mass_kg, pinion_inertia_kg_m2, gear_inertia_kg_m2 (> 0),
+//!              half_backlash_m (≥ 0), pinion_support_stiffness_{y,z}_n_per_m,
+//!              gear_support_stiffness_{y,z}_n_per_m (> 0), support_damping_ratio,
+//!              mesh_damping_ratio (≥ 0), static_te_amplitude_m (finite, default 0),
+//!              gear_mean_contact_radius_m (> 0, optional: R_g for a table without a load centre)
+//! ```
+//!
+//! Nothing the design knows is typed again ([`MeshGeometry`]): N_p is the pinion's tooth count,
+//! R_p = m·N_p/2 its pitch radius and γ the pressure angle, all from the validated design. R_g
+//! is the face gear's radius at the load centre of the table the model runs on
+//! ([`crate::gear_radius::gear_radius_from_table`]): the FE's load centre moves out with the
+//! pinion float (201.9 mm standard, 206.2 mm at 0.1 mm float on the seed design, FE at 400 N·m),
+//! so the float reaches the dynamics through R_g as well as through k_m. Only a table without a
+//! load centre (a synthetic or a user's table) takes R_g from `[dynamics]
+//! gear_mean_contact_radius_m`.
+//!
+//! The keys `[dynamics] pinion_pitch_radius_m` and `mesh_angle_deg` of earlier versions are
+//! refused ([`DynamicsSection::RETIRED_KEYS`]) rather than read: a second value of what the
+//! design already fixes could only disagree with it.
+//!
+//! Every key is SI with its unit in its name. A value out of its range or a non-finite number
+//! is a [`DynamicsError`] naming the file, the key and the valid range.
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{DynamicsError, Result};
 
+/// `[operating]`: the operating point, shared by the stiffness (the torque) and the dynamics.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OperatingSection {
+    /// n_p, the pinion speed, rpm: required by the dynamics commands, > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pinion_speed_rpm: Option<f64>,
+    /// T_p, the pinion torque, N·m, > 0 (the drive flank carries it).
+    pub pinion_torque_n_m: f64,
+}
+
+impl OperatingSection {
+    /// Checks the ranges: T_p finite and > 0, n_p (when given) finite and > 0.
+    ///
+    /// # Errors
+    /// [`DynamicsError::ConfigOutOfRange`] naming `file` and the key.
+    pub fn validate(&self, file: &str) -> Result<()> {
+        check(
+            file,
+            "operating.pinion_torque_n_m",
+            self.pinion_torque_n_m,
+            Range::Positive,
+        )?;
+        if let Some(n) = self.pinion_speed_rpm {
+            check(file, "operating.pinion_speed_rpm", n, Range::Positive)?;
+        }
+        Ok(())
+    }
+}
+
+/// `[dynamics]`: the lumped parameters of the 6-DOF model that the design does not fix.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DynamicsSection {
+    /// m_p, kg, > 0.
+    pub pinion_mass_kg: f64,
+    /// m_g, kg, > 0.
+    pub gear_mass_kg: f64,
+    /// I_p, kg·m², > 0.
+    pub pinion_inertia_kg_m2: f64,
+    /// I_g, kg·m², > 0.
+    pub gear_inertia_kg_m2: f64,
+    /// b, half the total backlash, m, ≥ 0.
+    pub half_backlash_m: f64,
+    /// k_py, N/m, > 0.
+    pub pinion_support_stiffness_y_n_per_m: f64,
+    /// k_pz, N/m, > 0.
+    pub pinion_support_stiffness_z_n_per_m: f64,
+    /// k_gy, N/m, > 0.
+    pub gear_support_stiffness_y_n_per_m: f64,
+    /// k_gz, N/m, > 0.
+    pub gear_support_stiffness_z_n_per_m: f64,
+    /// ζ_s, dimensionless damping ratio of every support direction, ≥ 0.
+    pub support_damping_ratio: f64,
+    /// ζ_m, dimensionless damping ratio of the mesh, ≥ 0.
+    pub mesh_damping_ratio: f64,
+    /// e_a, amplitude of the harmonic static transmission error added to the table's, m
+    /// (finite; default 0).
+    #[serde(default)]
+    pub static_te_amplitude_m: f64,
+    /// R_g, m, > 0, for a table that carries no load centre only (see
+    /// [`crate::gear_radius::gear_radius_from_table`]); a table with one sets R_g itself.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gear_mean_contact_radius_m: Option<f64>,
+}
+
+impl DynamicsSection {
+    /// Keys of earlier versions that the design now fixes, with what replaces them: a config
+    /// reader refuses them with this text rather than read a second value.
+    pub const RETIRED_KEYS: &'static [(&'static str, &'static str)] = &[
+        (
+            "pinion_pitch_radius_m",
+            "the pinion pitch radius comes from the design now (R_p = m·N_p/2 of [tooth] module_m and [pinion] teeth); remove the key",
+        ),
+        (
+            "mesh_angle_deg",
+            "the mesh angle is the design's pressure angle now ([tooth] pressure_angle_deg); remove the key",
+        ),
+    ];
+
+    /// Checks every range (masses, inertias, stiffnesses > 0; backlash, damping ratios ≥ 0;
+    /// the TE amplitude finite; R_g > 0 when given).
+    ///
+    /// # Errors
+    /// [`DynamicsError::ConfigOutOfRange`] naming `file` and the key.
+    pub fn validate(&self, file: &str) -> Result<()> {
+        use Range::*;
+        let c = |key: &str, v: f64, r: Range| check(file, &format!("dynamics.{key}"), v, r);
+        c("pinion_mass_kg", self.pinion_mass_kg, Positive)?;
+        c("gear_mass_kg", self.gear_mass_kg, Positive)?;
+        c("pinion_inertia_kg_m2", self.pinion_inertia_kg_m2, Positive)?;
+        c("gear_inertia_kg_m2", self.gear_inertia_kg_m2, Positive)?;
+        c("half_backlash_m", self.half_backlash_m, NonNegative)?;
+        c(
+            "pinion_support_stiffness_y_n_per_m",
+            self.pinion_support_stiffness_y_n_per_m,
+            Positive,
+        )?;
+        c(
+            "pinion_support_stiffness_z_n_per_m",
+            self.pinion_support_stiffness_z_n_per_m,
+            Positive,
+        )?;
+        c(
+            "gear_support_stiffness_y_n_per_m",
+            self.gear_support_stiffness_y_n_per_m,
+            Positive,
+        )?;
+        c(
+            "gear_support_stiffness_z_n_per_m",
+            self.gear_support_stiffness_z_n_per_m,
+            Positive,
+        )?;
+        c(
+            "support_damping_ratio",
+            self.support_damping_ratio,
+            NonNegative,
+        )?;
+        c("mesh_damping_ratio", self.mesh_damping_ratio, NonNegative)?;
+        c("static_te_amplitude_m", self.static_te_amplitude_m, Finite)?;
+        if let Some(r) = self.gear_mean_contact_radius_m {
+            c("gear_mean_contact_radius_m", r, Positive)?;
+        }
+        Ok(())
+    }
+}
+
+/// What the dynamics takes from the validated design (never typed into `[dynamics]`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MeshGeometry {
+    /// N_p, the pinion's number of teeth.
+    pub pinion_teeth: u32,
+    /// R_p = m·N_p/2, the pinion's pitch radius, m.
+    pub pinion_pitch_radius_m: f64,
+    /// γ, the angle of the contact normal from y: the design's pressure angle, rad.
+    pub mesh_angle_rad: f64,
+}
+
+/// `[operating]` and `[dynamics]` read from a whole config's text, other sections left to
+/// their owners (for library users and tests; the `facegear` CLI reads the whole file once,
+/// strictly, into its `ConfigFile` of every crate's sections).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DynamicsSections {
+    /// `[operating]`.
+    pub operating: OperatingSection,
+    /// `[dynamics]`.
+    pub dynamics: DynamicsSection,
+}
+
+impl DynamicsSections {
+    /// Parses and validates the two sections; `file` names the text in errors.
+    ///
+    /// # Errors
+    /// [`DynamicsError::ConfigSyntax`] (not TOML, a missing section or key, an unknown key, a
+    /// wrong type), else the sections' range errors.
+    pub fn from_toml_str(text: &str, file: &str) -> Result<Self> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let s: Self = toml::from_str(text).map_err(|e| DynamicsError::ConfigSyntax {
+            file: file.into(),
+            message: e.to_string(),
+        })?;
+        s.operating.validate(file)?;
+        s.dynamics.validate(file)?;
+        Ok(s)
+    }
+}
+
 /// The parameters of the face-gear dynamics model, SI.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DynamicsParams {
-    /// N_p, the pinion's number of teeth (`pinion.teeth`).
+    /// N_p, the pinion's number of teeth (from the design).
     pub pinion_teeth: u32,
     /// n_p, the pinion speed, rpm (`operating.pinion_speed_rpm`), > 0.
     pub pinion_speed_rpm: f64,
-    /// T_p, the pinion torque, N·m (`operating.pinion_torque_n_m`), finite (sign = drive side).
+    /// T_p, the pinion torque, N·m (`operating.pinion_torque_n_m`), > 0.
     pub pinion_torque_n_m: f64,
     /// m_p, kg, > 0.
     pub pinion_mass_kg: f64,
@@ -29,11 +215,13 @@ pub struct DynamicsParams {
     pub pinion_inertia_kg_m2: f64,
     /// I_g, kg·m², > 0.
     pub gear_inertia_kg_m2: f64,
-    /// R_p, the pinion's pitch radius, m, > 0.
+    /// R_p, the pinion's pitch radius, m, > 0 (from the design).
     pub pinion_pitch_radius_m: f64,
-    /// R_g, the face gear's radius at the mean contact point, m, > 0.
+    /// R_g, the face gear's radius at the load centre, m, > 0 (from the table, see
+    /// [`crate::gear_radius::gear_radius`]).
     pub gear_mean_contact_radius_m: f64,
-    /// γ, the angle of the contact normal from y, rad, in [0, π/2).
+    /// γ, the angle of the contact normal from y, rad, in [0, π/2) (the design's pressure
+    /// angle).
     pub mesh_angle_rad: f64,
     /// b, half the total backlash, m, ≥ 0.
     pub half_backlash_m: f64,
@@ -55,11 +243,11 @@ pub struct DynamicsParams {
 
 /// The range a key must lie in.
 #[derive(Debug, Clone, Copy)]
-enum Range {
+pub(crate) enum Range {
     Positive,
     NonNegative,
     Finite,
-    AngleDeg,
+    AngleRad,
 }
 
 impl Range {
@@ -69,7 +257,7 @@ impl Range {
                 Range::Positive => v > 0.0,
                 Range::NonNegative => v >= 0.0,
                 Range::Finite => true,
-                Range::AngleDeg => (0.0..90.0).contains(&v),
+                Range::AngleRad => (0.0..std::f64::consts::FRAC_PI_2).contains(&v),
             }
     }
     fn text(self) -> &'static str {
@@ -77,55 +265,12 @@ impl Range {
             Range::Positive => "a finite number > 0",
             Range::NonNegative => "a finite number ≥ 0",
             Range::Finite => "a finite number",
-            Range::AngleDeg => "degrees in [0, 90)",
+            Range::AngleRad => "radians in [0, π/2)",
         }
     }
 }
 
-struct Reader<'a> {
-    file: &'a str,
-    root: &'a toml::Table,
-}
-
-impl Reader<'_> {
-    fn raw(&self, section: &str, key: &str) -> Option<&toml::Value> {
-        self.root.get(section)?.as_table()?.get(key)
-    }
-
-    fn number(&self, section: &str, key: &str, range: Range) -> Result<f64> {
-        let full = format!("{section}.{key}");
-        let value = match self.raw(section, key) {
-            None => {
-                return Err(DynamicsError::ConfigMissing {
-                    file: self.file.into(),
-                    key: full,
-                    valid: range.text().into(),
-                })
-            }
-            Some(toml::Value::Float(f)) => *f,
-            Some(toml::Value::Integer(i)) => *i as f64,
-            Some(other) => {
-                return Err(DynamicsError::ConfigNotANumber {
-                    file: self.file.into(),
-                    key: full,
-                    found: other.to_string(),
-                    valid: range.text().into(),
-                })
-            }
-        };
-        check(self.file, &full, value, range)?;
-        Ok(value)
-    }
-
-    fn optional_number(&self, section: &str, key: &str, range: Range) -> Result<Option<f64>> {
-        match self.raw(section, key) {
-            None => Ok(None),
-            Some(_) => self.number(section, key, range).map(Some),
-        }
-    }
-}
-
-fn check(file: &str, key: &str, value: f64, range: Range) -> Result<()> {
+pub(crate) fn check(file: &str, key: &str, value: f64, range: Range) -> Result<()> {
     if range.ok(value) {
         Ok(())
     } else {
@@ -139,101 +284,75 @@ fn check(file: &str, key: &str, value: f64, range: Range) -> Result<()> {
 }
 
 impl DynamicsParams {
-    /// Reads the parameters from a TOML file.
+    /// The model's parameters from the design's [`MeshGeometry`], the validated sections and
+    /// R_g (from [`crate::gear_radius::gear_radius`]); `file` names the config in errors.
     ///
     /// # Errors
-    /// [`DynamicsError::Io`] if unreadable, else those of [`DynamicsParams::from_toml_str`].
-    pub fn from_path(path: impl AsRef<Path>) -> Result<Self> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| DynamicsError::Io {
-            file: path.display().to_string(),
-            action: "cannot read the configuration",
-            source,
-        })?;
-        Self::from_toml_str(&text, &path.display().to_string())
-    }
-
-    /// Parses the parameters from TOML text; `file` names it in errors.
-    ///
-    /// # Errors
-    /// Invalid TOML; a missing key; a key that is not a number; a value out of its range
-    /// (non-positive mass, inertia, radius, stiffness, speed or tooth count; negative backlash
-    /// or damping ratio; mesh angle outside [0°, 90°); any non-finite number).
-    pub fn from_toml_str(text: &str, file: &str) -> Result<Self> {
-        // A UTF-8 byte-order mark (editors on Windows) is not part of the TOML.
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let root: toml::Table =
-            text.parse()
-                .map_err(|e: toml::de::Error| DynamicsError::ConfigSyntax {
-                    file: file.into(),
-                    message: e.to_string(),
-                })?;
-        let r = Reader { file, root: &root };
-        let teeth = match r.raw("pinion", "teeth") {
-            None => {
-                return Err(DynamicsError::ConfigMissing {
-                    file: file.into(),
-                    key: "pinion.teeth".into(),
-                    valid: "an integer ≥ 1".into(),
-                })
-            }
-            Some(toml::Value::Integer(i)) if *i >= 1 && *i <= u32::MAX as i64 => *i as u32,
-            Some(toml::Value::Integer(i)) => {
-                return Err(DynamicsError::ConfigOutOfRange {
-                    file: file.into(),
-                    key: "pinion.teeth".into(),
-                    value: *i as f64,
-                    valid: "an integer ≥ 1".into(),
-                })
-            }
-            Some(other) => {
-                return Err(DynamicsError::ConfigNotANumber {
-                    file: file.into(),
-                    key: "pinion.teeth".into(),
-                    found: other.to_string(),
-                    valid: "an integer ≥ 1".into(),
-                })
-            }
-        };
-        use Range::*;
-        let d = "dynamics";
+    /// [`DynamicsError::ConfigMissing`] without `[operating] pinion_speed_rpm`;
+    /// [`DynamicsError::ConfigOutOfRange`] for a value out of its range (the sections are
+    /// validated again here, so a hand-built section cannot slip through).
+    pub fn new(
+        mesh: &MeshGeometry,
+        operating: &OperatingSection,
+        section: &DynamicsSection,
+        gear_mean_contact_radius_m: f64,
+        file: &str,
+    ) -> Result<Self> {
+        operating.validate(file)?;
+        section.validate(file)?;
+        let speed = operating
+            .pinion_speed_rpm
+            .ok_or_else(|| DynamicsError::ConfigMissing {
+                file: file.into(),
+                key: "operating.pinion_speed_rpm".into(),
+                valid: Range::Positive.text().into(),
+            })?;
+        if mesh.pinion_teeth == 0 {
+            return Err(DynamicsError::ConfigOutOfRange {
+                file: file.into(),
+                key: "pinion.teeth".into(),
+                value: 0.0,
+                valid: "an integer ≥ 1".into(),
+            });
+        }
+        check(
+            file,
+            "design pinion pitch radius",
+            mesh.pinion_pitch_radius_m,
+            Range::Positive,
+        )?;
+        check(
+            file,
+            "design pressure angle",
+            mesh.mesh_angle_rad,
+            Range::AngleRad,
+        )?;
+        check(
+            file,
+            "R_g (gear_mean_contact_radius_m)",
+            gear_mean_contact_radius_m,
+            Range::Positive,
+        )?;
+        let s = section;
         Ok(Self {
-            pinion_teeth: teeth,
-            pinion_speed_rpm: r.number("operating", "pinion_speed_rpm", Positive)?,
-            pinion_torque_n_m: r.number("operating", "pinion_torque_n_m", Finite)?,
-            pinion_mass_kg: r.number(d, "pinion_mass_kg", Positive)?,
-            gear_mass_kg: r.number(d, "gear_mass_kg", Positive)?,
-            pinion_inertia_kg_m2: r.number(d, "pinion_inertia_kg_m2", Positive)?,
-            gear_inertia_kg_m2: r.number(d, "gear_inertia_kg_m2", Positive)?,
-            pinion_pitch_radius_m: r.number(d, "pinion_pitch_radius_m", Positive)?,
-            gear_mean_contact_radius_m: r.number(d, "gear_mean_contact_radius_m", Positive)?,
-            mesh_angle_rad: r.number(d, "mesh_angle_deg", AngleDeg)?.to_radians(),
-            half_backlash_m: r.number(d, "half_backlash_m", NonNegative)?,
-            pinion_support_stiffness_y_n_per_m: r.number(
-                d,
-                "pinion_support_stiffness_y_n_per_m",
-                Positive,
-            )?,
-            pinion_support_stiffness_z_n_per_m: r.number(
-                d,
-                "pinion_support_stiffness_z_n_per_m",
-                Positive,
-            )?,
-            gear_support_stiffness_y_n_per_m: r.number(
-                d,
-                "gear_support_stiffness_y_n_per_m",
-                Positive,
-            )?,
-            gear_support_stiffness_z_n_per_m: r.number(
-                d,
-                "gear_support_stiffness_z_n_per_m",
-                Positive,
-            )?,
-            support_damping_ratio: r.number(d, "support_damping_ratio", NonNegative)?,
-            mesh_damping_ratio: r.number(d, "mesh_damping_ratio", NonNegative)?,
-            static_te_amplitude_m: r
-                .optional_number(d, "static_te_amplitude_m", Finite)?
-                .unwrap_or(0.0),
+            pinion_teeth: mesh.pinion_teeth,
+            pinion_speed_rpm: speed,
+            pinion_torque_n_m: operating.pinion_torque_n_m,
+            pinion_mass_kg: s.pinion_mass_kg,
+            gear_mass_kg: s.gear_mass_kg,
+            pinion_inertia_kg_m2: s.pinion_inertia_kg_m2,
+            gear_inertia_kg_m2: s.gear_inertia_kg_m2,
+            pinion_pitch_radius_m: mesh.pinion_pitch_radius_m,
+            gear_mean_contact_radius_m,
+            mesh_angle_rad: mesh.mesh_angle_rad,
+            half_backlash_m: s.half_backlash_m,
+            pinion_support_stiffness_y_n_per_m: s.pinion_support_stiffness_y_n_per_m,
+            pinion_support_stiffness_z_n_per_m: s.pinion_support_stiffness_z_n_per_m,
+            gear_support_stiffness_y_n_per_m: s.gear_support_stiffness_y_n_per_m,
+            gear_support_stiffness_z_n_per_m: s.gear_support_stiffness_z_n_per_m,
+            support_damping_ratio: s.support_damping_ratio,
+            mesh_damping_ratio: s.mesh_damping_ratio,
+            static_te_amplitude_m: s.static_te_amplitude_m,
         })
     }
 
@@ -291,9 +410,13 @@ mod tests {
 
     pub(crate) const SEED: &str = include_str!("../../examples/seed-helicopter.toml");
 
+    fn sections(text: &str) -> Result<DynamicsSections> {
+        DynamicsSections::from_toml_str(text, "cfg.toml")
+    }
+
     #[test]
-    fn reads_the_seed_example() {
-        let p = DynamicsParams::from_toml_str(SEED, "seed.toml").expect("valid seed config");
+    fn reads_the_seed_example_with_the_design_quantities() {
+        let p = crate::samples::seed_params().expect("valid seed config");
         assert_eq!(p.pinion_teeth, 25);
         assert_relative_eq!(p.mesh_angle_rad, 25f64.to_radians(), max_relative = 1e-15);
         // f_m = 25 teeth · n_p / 60.
@@ -323,9 +446,7 @@ mod tests {
     }
 
     fn err(text: &str) -> String {
-        DynamicsParams::from_toml_str(text, "cfg.toml")
-            .expect_err("expected an error")
-            .to_string()
+        sections(text).expect_err("expected an error").to_string()
     }
 
     #[test]
@@ -335,13 +456,13 @@ mod tests {
             "gear_mass_kg",
             "pinion_inertia_kg_m2",
             "gear_inertia_kg_m2",
-            "pinion_pitch_radius_m",
             "gear_mean_contact_radius_m",
             "pinion_support_stiffness_y_n_per_m",
             "pinion_support_stiffness_z_n_per_m",
             "gear_support_stiffness_y_n_per_m",
             "gear_support_stiffness_z_n_per_m",
             "pinion_speed_rpm",
+            "pinion_torque_n_m",
         ] {
             for bad in ["0.0", "-1.0", "nan", "inf"] {
                 let e = err(&replace(key, bad));
@@ -350,13 +471,12 @@ mod tests {
                     "{e}"
                 );
             }
-            let e = err(&remove(key));
-            assert!(
-                e.contains("cfg.toml") && e.contains("missing key") && e.contains(key),
-                "{e}"
-            );
             let e = err(&replace(key, "\"fast\""));
-            assert!(e.contains(key) && e.contains("must be a number"), "{e}");
+            assert!(e.contains("cfg.toml") && e.contains("invalid type"), "{e}");
+        }
+        for key in ["pinion_mass_kg", "half_backlash_m", "pinion_torque_n_m"] {
+            let e = err(&remove(key));
+            assert!(e.contains("cfg.toml") && e.contains(key), "{e}");
         }
         for key in [
             "half_backlash_m",
@@ -369,15 +489,14 @@ mod tests {
                 "{e}"
             );
             // Zero is allowed for these.
-            DynamicsParams::from_toml_str(&replace(key, "0.0"), "cfg.toml").expect("zero is valid");
+            sections(&replace(key, "0.0")).expect("zero is valid");
         }
-        let e = err(&replace("mesh_angle_deg", "95.0"));
-        assert!(e.contains("mesh_angle_deg") && e.contains("[0, 90)"), "{e}");
-        let e = err(&replace("teeth", "0"));
-        assert!(e.contains("pinion.teeth"), "{e}");
         let e = err("this is = = not toml");
         assert!(e.contains("cfg.toml") && e.contains("TOML"), "{e}");
-        let p = DynamicsParams::from_toml_str(SEED, "seed").expect("valid");
+        // An unknown key is refused, not ignored.
+        let e = err(&SEED.replace("[dynamics]\n", "[dynamics]\ngear_mas_kg = 9.0\n"));
+        assert!(e.contains("gear_mas_kg"), "{e}");
+        let p = crate::samples::seed_params().expect("valid");
         let e = p
             .with_speed_rpm(-5.0, "command line")
             .expect_err("negative speed")
@@ -386,9 +505,33 @@ mod tests {
             e.contains("command line") && e.contains("pinion_speed_rpm"),
             "{e}"
         );
-        // The optional key defaults to zero.
-        let q =
-            DynamicsParams::from_toml_str(&remove("static_te_amplitude_m"), "c").expect("valid");
-        assert_eq!(q.static_te_amplitude_m, 0.0);
+        // The optional keys default to zero and to "from the table".
+        let q = sections(&remove("static_te_amplitude_m")).expect("valid");
+        assert_eq!(q.dynamics.static_te_amplitude_m, 0.0);
+        let q = sections(&remove("gear_mean_contact_radius_m")).expect("valid");
+        assert_eq!(q.dynamics.gear_mean_contact_radius_m, None);
+    }
+
+    #[test]
+    fn the_speed_is_required_by_the_model_and_the_design_values_are_checked() {
+        let s = sections(SEED).expect("valid");
+        let mesh = crate::samples::seed_mesh_geometry();
+        let no_speed = OperatingSection {
+            pinion_speed_rpm: None,
+            ..s.operating
+        };
+        let e = DynamicsParams::new(&mesh, &no_speed, &s.dynamics, 0.2, "cfg.toml")
+            .expect_err("no speed")
+            .to_string();
+        assert!(
+            e.contains("cfg.toml") && e.contains("operating.pinion_speed_rpm"),
+            "{e}"
+        );
+        let flat = MeshGeometry {
+            mesh_angle_rad: std::f64::consts::FRAC_PI_2,
+            ..mesh
+        };
+        assert!(DynamicsParams::new(&flat, &s.operating, &s.dynamics, 0.2, "c").is_err());
+        assert!(DynamicsParams::new(&mesh, &s.operating, &s.dynamics, -0.2, "c").is_err());
     }
 }

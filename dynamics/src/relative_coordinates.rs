@@ -134,11 +134,7 @@ mod tests {
 
     #[test]
     fn reduce_undoes_embed_and_keeps_the_mesh_deflection() {
-        let p = crate::params::DynamicsParams::from_toml_str(
-            include_str!("../../examples/seed-helicopter.toml"),
-            "seed",
-        )
-        .expect("bundled config");
+        let p = crate::samples::seed_params().expect("bundled config");
         let t = crate::samples::SyntheticMeshStiffness::bundled_example()
             .table()
             .expect("table");

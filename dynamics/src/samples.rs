@@ -230,6 +230,35 @@ impl SyntheticMeshStiffness {
     }
 }
 
+/// What the bundled seed design (`examples/seed-helicopter.toml`) gives the dynamics: N_p = 25,
+/// R_p = m·N_p/2 = 2.5 mm · 25 / 2 = 31.25 mm, γ = the 25° pressure angle. `geometry` derives
+/// these from the design file for the CLI; the dynamics crate does not depend on `geometry`, so
+/// its own tests take them from here, and the CLI's tests check that the two agree.
+pub fn seed_mesh_geometry() -> crate::params::MeshGeometry {
+    crate::params::MeshGeometry {
+        pinion_teeth: 25,
+        pinion_pitch_radius_m: 0.0025 * 25.0 / 2.0,
+        mesh_angle_rad: 25f64.to_radians(),
+    }
+}
+
+/// The bundled seed example's parameters: its `[operating]` and `[dynamics]` sections, the
+/// design quantities of [`seed_mesh_geometry`] and R_g from `[dynamics]
+/// gear_mean_contact_radius_m` (the bundled synthetic table has no load centre).
+///
+/// # Errors
+/// The bundled config is invalid (a broken invariant of the repository).
+pub fn seed_params() -> Result<crate::params::DynamicsParams> {
+    let file = "examples/seed-helicopter.toml";
+    let s = crate::params::DynamicsSections::from_toml_str(
+        include_str!("../../examples/seed-helicopter.toml"),
+        file,
+    )?;
+    let table = SyntheticMeshStiffness::bundled_example().table()?;
+    let (rg, _) = crate::gear_radius::gear_radius(&table, "synthetic", &s.dynamics, file)?;
+    crate::params::DynamicsParams::new(&seed_mesh_geometry(), &s.operating, &s.dynamics, rg, file)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -22,11 +22,7 @@ fn table() -> StiffnessTable {
 }
 
 fn seed_params() -> dynamics::DynamicsParams {
-    dynamics::DynamicsParams::from_toml_str(
-        include_str!("../../examples/seed-helicopter.toml"),
-        "examples/seed-helicopter.toml",
-    )
-    .expect("the bundled config is valid")
+    dynamics::samples::seed_params().expect("the bundled config is valid")
 }
 
 fn continue_speed(from: f64, to: f64) -> Branch {

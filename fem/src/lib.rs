@@ -86,6 +86,7 @@ pub mod fe_bodies;
 pub mod iso6336;
 pub mod material;
 pub mod mesh;
+pub mod params;
 pub mod position_fields;
 pub mod quadrature;
 pub mod samples;

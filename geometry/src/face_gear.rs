@@ -67,7 +67,7 @@ impl FaceGearDrive {
         material: Material,
     ) -> Result<Self> {
         let pinion_design = SpurGearDesign::from_config(tooth, pinion, "pinion")?;
-        let shaft_deg = tooth.shaft_angle_deg.unwrap_or(90.0);
+        let shaft_deg = tooth.shaft_angle_deg;
         let drive = Self {
             pinion: pinion_design,
             shaper: ShaperDesign {

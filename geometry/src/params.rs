@@ -61,9 +61,13 @@ pub struct ToothConfig {
     pub module_m: f64,
     /// Pressure angle, degrees (converted at once).
     pub pressure_angle_deg: f64,
-    /// Shaft angle between pinion and face gear, degrees (90 for the orthogonal drive).
-    #[serde(default)]
-    pub shaft_angle_deg: Option<f64>,
+    /// Shaft angle between pinion and face gear, degrees (default 90: the orthogonal drive).
+    #[serde(default = "default_shaft_angle_deg")]
+    pub shaft_angle_deg: f64,
+}
+
+fn default_shaft_angle_deg() -> f64 {
+    90.0
 }
 
 /// `[pinion]` and `[gear]`: a spur gear cut by a rack.

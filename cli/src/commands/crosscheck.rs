@@ -14,7 +14,6 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use fem::export_ccx::{ccx_version, run_contact_deck, CcxContactResult};
 use fem::export_crosscheck::spur_crosscheck_reference;
-use fem::mesh::settings::MeshSettings;
 use geometry::Design;
 
 use crate::io::{ensure_dir, write_atomic};
@@ -77,17 +76,13 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
         bail!("`ccx` (CalculiX) is not on PATH: the cross-check needs CalculiX 2.20 (Debian: apt-get install calculix-ccx)");
     };
     let cfg = crate::config::ConfigFile::read(&args.config)?;
-    let text = cfg.text();
-    let name = args.config.display().to_string();
-    let design = Design::from_toml_str(text, &name)?;
+    let name = cfg.file();
+    let design = cfg.design().clone();
     let Design::Spur(pair) = &design else {
         bail!("{name} is a face-gear drive: the CalculiX cross-check is built for spur pairs (the face-gear contact deck is not written yet)");
     };
-    let torque = cfg.positive("operating", "pinion_torque_n_m")?;
-    let positions = match args.positions {
-        Some(p) => p,
-        None => cfg.count("fem", "positions", 2)?.unwrap_or(20),
-    };
+    let torque = cfg.pinion_torque_n_m()?;
+    let positions = args.positions.unwrap_or(cfg.fem.positions);
     if let Some(bad) = args.only.iter().find(|&&m| m >= positions) {
         bail!("--only {bad}: a position index must be below --positions {positions}");
     }
@@ -96,7 +91,7 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
     } else {
         args.only.clone()
     };
-    let mut mesh = MeshSettings::from_toml_str(text).with_context(|| format!("[fem] of {name}"))?;
+    let mut mesh = cfg.fem.mesh;
     if let Some(n) = args.sector_teeth {
         mesh.model = fem::mesh::settings::BodyModel::Sector;
         mesh.sector_teeth = n;

@@ -6,10 +6,11 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use dynamics::{
-    amplitude_spectrum, run_regime, DynamicsParams, Integrator, IntegratorSettings, Model,
-    RegimeSettings, RunLabel, StiffnessTable, NSTATE, STATE_NAMES,
+    amplitude_spectrum, gear_radius, run_regime, DynamicsParams, GearRadiusSource, Integrator,
+    IntegratorSettings, Model, RegimeSettings, RunLabel, StiffnessTable, NSTATE, STATE_NAMES,
 };
 
+use crate::config::ConfigFile;
 use crate::plot::Figure;
 
 /// The integrator choice on the command line.
@@ -96,13 +97,36 @@ pub struct DynamicsArgs {
     pub out: PathBuf,
 }
 
-/// Reads the config and the table, with the files named in errors.
+/// Reads the config (the whole file, validated) and the table, with the files named in errors:
+/// N_p, R_p and γ come from the design, R_g from the table's load centre (else from `[dynamics]
+/// gear_mean_contact_radius_m`, which is said on stderr).
 pub fn load_inputs(config: &Path, table: &Path) -> Result<(DynamicsParams, StiffnessTable)> {
-    let params = DynamicsParams::from_path(config)
-        .with_context(|| format!("reading the dynamics parameters from {}", config.display()))?;
-    let table = StiffnessTable::from_csv_path(table)
-        .with_context(|| format!("reading the stiffness table {}", table.display()))?;
-    Ok((params, table))
+    let cfg = ConfigFile::read(config)?;
+    cfg.require_dynamics()?;
+    let section = cfg.dynamics()?;
+    let table_name = table.display().to_string();
+    let t = StiffnessTable::from_csv_path(table)
+        .with_context(|| format!("reading the stiffness table {table_name}"))?;
+    let (rg, source) = gear_radius(&t, &table_name, section, &cfg.file())?;
+    match source {
+        GearRadiusSource::TableLoadCentre => eprintln!(
+            "R_g = {:.4} mm: the load centre of {table_name}",
+            rg * 1e3
+        ),
+        GearRadiusSource::Config => eprintln!(
+            "R_g = {:.4} mm from [dynamics] gear_mean_contact_radius_m of {} ({table_name} has no load_centre_radius_m)",
+            rg * 1e3,
+            cfg.file()
+        ),
+    }
+    let params = DynamicsParams::new(
+        &cfg.mesh_geometry(),
+        cfg.operating()?,
+        section,
+        rg,
+        &cfg.file(),
+    )?;
+    Ok((params, t))
 }
 
 fn csv_text(header: &[String], rows: impl Iterator<Item = Vec<f64>>) -> Result<Vec<u8>> {

@@ -58,9 +58,7 @@ struct Report {
 /// Bad config, a failing stiffness evaluation, or no equilibrium inside ±max_float_m.
 pub fn run(args: FloatEquilibriumArgs) -> Result<()> {
     let config = ConfigFile::read(&args.config)?;
-    let design = Design::from_file(&args.config)
-        .with_context(|| format!("reading the design of {}", args.config.display()))?;
-    let Design::FaceGear(drive) = design else {
+    let Design::FaceGear(drive) = config.design().clone() else {
         bail!(
             "{}: float-equilibrium needs a face-gear drive ([face_gear] and [shaper] sections); this is a spur pair",
             args.config.display()
@@ -69,19 +67,22 @@ pub fn run(args: FloatEquilibriumArgs) -> Result<()> {
     if args.samples < 3 {
         bail!("--samples {} must be at least 3", args.samples);
     }
-    let sec = "torque_split";
-    let torque = config.positive("operating", "pinion_torque_n_m")?;
-    let upper = config.positive(sec, "upper_path_torsional_stiffness_n_m_per_rad")?;
-    let lower = config.positive(sec, "lower_path_torsional_stiffness_n_m_per_rad")?;
-    let max_float_m = config.positive_or(sec, "max_float_m", 3e-4)?;
+    let torque = config.pinion_torque_n_m()?;
+    let split_section = config.torque_split()?;
+    let upper = split_section.upper_path_torsional_stiffness_n_m_per_rad;
+    let lower = split_section.lower_path_torsional_stiffness_n_m_per_rad;
+    let max_float_m = split_section.max_float_m;
     crate::design_check::check_float_range(
         &drive,
         max_float_m,
         &args.config.display().to_string(),
     )?;
     let mean_radius = (drive.face_gear.inner_radius_m + drive.face_gear.outer_radius_m) / 2.0;
-    let gear_radius = config.positive_or("dynamics", "gear_mean_contact_radius_m", mean_radius)?;
-    let bore = config.positive_or("fem", "bore_radius_ratio", 0.5)?;
+    let gear_radius = config
+        .dynamics
+        .and_then(|d| d.gear_mean_contact_radius_m)
+        .unwrap_or(mean_radius);
+    let bore = config.fem.mesh.bore_radius_ratio;
     let split = TorqueSplit {
         pinion_torque_n_m: torque,
         pinion_pitch_radius_m: drive.pinion.pitch_radius_m(),

@@ -175,8 +175,9 @@ struct SpurGearReport {
 /// The design is invalid (the error names the file, the key and the limit), or a file cannot
 /// be written.
 pub fn run(args: GeometryArgs) -> Result<()> {
-    let design = Design::from_file(&args.config)
-        .with_context(|| format!("loading the design {}", args.config.display()))?;
+    let design = crate::config::ConfigFile::read(&args.config)?
+        .design()
+        .clone();
     if let Design::FaceGear(d) = &design {
         // Before any file is written: a float off the face fails the TCA below.
         crate::design_check::check_float(

@@ -28,12 +28,11 @@ use fem::element::Formulation;
 use fem::export::{inp_string, vtk_string, InpModel, VtkFields};
 use fem::material::Material;
 use fem::mesh::face_gear::{face_gear_sector, mid_flank_load};
-use fem::mesh::settings::MeshSettings;
 use fem::mesh::spur::{pitch_line_load, spur_body, SpurBodyMesh};
 use fem::solve::{nodal_forces, FactorizedBody, Par};
 use geometry::{Design, SpurGearDesign, ToothSide};
 
-use crate::io::{read_text, write_atomic};
+use crate::io::write_atomic;
 
 /// Output format of `facegear mesh`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -96,22 +95,18 @@ fn contact_pair_deck(args: &MeshArgs, position: usize) -> Result<()> {
         );
     }
     let cfg = crate::config::ConfigFile::read(&args.config)?;
-    let text = cfg.text();
-    let file = args.config.display().to_string();
-    let Design::Spur(pair) = Design::from_toml_str(text, &file)? else {
+    let file = cfg.file();
+    let Design::Spur(pair) = cfg.design().clone() else {
         bail!(
             "--position: the contact deck is written for spur pairs; {file} is a face-gear drive"
         );
     };
-    let torque = cfg.positive("operating", "pinion_torque_n_m")?;
-    let positions = match args.positions {
-        Some(p) => p,
-        None => cfg.count("fem", "positions", 2)?.unwrap_or(20),
-    };
+    let torque = cfg.pinion_torque_n_m()?;
+    let positions = args.positions.unwrap_or(cfg.fem.positions);
     if position >= positions {
         bail!("--position {position} must be below --positions {positions}");
     }
-    let mesh = MeshSettings::from_toml_str(text).with_context(|| format!("[fem] of {file}"))?;
+    let mesh = cfg.fem.mesh;
     eprintln!("facegear FE cycle ({positions} positions) for the unloaded contact…");
     let bar = crate::progress::bar(positions as u64, "positions");
     let tick = || bar.inc(1);
@@ -165,28 +160,6 @@ fn pick_gear(design: &Design, body: MeshBody) -> Result<(SpurGearDesign, Materia
     Ok((g, material, ratio))
 }
 
-/// The pinion torque [N·m] from `[operating] pinion_torque_n_m` (500 N·m when absent, the spur
-/// validation case's value).
-fn pinion_torque_n_m(text: &str) -> Result<f64> {
-    #[derive(serde::Deserialize)]
-    struct Op {
-        pinion_torque_n_m: Option<f64>,
-    }
-    #[derive(serde::Deserialize)]
-    struct File {
-        operating: Option<Op>,
-    }
-    let f: File = toml::from_str(text).context("reading [operating]")?;
-    let t = f
-        .operating
-        .and_then(|o| o.pinion_torque_n_m)
-        .unwrap_or(500.0);
-    if !(t.is_finite() && t > 0.0) {
-        bail!("[operating] pinion_torque_n_m = {t} must be positive and finite");
-    }
-    Ok(t)
-}
-
 /// 1 for the elements of a fine tooth pitch, 0 for coarse ones.
 fn cell_fine_flags(body: &SpurBodyMesh) -> Vec<f64> {
     body.element_tooth
@@ -226,12 +199,11 @@ pub fn run(args: MeshArgs) -> Result<()> {
             "--solve writes the displacement field into the VTK file; with --format inp it would be ignored (use --format vtk, or solve the .inp with CalculiX: ccx -i STEM)"
         );
     }
-    let text = read_text(&args.config)?;
-    let file = args.config.display().to_string();
-    let design = Design::from_toml_str(&text, &file)?;
-    let settings =
-        MeshSettings::from_toml_str(&text).with_context(|| format!("[fem] of {file}"))?;
-    let torque_p_n_m = pinion_torque_n_m(&text)?;
+    let cfg = crate::config::ConfigFile::read(&args.config)?;
+    let file = cfg.file();
+    let design = cfg.design().clone();
+    let settings = cfg.fem.mesh;
+    let torque_p_n_m = cfg.pinion_torque_n_m()?;
     let built = if args.body == MeshBody::FaceGear {
         let Design::FaceGear(drive) = &design else {
             bail!("--body face-gear needs a face-gear drive");

@@ -1,6 +1,7 @@
 //! One module per subcommand: each has an `Args` struct (clap) and a `run(args)` function.
 pub mod bench;
 pub mod bifurcation;
+pub mod config;
 pub mod continue_branch;
 pub mod crosscheck;
 pub mod dynamics;

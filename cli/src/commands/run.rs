@@ -139,15 +139,15 @@ type Link = (String, String);
 /// # Errors
 /// Any stage's error, with the stage named.
 pub fn run(mut args: RunArgs) -> Result<()> {
+    // The whole file is read and validated, and what every stage needs is checked, before any
+    // work: a missing [dynamics] key fails here, not after minutes of FE.
+    let config = ConfigFile::read(&args.config)?;
+    config.require_dynamics()?;
     if let Some(torque) = args.pinion_torque_n_m {
         if !(torque.is_finite() && torque > 0.0) {
             bail!("--pinion-torque-n-m {torque} must be a positive number");
         }
-        let text = ConfigFile::read(&args.config)?.with_number(
-            "operating",
-            "pinion_torque_n_m",
-            torque,
-        )?;
+        let text = config.with_number("operating", "pinion_torque_n_m", torque)?;
         let copy = args.out.join("config-run.toml");
         crate::io::write_atomic(
             &copy,
@@ -160,24 +160,21 @@ pub fn run(mut args: RunArgs) -> Result<()> {
         args.config = copy;
     }
     let config = ConfigFile::read(&args.config)?;
-    let design = geometry::Design::from_file(&args.config)
-        .with_context(|| format!("reading the design of {}", args.config.display()))?;
-    let geometry::Design::FaceGear(drive) = &design else {
+    let geometry::Design::FaceGear(drive) = config.design() else {
         bail!(
             "{}: `facegear run` runs the face-gear chain; for a spur pair use `facegear stiffness` and `facegear validate`",
             args.config.display()
         );
     };
     let float_mm = drive.misalignment.float_offset_m * 1e3;
-    let steps = match args.sweep_steps {
-        Some(n) => n,
-        None => config.positive_or("run", "sweep_steps", 300.0)? as usize,
-    };
-    let speed_from = config.positive_or("run", "speed_from_rpm", 1000.0)?;
-    let speed_to = config.positive_or("run", "speed_to_rpm", 12000.0)?;
-    let support_from = config.positive_or("run", "support_stiffness_from_n_per_m", 5e8)?;
-    let support_to = config.positive_or("run", "support_stiffness_to_n_per_m", 2e9)?;
-    let support_speed = config.positive_or("run", "support_sweep_speed_rpm", 3000.0)?;
+    let r = config.run;
+    let steps = args.sweep_steps.unwrap_or(r.sweep_steps);
+    let (speed_from, speed_to) = (r.speed_from_rpm, r.speed_to_rpm);
+    let (support_from, support_to) = (
+        r.support_stiffness_from_n_per_m,
+        r.support_stiffness_to_n_per_m,
+    );
+    let support_speed = r.support_sweep_speed_rpm;
     let out = &args.out;
     let _lock = crate::out_dir::OutDirLock::acquire(out)?;
     let t0 = std::time::Instant::now();

@@ -225,23 +225,21 @@ fn report_fields(dir: &Path, written: &fem::position_fields::WrittenFields, seco
 /// Unreadable or invalid config, FE or contact failures, unwritable outputs.
 pub fn run(args: StiffnessArgs) -> Result<()> {
     let cfg = crate::config::ConfigFile::read(&args.config)?;
-    let text = cfg.text();
-    let cfg_name = args.config.display().to_string();
+    let cfg_name = cfg.file();
     // The FE contact's initial gaps do not yet apply tooth modifications: refuse the section
     // rather than give the nominal flanks' stiffness for a modified design.
-    if cfg.has_modification()? {
+    if cfg.has_modification() {
         anyhow::bail!(
             "{cfg_name}: [modification] is not yet applied by the FE contact (its initial gaps are the nominal flanks'); `facegear geometry` gives the unloaded TE of the modified flanks; remove the section to compute the nominal stiffness"
         );
     }
-    let design =
-        Design::from_toml_str(text, &cfg_name).with_context(|| format!("design in {cfg_name}"))?;
-    let torque = cfg.positive("operating", "pinion_torque_n_m")?;
+    let design = cfg.design().clone();
+    let torque = cfg.pinion_torque_n_m()?;
     // Every flag is checked before the compliance (minutes of FE on a fine mesh).
     let positions = match args.positions {
         Some(p) if p < 2 => bail!("--positions {p}: at least 2 positions per mesh cycle (e.g. 20)"),
         Some(p) => p,
-        None => cfg.count("fem", "positions", 2)?.unwrap_or(20),
+        None => cfg.fem.positions,
     };
     if let Some(bad) = args.float_mm.iter().find(|v| !v.is_finite()) {
         bail!("--float-mm {bad} is not a finite number");
@@ -286,8 +284,7 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
     ];
     match (&design, args.method) {
         (Design::Spur(pair), StiffnessMethod::Fe) => {
-            let mesh = MeshSettings::from_toml_str(text)
-                .with_context(|| format!("[fem] of {cfg_name}"))?;
+            let mesh = cfg.fem.mesh;
             let t0 = std::time::Instant::now();
             eprintln!("FE compliance of both bodies (computed once)…");
             // The factorized bodies stay for --vtk's fields; the peak memory is the compliance
@@ -369,7 +366,7 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
             println!("table: {}", args.out.display());
         }
         (Design::Spur(pair), StiffnessMethod::Analytic) => {
-            let bore = cfg.number("fem", "bore_radius_ratio")?.unwrap_or(0.5);
+            let bore = cfg.fem.mesh.bore_radius_ratio;
             let opts = SpurOptions {
                 pinion_bore_ratio: bore,
                 gear_bore_ratio: bore,
@@ -428,9 +425,15 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
             }
             write_float_study(&args, &summary, "analytic slices")?;
         }
-        (Design::FaceGear(drive), StiffnessMethod::Fe) => {
-            face_gear_fe(drive, &args, text, &cfg_name, &meta, torque, positions)?
-        }
+        (Design::FaceGear(drive), StiffnessMethod::Fe) => face_gear_fe(
+            drive,
+            &args,
+            &cfg.fem.mesh,
+            &cfg_name,
+            &meta,
+            torque,
+            positions,
+        )?,
     }
     Ok(())
 }
@@ -441,7 +444,7 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
 fn face_gear_fe(
     drive: &geometry::FaceGearDrive,
     args: &StiffnessArgs,
-    text: &str,
+    mesh: &MeshSettings,
     cfg_name: &str,
     meta: &[(String, String)],
     torque: f64,
@@ -453,7 +456,7 @@ fn face_gear_fe(
     } else {
         args.float_mm.clone()
     };
-    let mesh = MeshSettings::from_toml_str(text).with_context(|| format!("[fem] of {cfg_name}"))?;
+    let mesh = *mesh;
     let t0 = std::time::Instant::now();
     eprintln!(
         "FE compliance of the pinion and the face-gear sector (computed once for every float)…"

@@ -10,6 +10,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::config::ConfigFile;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use dynamics::StiffnessTable;
@@ -68,36 +69,21 @@ pub struct ValidateArgs {
     pub out: PathBuf,
 }
 
-/// The `[fem]` and `[operating]` keys `validate` reads from the configuration.
+/// The `[fem]` and `[operating]` values `validate` takes from the configuration.
 #[derive(Debug, Clone)]
 struct ConfigExtras {
     bore_radius_ratio: f64,
     pinion_torque_n_m: f64,
-    fem_positions: Option<usize>,
-    text: String,
+    fem_positions: usize,
+    mesh: MeshSettings,
 }
 
-fn read_extras(path: &Path) -> Result<ConfigExtras> {
-    let cfg = crate::config::ConfigFile::read(path)?;
-    let bore = cfg.number("fem", "bore_radius_ratio")?.unwrap_or(0.5);
-    if !(bore > 0.0 && bore < 1.0) {
-        bail!(
-            "{}: [fem] bore_radius_ratio = {bore} must lie in (0, 1)",
-            path.display()
-        );
-    }
-    let torque = cfg.number("operating", "pinion_torque_n_m")?.unwrap_or(0.0);
-    if torque < 0.0 {
-        bail!(
-            "{}: [operating] pinion_torque_n_m = {torque} must be >= 0",
-            path.display()
-        );
-    }
+fn extras(cfg: &ConfigFile) -> Result<ConfigExtras> {
     Ok(ConfigExtras {
-        bore_radius_ratio: bore,
-        pinion_torque_n_m: torque,
-        fem_positions: cfg.count("fem", "positions", 2)?,
-        text: cfg.text().to_string(),
+        bore_radius_ratio: cfg.fem.mesh.bore_radius_ratio,
+        pinion_torque_n_m: cfg.pinion_torque_n_m()?,
+        fem_positions: cfg.fem.positions,
+        mesh: cfg.fem.mesh,
     })
 }
 
@@ -220,17 +206,14 @@ fn compute(args: &ValidateArgs, design: &Design, extras: &ConfigExtras) -> Resul
             })
         }
         (MethodArg::Fe, Design::Spur(pair)) => {
-            let mesh = MeshSettings::from_toml_str(&extras.text)
-                .with_context(|| format!("[fem] mesh settings of {}", args.config.display()))?;
+            let mesh = extras.mesh;
             let (pc, gc, _stats) = spur_fe_compliance(pair, &mesh, [1, 1])
                 .with_context(|| format!("FE compliance of {}", args.config.display()))?;
-            let mut settings = MeshCycleSettings {
-                positions: args.positions.or(extras.fem_positions).unwrap_or(20),
+            let settings = MeshCycleSettings {
+                positions: args.positions.unwrap_or(extras.fem_positions),
+                pinion_torque_n_m: extras.pinion_torque_n_m,
                 ..MeshCycleSettings::default()
             };
-            if extras.pinion_torque_n_m > 0.0 {
-                settings.pinion_torque_n_m = extras.pinion_torque_n_m;
-            }
             let res = spur_mesh_cycle(
                 pair,
                 &pc,
@@ -329,7 +312,7 @@ fn check_inputs(args: &ValidateArgs, design: &Design) -> Result<Option<Reference
             Design::FaceGear(_) => "face-gear design",
         };
         if let Some(d) = table.metadata_value("design") {
-            if let Ok(of_table) = Design::from_file(Path::new(d)) {
+            if let Ok(of_table) = ConfigFile::read(Path::new(d)).map(|c| c.design().clone()) {
                 if kind(&of_table) != kind(design) {
                     bail!(
                         "--computed {}: the table was computed for the {} {d}, but {} is a {}",
@@ -351,9 +334,9 @@ fn check_inputs(args: &ValidateArgs, design: &Design) -> Result<Option<Reference
 /// Unreadable or invalid inputs (naming the file and row), output failures, and a relative
 /// error above the tolerance (after all outputs are written).
 pub fn run(args: ValidateArgs) -> Result<()> {
-    let design = Design::from_file(&args.config)
-        .with_context(|| format!("reading the design {}", args.config.display()))?;
-    let extras = read_extras(&args.config)?;
+    let config = ConfigFile::read(&args.config)?;
+    let design = config.design().clone();
+    let extras = extras(&config)?;
     // Every input is checked before anything is computed or written.
     let reference = check_inputs(&args, &design)?;
     // The folder is this run's until it returns (a second run into it is refused).
@@ -527,15 +510,25 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("facegear-validate-{}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("dir");
         let path = dir.join("bad.toml");
-        std::fs::write(&path, "[fem]\nbore_radius_ratio = 1.5\n").expect("write");
-        let err = read_extras(&path).expect_err("out of range");
+        let spur = include_str!("../../../examples/spur-validation.toml");
+        let read = |path: &Path| ConfigFile::read(path).and_then(|c| extras(&c));
+        std::fs::write(
+            &path,
+            spur.replace("bore_radius_ratio = 0.5", "bore_radius_ratio = 1.5"),
+        )
+        .expect("write");
+        let err = read(&path).expect_err("out of range");
         let msg = format!("{err:#}");
         assert!(
             msg.contains("bad.toml") && msg.contains("bore_radius_ratio"),
             "{msg}"
         );
-        std::fs::write(&path, "[operating]\npinion_torque_n_m = \"a lot\"\n").expect("write");
-        let msg = format!("{:#}", read_extras(&path).expect_err("not a number"));
+        std::fs::write(
+            &path,
+            spur.replace("pinion_torque_n_m = 500.0", "pinion_torque_n_m = \"a lot\""),
+        )
+        .expect("write");
+        let msg = format!("{:#}", read(&path).expect_err("not a number"));
         assert!(msg.contains("pinion_torque_n_m"), "{msg}");
         let _ = std::fs::remove_dir_all(&dir);
     }

@@ -5,11 +5,7 @@ use dynamics::{DynamicsParams, Model, StiffnessTable};
 
 /// The bundled example's parameters.
 pub fn seed_params() -> DynamicsParams {
-    DynamicsParams::from_toml_str(
-        include_str!("../../../examples/seed-helicopter.toml"),
-        "examples/seed-helicopter.toml",
-    )
-    .expect("the bundled config is valid")
+    dynamics::samples::seed_params().expect("the bundled config is valid")
 }
 
 /// A table of constant stiffness k (two rows).

@@ -39,8 +39,8 @@
 //! fillet 4 (102k + 153k dofs): 3.8091e8 N/m, −0.98 % at its own × 1.5 and −1.54 % at × 2
 //! (647k + 943k dofs). The observed order is about 0.6 in the element size for both meshes.
 //!
-//! Every key is optional; other `[fem]` keys (positions, contact settings) are read elsewhere and
-//! ignored here.
+//! Every key is optional; `[fem]` as a whole (these keys and `positions`) is
+//! [`crate::params::FemSection`], which refuses any other key.
 
 use crate::error::FemError;
 use serde::{Deserialize, Serialize};
@@ -58,7 +58,7 @@ pub enum BodyModel {
 
 /// Mesh density and body-model keys of `[fem]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct MeshSettings {
     /// whole body or sector
     pub model: BodyModel,
@@ -121,24 +121,48 @@ impl Default for MeshSettings {
 }
 
 #[derive(Deserialize)]
-struct FemSection {
+struct FemOfFile {
     #[serde(default)]
-    fem: Option<MeshSettings>,
+    fem: Option<crate::params::FemSection>,
 }
 
 impl MeshSettings {
-    /// Reads the `[fem]` section of a config (TOML text); defaults where absent.
+    /// Every key, in the order of the fields (checked against a serialized default in the
+    /// tests of [`crate::params`]).
+    pub const KEYS: [&'static str; 17] = [
+        "model",
+        "sector_teeth",
+        "bore_radius_ratio",
+        "fine_teeth",
+        "face_width_elements",
+        "rim_elements",
+        "rim_grading",
+        "tooth_half_width_elements",
+        "flank_elements",
+        "fillet_elements",
+        "lower_fillet_elements",
+        "root_land_elements",
+        "flank_grading",
+        "coarse_ratio",
+        "face_sector_teeth",
+        "face_radial_elements",
+        "face_rim_depth_modules",
+    ];
+
+    /// Reads the `[fem]` section of a config (TOML text) through
+    /// [`crate::params::FemSection`]; defaults where absent, unknown `[fem]` keys refused,
+    /// other sections left to their owners.
     ///
     /// # Errors
-    /// [`FemError::InvalidSetting`] for a syntax error (reported under key `fem`) or a value out
-    /// of range.
+    /// [`FemError::InvalidConfig`] for a syntax error or an unknown key,
+    /// [`FemError::InvalidSetting`] for a value out of range.
     pub fn from_toml_str(text: &str) -> Result<Self, FemError> {
-        let s: FemSection = toml::from_str(text).map_err(|e| FemError::InvalidConfig {
+        let s: FemOfFile = toml::from_str(text).map_err(|e| FemError::InvalidConfig {
             message: e.to_string(),
         })?;
         let s = s.fem.unwrap_or_default();
         s.validate()?;
-        Ok(s)
+        Ok(s.mesh)
     }
 
     /// Every count times `factor`, rounded, at least 1 (a refinement study: factor 2 halves the
@@ -233,7 +257,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn reads_fem_section_with_defaults_and_ignores_other_keys() {
+    fn reads_fem_section_with_defaults_and_refuses_unknown_keys() {
         let s = MeshSettings::from_toml_str(
             "[pair]\nkind = \"spur\"\n[fem]\nmodel = \"sector\"\npositions = 20\nflank_elements = 12\n",
         )
@@ -243,5 +267,6 @@ mod tests {
         assert_eq!(s.rim_elements, MeshSettings::default().rim_elements);
         assert!(MeshSettings::from_toml_str("[fem]\nbore_radius_ratio = 1.5\n").is_err());
         assert!(MeshSettings::from_toml_str("").is_ok());
+        assert!(MeshSettings::from_toml_str("[fem]\nface_width_element = 3\n").is_err());
     }
 }

@@ -1,0 +1,193 @@
+//! The config sections `fem` owns: `[fem]` (the mesh cycle's positions and the FE mesh) and
+//! `[torque_split]` (the concentric split of [`crate::torque_split`]).
+//!
+//! ```text
+//! [fem]           positions (≥ 2, default 20) and the keys of [`MeshSettings`]
+//! [torque_split]  upper_path_torsional_stiffness_n_m_per_rad, lower_path_torsional_stiffness_n_m_per_rad
+//!                 (> 0, required), max_float_m (> 0, default 3e-4: the float search runs over ±max_float_m)
+//! ```
+//!
+//! Every key not listed is refused (a misspelled `position` must not run the default 20
+//! positions); the defaults live here, in the [`Default`] impls.
+
+use serde::de::Error as _;
+use serde::{Deserialize, Deserializer, Serialize};
+
+use crate::error::FemError;
+use crate::mesh::settings::MeshSettings;
+
+/// Mesh positions per mesh cycle when `[fem] positions` is left out.
+pub const DEFAULT_POSITIONS: usize = 20;
+
+/// `[fem]`: the positions of the mesh cycle and the FE mesh.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FemSection {
+    /// Mesh positions over one mesh cycle (the stiffness table's rows), ≥ 2.
+    pub positions: usize,
+    /// The mesh density and body-model keys.
+    #[serde(flatten)]
+    pub mesh: MeshSettings,
+}
+
+impl Default for FemSection {
+    fn default() -> Self {
+        Self {
+            positions: DEFAULT_POSITIONS,
+            mesh: MeshSettings::default(),
+        }
+    }
+}
+
+impl FemSection {
+    /// Every key of the section: `positions` and [`MeshSettings::KEYS`].
+    pub fn keys() -> Vec<&'static str> {
+        let mut k = vec!["positions"];
+        k.extend_from_slice(&MeshSettings::KEYS);
+        k
+    }
+
+    /// Checks every range.
+    ///
+    /// # Errors
+    /// [`FemError::InvalidSetting`] naming the key.
+    pub fn validate(&self) -> Result<(), FemError> {
+        if self.positions < 2 || self.positions > 100_000 {
+            return Err(FemError::InvalidSetting {
+                key: "fem.positions",
+                value: self.positions as f64,
+                valid: "a whole number of mesh positions in [2, 100000]",
+            });
+        }
+        self.mesh.validate()
+    }
+}
+
+/// `[fem]` is one flat table: `positions` is taken out and the rest must be the mesh keys
+/// (`MeshSettings` refuses any other key), so serde's `flatten`, which cannot refuse unknown
+/// keys, is not used to read it.
+impl<'de> Deserialize<'de> for FemSection {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let mut table = toml::Table::deserialize(d)?;
+        let positions = match table.remove("positions") {
+            None => DEFAULT_POSITIONS,
+            Some(v) => usize::deserialize(v)
+                .map_err(|e| D::Error::custom(format!("positions: {e} (a whole number ≥ 2)")))?,
+        };
+        let mesh =
+            MeshSettings::deserialize(toml::Value::Table(table)).map_err(D::Error::custom)?;
+        Ok(Self { positions, mesh })
+    }
+}
+
+/// `max_float_m` when left out, m.
+pub const DEFAULT_MAX_FLOAT_M: f64 = 3e-4;
+
+fn default_max_float_m() -> f64 {
+    DEFAULT_MAX_FLOAT_M
+}
+
+/// `[torque_split]`: the output paths of the concentric split and the float search's bound.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TorqueSplitSection {
+    /// K_u, the torsional stiffness of the upper face gear's output path, N·m/rad, > 0.
+    pub upper_path_torsional_stiffness_n_m_per_rad: f64,
+    /// K_l, the torsional stiffness of the lower face gear's output path, N·m/rad, > 0.
+    pub lower_path_torsional_stiffness_n_m_per_rad: f64,
+    /// The float search runs over ±max_float_m, m, > 0.
+    #[serde(default = "default_max_float_m")]
+    pub max_float_m: f64,
+}
+
+impl TorqueSplitSection {
+    /// Checks the ranges: every value finite and > 0.
+    ///
+    /// # Errors
+    /// [`FemError::InvalidSetting`] naming the key.
+    pub fn validate(&self) -> Result<(), FemError> {
+        for (key, value) in [
+            (
+                "torque_split.upper_path_torsional_stiffness_n_m_per_rad",
+                self.upper_path_torsional_stiffness_n_m_per_rad,
+            ),
+            (
+                "torque_split.lower_path_torsional_stiffness_n_m_per_rad",
+                self.lower_path_torsional_stiffness_n_m_per_rad,
+            ),
+            ("torque_split.max_float_m", self.max_float_m),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(FemError::InvalidSetting {
+                    key,
+                    value,
+                    valid: "a finite number > 0",
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fem(text: &str) -> Result<FemSection, String> {
+        #[derive(Deserialize)]
+        struct F {
+            fem: FemSection,
+        }
+        toml::from_str::<F>(text)
+            .map(|f| f.fem)
+            .map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn the_fem_section_takes_the_positions_and_the_mesh_and_nothing_else() {
+        let s = fem("[fem]\npositions = 8\nflank_elements = 12\n").expect("valid");
+        assert_eq!((s.positions, s.mesh.flank_elements), (8, 12));
+        assert_eq!(s.mesh.rim_elements, MeshSettings::default().rim_elements);
+        let e = fem("[fem]\nposition = 8\n").expect_err("typo");
+        assert!(e.contains("position"), "{e}");
+        let e = fem("[fem]\nface_width_element = 3\n").expect_err("typo");
+        assert!(e.contains("face_width_element"), "{e}");
+        let e = fem("[fem]\npositions = 2.5\n").expect_err("not whole");
+        assert!(e.contains("positions"), "{e}");
+        let low = fem("[fem]\npositions = 1\n").expect("parses");
+        assert!(low.validate().is_err());
+    }
+
+    #[test]
+    fn the_keys_are_those_of_a_serialized_default() {
+        // Every field of the two structs is a plain value (no Option), so the serialized
+        // default has every key: KEYS cannot drift from the struct.
+        let v = toml::Value::try_from(FemSection::default()).expect("serializes");
+        let mut written: Vec<String> = v.as_table().expect("table").keys().cloned().collect();
+        let mut keys: Vec<String> = FemSection::keys().iter().map(|s| s.to_string()).collect();
+        written.sort();
+        keys.sort();
+        assert_eq!(written, keys);
+    }
+
+    #[test]
+    fn the_torque_split_defaults_its_bound_and_refuses_a_misspelled_one() {
+        #[derive(Deserialize)]
+        struct F {
+            torque_split: TorqueSplitSection,
+        }
+        let base = "[torque_split]\nupper_path_torsional_stiffness_n_m_per_rad = 4e6\nlower_path_torsional_stiffness_n_m_per_rad = 2.5e6\n";
+        let s = toml::from_str::<F>(base).expect("valid").torque_split;
+        assert_eq!(s.max_float_m, DEFAULT_MAX_FLOAT_M);
+        let e = toml::from_str::<F>(&format!("{base}max_float = 1e-4\n"))
+            .err()
+            .expect("typo")
+            .to_string();
+        assert!(e.contains("max_float"), "{e}");
+        let bad = TorqueSplitSection {
+            max_float_m: -1e-4,
+            ..s
+        };
+        let e = bad.validate().expect_err("negative").to_string();
+        assert!(e.contains("torque_split.max_float_m"), "{e}");
+    }
+}
