@@ -108,7 +108,7 @@ fn every_section_refuses_a_misspelled_key_and_suggests_the_real_one() {
             checked += 1;
         }
     }
-    // 14 sections, about a hundred keys.
+    // 13 sections and the two [modification] subsections: 94 keys today.
     assert!(checked > 90, "{checked} keys checked");
 }
 
