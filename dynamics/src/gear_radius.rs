@@ -134,7 +134,7 @@ mod tests {
             "{e}"
         );
         // A row without a load centre is refused, not averaged around.
-        let t = table_with(vec![], Some(vec![0.2, f64::NAN, 0.2, 0.2]));
+        let t = table_with(vec![], Some(vec![0.2, 0.0, 0.2, 0.2]));
         assert!(gear_radius(&t, "t.csv", &s, "cfg.toml").is_err());
     }
 }

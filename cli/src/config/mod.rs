@@ -77,7 +77,7 @@ impl ConfigFile {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text).to_string();
         let root: toml::Table =
             toml::from_str(&text).with_context(|| format!("parsing {file} as TOML"))?;
-        schema::check(&root, &file)?;
+        schema::check(&root, &text, &file)?;
         let design_file: DesignFile =
             toml::Value::Table(root.clone())
                 .try_into()

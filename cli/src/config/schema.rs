@@ -8,7 +8,7 @@
 //! plain serde struct; its owner lists its keys ([`fem::params::FemSection::keys`]) and checks
 //! them against a serialized default.
 
-use anyhow::{anyhow, bail, Result};
+use anyhow::{bail, Result};
 use serde::de::{self, DeserializeOwned, Visitor};
 use serde::Serialize;
 
@@ -31,6 +31,35 @@ pub struct SectionSchema {
     /// type, a missing key) of this section alone, so the message can name it, or the section
     /// with every default filled in.
     pub normalize: fn(&toml::Value) -> Result<toml::Value, String>,
+    /// The same reading from the file's text, where the error carries the line, the column and
+    /// the key as the user wrote them (`None` if it reads there).
+    pub located: fn(&str, &'static str) -> Option<String>,
+}
+
+/// `[name]` of the document `text` read as `T`, the other sections skipped: serde's error
+/// here carries toml's span (line, column, the offending line).
+fn located<T: DeserializeOwned>(text: &str, name: &'static str) -> Option<String> {
+    struct Only<T>(&'static str, std::marker::PhantomData<T>);
+    impl<'de, T: DeserializeOwned> Visitor<'de> for Only<T> {
+        type Value = ();
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            write!(f, "a table with [{}]", self.0)
+        }
+        fn visit_map<A: de::MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+            while let Some(k) = map.next_key::<String>()? {
+                if k == self.0 {
+                    map.next_value::<T>()?;
+                } else {
+                    map.next_value::<de::IgnoredAny>()?;
+                }
+            }
+            Ok(())
+        }
+    }
+    let d = toml::Deserializer::parse(text).ok()?;
+    de::Deserializer::deserialize_map(d, Only::<T>(name, std::marker::PhantomData))
+        .err()
+        .map(|e| e.to_string())
 }
 
 fn normalize<T: DeserializeOwned + Serialize>(v: &toml::Value) -> Result<toml::Value, String> {
@@ -52,6 +81,7 @@ impl SectionSchema {
             retired: &[],
             subsections: Vec::new(),
             normalize: normalize::<T>,
+            located: located::<T>,
         }
     }
 }
@@ -158,7 +188,7 @@ fn did_you_mean(found: Option<&str>, open: &str, close: &str) -> String {
 ///
 /// # Errors
 /// The first such problem, with the nearest valid name when there is one.
-pub fn check(root: &toml::Table, file: &str) -> Result<()> {
+pub fn check(root: &toml::Table, text: &str, file: &str) -> Result<()> {
     let schema = sections();
     for (name, value) in root {
         let Some(sec) = schema.iter().find(|s| s.name == name) else {
@@ -179,6 +209,16 @@ pub fn check(root: &toml::Table, file: &str) -> Result<()> {
             );
         };
         check_section(sec, value, name, file)?;
+        if let Err(e) = (sec.normalize)(value) {
+            // The typed error of this section: a missing key in the reader's words, any other
+            // from the text, where it carries the line, the column and the key.
+            let msg = if e.trim().starts_with("missing field") {
+                e
+            } else {
+                (sec.located)(text, sec.name).unwrap_or(e)
+            };
+            bail!("{file}: [{name}] {}", super::key_message(&msg));
+        }
     }
     Ok(())
 }
@@ -216,9 +256,7 @@ fn check_section(sec: &SectionSchema, value: &toml::Value, path: &str, file: &st
             valid.join(", ")
         );
     }
-    (sec.normalize)(value)
-        .map(|_| ())
-        .map_err(|e| anyhow!("{file}: [{path}] {}", super::key_message(&e)))
+    Ok(())
 }
 
 /// The field names a serde struct knows, asked of its `Deserialize` impl: serde's derive passes

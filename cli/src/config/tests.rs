@@ -185,8 +185,17 @@ fn missing_keys_wrong_types_and_ranges_name_the_section_and_key() {
         "{e}"
     );
     let e = err(&SEED.replace("gear_mass_kg = 9.0", "gear_mass_kg = \"heavy\""));
+    // A wrong type is located in the user's text: the line and the key as written.
     assert!(
-        e.contains("[dynamics]") && e.contains("invalid type"),
+        e.contains("[dynamics]")
+            && e.contains("invalid type")
+            && e.contains("gear_mass_kg = \"heavy\"")
+            && e.contains("line "),
+        "{e}"
+    );
+    let e = err(&SEED.replace("teeth = 160", "teeth = 160.5"));
+    assert!(
+        e.contains("[face_gear]") && e.contains("teeth = 160.5"),
         "{e}"
     );
     let e = err(&SEED.replace("gear_mass_kg = 9.0", "gear_mass_kg = -9.0"));
