@@ -91,6 +91,7 @@ pub mod continuation_events;
 pub mod error;
 pub mod floquet;
 pub mod floquet_check;
+pub mod gear_radius;
 pub mod integrate;
 pub mod lyapunov;
 pub mod mesh_excitation;
@@ -123,14 +124,17 @@ pub use continuation_events::{BifurcationKind, BifurcationPoint};
 pub use error::{DynamicsError, Result, RowLocation};
 pub use floquet::Multiplier;
 pub use floquet_check::{check_periodic_label, FloquetCheck, FloquetStatus};
+pub use gear_radius::{gear_radius, gear_radius_from_table, GearRadiusSource};
 pub use integrate::Integrator;
 pub use mesh_excitation::PeriodicLinear;
 pub use model::{ContactMode, Model, State, NSTATE, STATE_NAMES};
 pub use orbit_statistics::{orbit_statistics, OrbitStatistics};
-pub use params::DynamicsParams;
+pub use params::{
+    DynamicsParams, DynamicsSection, DynamicsSections, MeshGeometry, OperatingSection,
+};
 pub use poincare::PoincareSection;
 pub use regime::{run_regime, AccuracyCheck, Regime, RegimeRun, RegimeSettings};
-pub use regime_map::{run_map, MapAxis, MapCell, MapParam, MapSpec, MapY};
+pub use regime_map::{run_map, MapAxis, MapCell, MapParam, MapSpec, MapTable, MapY};
 pub use relative_coordinates::{RelativeCoordinates, NREL};
 pub use shooting::{find_periodic_orbit, shoot, PeriodicOrbit, ShootingSettings};
 pub use simulation::{simulate, IntegratorSettings, RunLabel, RunOutput, RunStatistics};

@@ -186,6 +186,20 @@ impl MapAxis {
     }
 }
 
+/// One table of a float axis: its y value (e.g. its float offset), the table, its source, and the
+/// face-gear radius R_g the model takes from it (its load centre), m.
+#[derive(Debug, Clone, Copy)]
+pub struct MapTable<'a> {
+    /// The y value.
+    pub y: f64,
+    /// The table.
+    pub table: &'a StiffnessTable,
+    /// Where it was read from (for errors).
+    pub source: &'a str,
+    /// R_g on this table, m.
+    pub gear_mean_contact_radius_m: f64,
+}
+
 /// The y axis: a model parameter, or one stiffness table per y value.
 #[derive(Debug, Clone, Copy)]
 pub enum MapY<'a> {
@@ -198,8 +212,8 @@ pub enum MapY<'a> {
         /// The table of every cell.
         table: (&'a StiffnessTable, &'a str),
     },
-    /// One table per y value (its y value, the table and its source).
-    Tables(&'a [(f64, &'a StiffnessTable, &'a str)]),
+    /// One table per y value.
+    Tables(&'a [MapTable<'a>]),
 }
 
 /// A regime map to run.
@@ -231,7 +245,7 @@ impl MapSpec<'_> {
                     valid: "at least one table".into(),
                 })
             }
-            MapY::Tables(t) => t.iter().map(|e| e.0).collect(),
+            MapY::Tables(t) => t.iter().map(|e| e.y).collect(),
         };
         Ok((xs, ys))
     }
@@ -294,8 +308,8 @@ where
     match spec.y {
         MapY::Param { table, .. } => table.0.validate(table.1)?,
         MapY::Tables(t) => {
-            for (_, table, source) in t {
-                table.validate(source)?;
+            for e in t {
+                e.table.validate(e.source)?;
             }
         }
     }
@@ -314,7 +328,14 @@ where
                 MapY::Param { param, table, .. } => {
                     (param.apply(&p, y, "regime-map y axis")?, table.0, table.1)
                 }
-                MapY::Tables(t) => (p, t[iy].1, t[iy].2),
+                MapY::Tables(t) => (
+                    DynamicsParams {
+                        gear_mean_contact_radius_m: t[iy].gear_mean_contact_radius_m,
+                        ..p
+                    },
+                    t[iy].table,
+                    t[iy].source,
+                ),
             };
             let model = Model::new(&p, table, source)?;
             let label = RunLabel {

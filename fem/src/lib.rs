@@ -93,6 +93,7 @@ pub mod loaded_te;
 pub mod material;
 pub mod mesh;
 mod modified_gaps;
+pub mod params;
 pub mod position_fields;
 pub mod quadrature;
 pub mod samples;

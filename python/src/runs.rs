@@ -99,8 +99,29 @@ fn table_of(table: &Bound<'_, PyAny>) -> PyResult<(StiffnessTable, String)> {
     Ok((t, path.display().to_string()))
 }
 
-fn params_of(design: &Design, speed_rpm: Option<f64>) -> PyResult<DynamicsParams> {
-    let p = DynamicsParams::from_toml_str(&design.text, &design.name).map_err(from_dynamics)?;
+/// The model parameters of `design` on `table`, as the CLI forms them: N_p, R_p and γ from the
+/// design, R_g from the table's load centre (else `[dynamics] gear_mean_contact_radius_m`).
+fn params_of(
+    design: &Design,
+    table: &StiffnessTable,
+    source: &str,
+    speed_rpm: Option<f64>,
+) -> PyResult<DynamicsParams> {
+    let sections = dynamics::params::DynamicsSections::from_toml_str(&design.text, &design.name)
+        .map_err(from_dynamics)?;
+    let pinion = match &design.design {
+        geometry::Design::FaceGear(d) => &d.pinion,
+        geometry::Design::Spur(p) => &p.pinion,
+    };
+    let mesh = dynamics::params::MeshGeometry {
+        pinion_teeth: pinion.teeth,
+        pinion_pitch_radius_m: pinion.pitch_radius_m(),
+        mesh_angle_rad: pinion.pressure_angle_rad,
+    };
+    let (rg, _) = dynamics::gear_radius(table, source, &sections.dynamics, &design.name)
+        .map_err(from_dynamics)?;
+    let p = DynamicsParams::new(&mesh, &sections.operating, &sections.dynamics, rg, &design.name)
+        .map_err(from_dynamics)?;
     match speed_rpm {
         Some(n) => p.with_speed_rpm(n, "speed_rpm").map_err(from_dynamics),
         None => Ok(p),
@@ -155,8 +176,8 @@ pub fn dynamics<'py>(
         record_periods,
         rtol,
     )?;
-    let params = params_of(design, speed_rpm)?;
     let (table, source) = table_of(table)?;
+    let params = params_of(design, &table, &source, speed_rpm)?;
     let model = Model::new(&params, &table, &source).map_err(from_dynamics)?;
     let settings = int.settings(true)?;
     let regime_settings = int.regime();
@@ -299,8 +320,8 @@ pub fn sweep<'py>(
         record_periods,
         rtol,
     )?;
-    let params = params_of(design, None)?;
     let (table, source) = table_of(table)?;
+    let params = params_of(design, &table, &source, None)?;
     let spec = SweepSpec {
         param,
         from: start,

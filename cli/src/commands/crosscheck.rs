@@ -19,7 +19,6 @@ use fem::export_contact::ContactDeck;
 use fem::export_crosscheck::{
     face_crosscheck_reference, spur_crosscheck_reference, FaceCrosscheck, SpurCrosscheck,
 };
-use fem::mesh::settings::MeshSettings;
 use fem::stiffness_table::PositionResult;
 use geometry::{Design, SpurPair};
 
@@ -136,14 +135,10 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
         bail!("`ccx` (CalculiX) is not on PATH: the cross-check needs CalculiX 2.20 (Debian: apt-get install calculix-ccx)");
     };
     let cfg = crate::config::ConfigFile::read(&args.config)?;
-    let text = cfg.text();
-    let name = args.config.display().to_string();
-    let design = Design::from_toml_str(text, &name)?;
-    let torque = cfg.positive("operating", "pinion_torque_n_m")?;
-    let positions = match args.positions {
-        Some(p) => p,
-        None => cfg.count("fem", "positions", 2)?.unwrap_or(20),
-    };
+    let name = cfg.file();
+    let design = cfg.design().clone();
+    let torque = cfg.pinion_torque_n_m()?;
+    let positions = args.positions.unwrap_or(cfg.fem.positions);
     if let Some(bad) = args.only.iter().find(|&&m| m >= positions) {
         bail!("--only {bad}: a position index must be below --positions {positions}");
     }
@@ -152,7 +147,7 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
     } else {
         args.only.clone()
     };
-    let mut mesh = MeshSettings::from_toml_str(text).with_context(|| format!("[fem] of {name}"))?;
+    let mut mesh = cfg.fem.mesh;
     if let Some(n) = args.sector_teeth {
         mesh.model = fem::mesh::settings::BodyModel::Sector;
         mesh.sector_teeth = n;

@@ -16,8 +16,8 @@ use std::sync::Mutex;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use dynamics::{
-    run_map, IntegratorSettings, MapAxis, MapCell, MapParam, MapSpec, MapY, RegimeSettings, Shard,
-    StiffnessTable,
+    run_map, IntegratorSettings, MapAxis, MapCell, MapParam, MapSpec, MapTable, MapY,
+    RegimeSettings, Shard, StiffnessTable,
 };
 use serde::{Deserialize, Serialize};
 
@@ -202,14 +202,22 @@ pub fn axis_label(name: &str) -> &'static str {
     }
 }
 
-/// Reads the tables of `--tables` and their float offsets (refused: a table without
-/// `float_offset_m`, or two tables with the same float).
-fn read_tables(list: &str) -> Result<Vec<(PathBuf, StiffnessTable, f64)>> {
-    let mut out: Vec<(PathBuf, StiffnessTable, f64)> = Vec::new();
+/// A table of `--tables` with the model parameters on it (R_g from its load centre).
+struct FloatTable {
+    path: PathBuf,
+    table: StiffnessTable,
+    float_offset_m: f64,
+    params: dynamics::DynamicsParams,
+}
+
+/// Reads the tables of `--tables`, their float offsets and the parameters on each (refused: a
+/// table without `float_offset_m`, or two tables with the same float).
+fn read_tables(config: &Path, list: &str) -> Result<Vec<FloatTable>> {
+    let mut out: Vec<FloatTable> = Vec::new();
     for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let path = PathBuf::from(item);
-        let table = StiffnessTable::from_csv_path(&path)
-            .with_context(|| format!("--tables: reading {}", path.display()))?;
+        let (params, table) = super::dynamics::load_inputs(config, &path)
+            .with_context(|| format!("--tables: {}", path.display()))?;
         let float = table
             .metadata_value("float_offset_m")
             .with_context(|| {
@@ -225,30 +233,47 @@ fn read_tables(list: &str) -> Result<Vec<(PathBuf, StiffnessTable, f64)>> {
             .with_context(|| {
                 format!("--tables: {}: `float_offset_m` is not a finite number", path.display())
             })?;
-        if let Some(other) = out.iter().find(|t| t.2 == float) {
+        if let Some(other) = out.iter().find(|t| t.float_offset_m == float) {
             bail!(
                 "--tables: {} and {} have the same float_offset_m = {float:e} m; each table must be another float",
-                other.0.display(),
+                other.path.display(),
                 path.display()
             );
         }
-        out.push((path, table, float));
+        out.push(FloatTable {
+            path,
+            table,
+            float_offset_m: float,
+            params,
+        });
     }
     if out.is_empty() {
         bail!("--tables: no table given (a comma-separated list of stiffness tables)");
     }
-    out.sort_by(|a, b| a.2.total_cmp(&b.2));
+    out.sort_by(|a, b| a.float_offset_m.total_cmp(&b.float_offset_m));
     Ok(out)
 }
 
 /// Runs `facegear regime-map`.
 pub fn run(args: RegimeMapArgs) -> Result<()> {
-    let params = dynamics::DynamicsParams::from_path(&args.config).with_context(|| {
-        format!(
-            "reading the dynamics parameters from {}",
-            args.config.display()
-        )
-    })?;
+    // The parameters on the first table (the tables of a float axis differ only in R_g, which
+    // each cell takes from its own table).
+    let tables: Vec<FloatTable> = match &args.tables {
+        Some(list) => read_tables(&args.config, list)?,
+        None => Vec::new(),
+    };
+    let single: Option<(PathBuf, StiffnessTable, dynamics::DynamicsParams)> = match &args.table {
+        Some(path) if args.tables.is_none() => {
+            let (params, table) = super::dynamics::load_inputs(&args.config, path)?;
+            Some((path.clone(), table, params))
+        }
+        _ => None,
+    };
+    let params = match (&single, tables.first()) {
+        (Some(s), _) => s.2.clone(),
+        (None, Some(t)) => t.params.clone(),
+        (None, None) => bail!("give --table T (with --y) or --tables T1,T2,…"),
+    };
     let x_param = args.x.param();
     let shard: Option<Shard> = args
         .shard
@@ -270,15 +295,8 @@ pub fn run(args: RegimeMapArgs) -> Result<()> {
             .apply(&params, v, "--x-from/--x-to")
             .with_context(|| format!("--x {}", x_param.name()))?;
     }
-    let single: Option<(PathBuf, StiffnessTable)>;
-    let tables: Vec<(PathBuf, StiffnessTable, f64)>;
-    let record_y: (String, Option<MapAxis>);
-    match (&args.tables, args.y) {
-        (Some(list), _) => {
-            tables = read_tables(list)?;
-            single = None;
-            record_y = ("float-offset".into(), None);
-        }
+    let record_y: (String, Option<MapAxis>) = match (&args.tables, args.y) {
+        (Some(_), _) => ("float-offset".into(), None),
         (None, Some(y)) => {
             let y_param = y.param();
             if y_param == x_param {
@@ -294,17 +312,12 @@ pub fn run(args: RegimeMapArgs) -> Result<()> {
                     .apply(&params, v, "--y-from/--y-to")
                     .with_context(|| format!("--y {}", y_param.name()))?;
             }
-            let path = args.table.clone().context("--y needs --table")?;
-            let table = StiffnessTable::from_csv_path(&path)
-                .with_context(|| format!("reading the stiffness table {}", path.display()))?;
-            single = Some((path, table));
-            tables = Vec::new();
-            record_y = (y_param.name().into(), Some(axis));
+            (y_param.name().into(), Some(axis))
         }
         (None, None) => bail!(
             "give the y axis: --y PARAM --y-from A --y-to B --y-steps N with --table T, or --tables T1,T2,… (the y axis is their float offsets)"
         ),
-    }
+    };
     let record = MapRecord {
         x_param: x_param.name().into(),
         x,
@@ -313,8 +326,8 @@ pub fn run(args: RegimeMapArgs) -> Result<()> {
         tables: tables
             .iter()
             .map(|t| TableEntry {
-                path: t.0.display().to_string(),
-                float_offset_m: t.2,
+                path: t.path.display().to_string(),
+                float_offset_m: t.float_offset_m,
             })
             .collect(),
         table: single.as_ref().map(|s| s.0.display().to_string()),
@@ -322,15 +335,23 @@ pub fn run(args: RegimeMapArgs) -> Result<()> {
         settings: settings.clone(),
         regime,
     };
-    let sources: Vec<String> = tables.iter().map(|t| t.0.display().to_string()).collect();
-    let table_refs: Vec<(f64, &StiffnessTable, &str)> = tables
+    let sources: Vec<String> = tables
+        .iter()
+        .map(|t| t.path.display().to_string())
+        .collect();
+    let table_refs: Vec<MapTable<'_>> = tables
         .iter()
         .zip(&sources)
-        .map(|(t, s)| (t.2, &t.1, s.as_str()))
+        .map(|(t, s)| MapTable {
+            y: t.float_offset_m,
+            table: &t.table,
+            source: s.as_str(),
+            gear_mean_contact_radius_m: t.params.gear_mean_contact_radius_m,
+        })
         .collect();
     let single_source = single.as_ref().map(|s| s.0.display().to_string());
     let y = match (&single, &single_source) {
-        (Some((_, table)), Some(source)) => MapY::Param {
+        (Some((_, table, _)), Some(source)) => MapY::Param {
             param: MapParam::from_name(&record.y_param).context("y parameter")?,
             axis: record.y.context("y axis")?,
             table: (table, source.as_str()),

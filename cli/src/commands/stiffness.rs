@@ -232,24 +232,22 @@ pub(crate) fn report_fields(
 /// Unreadable or invalid config, FE or contact failures, unwritable outputs.
 pub fn run(args: StiffnessArgs) -> Result<()> {
     let cfg = crate::config::ConfigFile::read(&args.config)?;
-    let text = cfg.text();
-    let cfg_name = args.config.display().to_string();
-    let design =
-        Design::from_toml_str(text, &cfg_name).with_context(|| format!("design in {cfg_name}"))?;
+    let cfg_name = cfg.file();
+    let design = cfg.design().clone();
     // The potential-energy model has no initial gaps to modify: refuse the section rather than
     // give the nominal flanks' stiffness for a modified design (the FE contact applies it).
-    if cfg.has_modification()? && args.method == StiffnessMethod::Analytic {
+    if cfg.has_modification() && args.method == StiffnessMethod::Analytic {
         bail!(
             "{cfg_name}: [modification] is applied by the FE contact's initial gaps (--method fe), not by --method analytic (a potential-energy model of nominal teeth); use --method fe, or remove the section for the nominal analytic stiffness"
         );
     }
-    let torque = cfg.positive("operating", "pinion_torque_n_m")?;
+    let torque = cfg.pinion_torque_n_m()?;
     let torques = crate::commands::stiffness_torques::torques(&args, torque)?;
     // Every flag is checked before the compliance (minutes of FE on a fine mesh).
     let positions = match args.positions {
         Some(p) if p < 2 => bail!("--positions {p}: at least 2 positions per mesh cycle (e.g. 20)"),
         Some(p) => p,
-        None => cfg.count("fem", "positions", 2)?.unwrap_or(20),
+        None => cfg.fem.positions,
     };
     if let Some(bad) = args.float_mm.iter().find(|v| !v.is_finite()) {
         bail!("--float-mm {bad} is not a finite number");
@@ -279,8 +277,7 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
                 )?;
             }
             if args.method == StiffnessMethod::Fe {
-                let mesh = MeshSettings::from_toml_str(text)
-                    .with_context(|| format!("[fem] of {cfg_name}"))?;
+                let mesh = cfg.fem.mesh;
                 let floats: Vec<f64> = if args.float_mm.is_empty() {
                     vec![drive.misalignment.float_offset_m]
                 } else {
@@ -323,10 +320,16 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
     ));
     match (&design, args.method) {
         (Design::Spur(pair), StiffnessMethod::Fe) => crate::commands::stiffness_torques::spur_fe(
-            pair, &args, text, &cfg_name, &meta, &torques, positions,
+            pair,
+            &args,
+            &cfg.fem.mesh,
+            &cfg_name,
+            &meta,
+            &torques,
+            positions,
         )?,
         (Design::Spur(pair), StiffnessMethod::Analytic) => {
-            let bore = cfg.number("fem", "bore_radius_ratio")?.unwrap_or(0.5);
+            let bore = cfg.fem.mesh.bore_radius_ratio;
             let opts = SpurOptions {
                 pinion_bore_ratio: bore,
                 gear_bore_ratio: bore,
@@ -385,9 +388,15 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
             }
             write_float_study(&args, &summary, "analytic slices")?;
         }
-        (Design::FaceGear(drive), StiffnessMethod::Fe) => {
-            face_gear_fe(drive, &args, text, &cfg_name, &meta, &torques, positions)?
-        }
+        (Design::FaceGear(drive), StiffnessMethod::Fe) => face_gear_fe(
+            drive,
+            &args,
+            &cfg.fem.mesh,
+            &cfg_name,
+            &meta,
+            &torques,
+            positions,
+        )?,
     }
     Ok(())
 }
@@ -398,7 +407,7 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
 fn face_gear_fe(
     drive: &geometry::FaceGearDrive,
     args: &StiffnessArgs,
-    text: &str,
+    mesh: &MeshSettings,
     cfg_name: &str,
     meta: &[(String, String)],
     torques: &[f64],
@@ -411,7 +420,7 @@ fn face_gear_fe(
     } else {
         args.float_mm.clone()
     };
-    let mesh = MeshSettings::from_toml_str(text).with_context(|| format!("[fem] of {cfg_name}"))?;
+    let mesh = *mesh;
     let t0 = std::time::Instant::now();
     eprintln!(
         "FE compliance of the pinion and the face-gear sector (computed once for every float)…"

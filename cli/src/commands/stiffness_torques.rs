@@ -217,13 +217,13 @@ impl LteStudy {
 pub fn spur_fe(
     pair: &SpurPair,
     args: &StiffnessArgs,
-    text: &str,
+    mesh: &MeshSettings,
     cfg_name: &str,
     meta: &[(String, String)],
     torques: &[f64],
     positions: usize,
 ) -> Result<()> {
-    let mesh = MeshSettings::from_toml_str(text).with_context(|| format!("[fem] of {cfg_name}"))?;
+    let mesh = *mesh;
     let t0 = std::time::Instant::now();
     eprintln!("FE compliance of both bodies (computed once)…");
     // The factorized bodies stay for --vtk's fields; the peak memory is the compliance phase's
