@@ -37,6 +37,7 @@ fn spec(continuation: bool) -> SweepSpec {
         steps: 12,
         continuation,
         shard: None,
+        starts: 1,
     }
 }
 

@@ -1,6 +1,6 @@
 //! A mutation fuzzer of facegear's library readers, for runs longer than the property tests
 //! of CI (issue 13): the stiffness table (`dynamics::StiffnessTable::from_csv_str`), the
-//! dynamics parameters (`DynamicsParams::from_toml_str`), the design
+//! dynamics parameters (`DynamicsSections::from_toml_str`), the design
 //! (`geometry::Design::from_toml_str`) and the reference curve
 //! (`fem::validate::ReferenceCurve::from_csv_str`).
 //!
@@ -116,7 +116,7 @@ fn read_all(text: &str) -> Result<usize, String> {
     if let Err(e) = fem::validate::ReferenceCurve::from_csv_str(text, name, 25) {
         named(e.to_string())?;
     }
-    if let Err(e) = dynamics::DynamicsParams::from_toml_str(text, name) {
+    if let Err(e) = dynamics::params::DynamicsSections::from_toml_str(text, name) {
         named(e.to_string())?;
     }
     if let Err(e) = geometry::Design::from_toml_str(text, name) {
