@@ -276,7 +276,7 @@ pub fn stiffness(
     };
     if has_modification {
         return Err(design_error(
-            format!("{}: [modification] is not yet applied by the stiffness models (their initial gaps are the nominal flanks'); geometry() gives the unloaded TE of the modified flanks; remove the section to compute the nominal stiffness", design.name),
+            format!("{}: [modification] is not applied by the Python stiffness() yet (the CLI's `facegear stiffness --method fe` applies it; the analytic models never do); geometry() gives the unloaded TE of the modified flanks; remove the section to compute the nominal stiffness", design.name),
             Some("modification".into()),
         ));
     }
