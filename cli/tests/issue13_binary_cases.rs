@@ -155,3 +155,55 @@ fn case11_the_diagram_of_a_20000_value_sweep_is_a_bounded_svg() {
     // measured 184 MB before the thinning).
     assert!(svg < 16_000_000, "bifurcation.svg is {svg} bytes");
 }
+
+#[test]
+fn an_interrupted_float_study_keeps_the_floats_that_finished() {
+    use std::time::{Duration, Instant};
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("k");
+    // FE, 8 positions per float: each float's contact cycle takes about a second after the
+    // compliance, so the run is killed between the first table and the second.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_facegear"))
+        .args([
+            "stiffness",
+            "--config",
+            &s(&root().join("examples/seed-helicopter.toml")),
+            "--positions",
+            "8",
+            "--float-mm",
+            "0,0.05,0.1",
+            "--out",
+            &s(&out.join("k.csv")),
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("spawn facegear");
+    let first = out.join("k_float0.00mm.csv");
+    let t0 = Instant::now();
+    while !first.exists() {
+        assert!(
+            t0.elapsed() < Duration::from_secs(600),
+            "no first table after 600 s"
+        );
+        if let Ok(Some(status)) = child.try_wait() {
+            panic!("the study ended ({status}) before its first table");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    child.kill().expect("kill -9");
+    child.wait().expect("wait");
+    // The finished float is whole (written to a temporary and renamed into place): all of its
+    // 8 positions and its metadata; the unfinished ones and the study's summary are absent.
+    let text = std::fs::read_to_string(&first).expect("the first table");
+    let rows = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .filter(|l| !l.is_empty())
+        .count();
+    assert_eq!(rows, 8, "{text}");
+    assert!(text.contains("# float_offset_m: 0e0"), "{text}");
+    assert!(!out.join("float_summary.csv").exists());
+    assert!(!out.join("k_float0.10mm.csv").exists());
+}

@@ -46,6 +46,14 @@ pub fn chain(e: &dyn std::error::Error) -> String {
     s
 }
 
+/// The table a TOML parser message quotes as its source line (`1 | [dynamics]`), if it does.
+fn section_in_parse_message(message: &str) -> Option<String> {
+    let start = message.find("| [")? + 3;
+    let rest = &message[start..];
+    let name = &rest[..rest.find(']')?];
+    (!name.is_empty() && !name.contains(['[', '\n'])).then(|| name.to_string())
+}
+
 /// The key a TOML parser message names (`unknown field `modul``, `missing field `teeth``).
 fn key_in_parse_message(message: &str) -> Option<String> {
     ["unknown field `", "missing field `", "invalid type"]
@@ -93,7 +101,15 @@ pub fn from_dynamics(e: dynamics::DynamicsError) -> PyErr {
         D::ConfigMissing { key, .. }
         | D::ConfigNotANumber { key, .. }
         | D::ConfigOutOfRange { key, .. } => design_error(message, Some(key.clone())),
-        D::ConfigSyntax { .. } => design_error(message, None),
+        // The TOML parser names the field and quotes the table's header line (`1 | [dynamics]`):
+        // the key is `section.field`, as for the other config errors.
+        D::ConfigSyntax { message: m, .. } => {
+            let key = key_in_parse_message(m).map(|field| match section_in_parse_message(m) {
+                Some(section) => format!("{section}.{field}"),
+                None => field,
+            });
+            design_error(message, key)
+        }
         D::Setting { name, .. } => design_error(message, Some((*name).to_string())),
         _ => FacegearError::new_err(message),
     }

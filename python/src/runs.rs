@@ -107,21 +107,27 @@ fn params_of(
     source: &str,
     speed_rpm: Option<f64>,
 ) -> PyResult<DynamicsParams> {
-    let sections = dynamics::params::DynamicsSections::from_toml_str(&design.text, &design.name)
+    let sections = ::dynamics::params::DynamicsSections::from_toml_str(&design.text, &design.name)
         .map_err(from_dynamics)?;
     let pinion = match &design.design {
         geometry::Design::FaceGear(d) => &d.pinion,
         geometry::Design::Spur(p) => &p.pinion,
     };
-    let mesh = dynamics::params::MeshGeometry {
+    let mesh = ::dynamics::params::MeshGeometry {
         pinion_teeth: pinion.teeth,
         pinion_pitch_radius_m: pinion.pitch_radius_m(),
         mesh_angle_rad: pinion.pressure_angle_rad,
     };
-    let (rg, _) = dynamics::gear_radius(table, source, &sections.dynamics, &design.name)
+    let (rg, _) = ::dynamics::gear_radius(table, source, &sections.dynamics, &design.name)
         .map_err(from_dynamics)?;
-    let p = DynamicsParams::new(&mesh, &sections.operating, &sections.dynamics, rg, &design.name)
-        .map_err(from_dynamics)?;
+    let p = DynamicsParams::new(
+        &mesh,
+        &sections.operating,
+        &sections.dynamics,
+        rg,
+        &design.name,
+    )
+    .map_err(from_dynamics)?;
     match speed_rpm {
         Some(n) => p.with_speed_rpm(n, "speed_rpm").map_err(from_dynamics),
         None => Ok(p),
