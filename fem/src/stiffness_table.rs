@@ -628,7 +628,7 @@ pub struct FeRunStats {
 /// The FE compliance of both spur bodies, computed once: mesh (the colleague's
 /// [`crate::mesh::spur::spur_body`]: pinion centred on tooth 0, gear on tooth N₂ − 1, the tooth
 /// that meets pinion tooth 0), hub held, factorized, flank compliance at `group`-facet patches of
-/// the fine teeth's loaded flanks (pinion left, gear [`GEAR_LOADED_FLANK`]).
+/// the fine teeth's loaded flanks (pinion left, gear [`crate::fe_bodies::GEAR_LOADED_FLANK`]).
 ///
 /// # Errors
 /// Meshing, factorization and solve errors.

@@ -22,7 +22,7 @@
 //! - Contact: the unloaded separation of each slice is the geometry's gap
 //!   ([`FaceGearDrive::gap_m`], along the pinion's normal) minimised over the pinion's whole
 //!   active profile in that slice (so the pinion's tip edge is seen), or the face gear's top
-//!   edge against the pinion flank where that is closer ([`super::slice_springs`]), with the
+//!   edge against the pinion flank where that is closer (`slice_springs`), with the
 //!   mesh held where the first pair inside the engagement interval touches (the geometry's TCA
 //!   rule). The float and the other misalignments of the design move the contact through that
 //!   gap field.
