@@ -23,7 +23,7 @@ pub const MAP_CSV: &str = "regime_map.csv";
 /// The files a map folder holds (what `--force` removes).
 const MAP_FILES: [&str; 4] = [MAP, MAP_CSV, "regime_map.png", "regime_map.svg"];
 /// The columns after the cell and its x and y.
-const TAIL: &str = "motion,period,lyapunov_per_s,contact_loss_fraction,dynamic_factor,lambda_rms_m,accuracy_passed,error";
+const TAIL: &str = "motion,period,lyapunov_per_s,contact_loss_fraction,dynamic_factor,lambda_rms_m,accuracy_passed,max_abs_multiplier,error";
 /// The rows of a map folder that check, by cell, and those that do not (line number, why).
 pub type ReadCells = (BTreeMap<usize, MapCell>, Vec<(usize, String)>);
 
@@ -51,7 +51,7 @@ pub fn row_line(c: &MapCell) -> String {
         error.to_string()
     };
     format!(
-        "{},{:?},{:?},{},{period},{},{},{},{},{},{error}\n",
+        "{},{:?},{:?},{},{period},{},{},{},{},{},{},{error}\n",
         c.index,
         c.x,
         c.y,
@@ -61,6 +61,7 @@ pub fn row_line(c: &MapCell) -> String {
         opt(c.dynamic_factor),
         opt(c.lambda_rms_m),
         c.accuracy_passed.map_or(String::new(), |b| b.to_string()),
+        opt(c.max_abs_multiplier),
     )
 }
 
@@ -142,8 +143,8 @@ fn parse_row(
         .next()
         .ok_or("an empty line")?
         .map_err(|e| format!("not CSV: {e}"))?;
-    if rec.len() != 11 {
-        return Err(format!("{} fields, the header has 11", rec.len()));
+    if rec.len() != 12 {
+        return Err(format!("{} fields, the header has 12", rec.len()));
     }
     let num = |i: usize, what: &str| -> std::result::Result<Option<f64>, String> {
         let s = &rec[i];
@@ -190,7 +191,8 @@ fn parse_row(
         dynamic_factor: num(7, "dynamic_factor")?,
         lambda_rms_m: num(8, "lambda_rms_m")?,
         accuracy_passed,
-        error: (!rec[10].is_empty()).then(|| rec[10].to_string()),
+        max_abs_multiplier: num(10, "max_abs_multiplier")?,
+        error: (!rec[11].is_empty()).then(|| rec[11].to_string()),
     })
 }
 

@@ -27,11 +27,10 @@ use crate::attractors::{group_attractors, random_start, start_kind, StartKind};
 use crate::cancel::Cancel;
 use crate::classify::Motion;
 use crate::error::{DynamicsError, Result};
-use crate::floquet_check::{check_periodic_label, FloquetCheck};
+use crate::floquet_check::{checked_regime, FloquetCheck};
 use crate::model::{Model, State, NSTATE};
 use crate::params::DynamicsParams;
 use crate::regime::{run_regime, with_enough_steps, Regime, RegimeRun, RegimeSettings};
-use crate::shooting::ShootingSettings;
 use crate::simulation::{simulate, IntegratorSettings, LyapunovEstimate, RunLabel, RunStatistics};
 use crate::stiffness_table::StiffnessTable;
 
@@ -228,15 +227,6 @@ struct SweepContext<'a> {
     regime: &'a RegimeSettings,
 }
 
-/// The shooting settings of the Floquet check: the map as [`ShootingSettings`] has it; Newton
-/// starts on the attractor (to the run's integration error), so 12 iterations are ample.
-fn floquet_settings() -> ShootingSettings {
-    ShootingSettings {
-        max_iterations: 12,
-        ..ShootingSettings::default()
-    }
-}
-
 fn failed_point(index: usize, value: f64, found_from: Vec<StartKind>, error: String) -> SweepPoint {
     SweepPoint {
         index,
@@ -307,7 +297,6 @@ fn run_value(
     }
     let groups = group_attractors(&model, &outcomes);
     let m = groups.len();
-    let shooting = floquet_settings();
     groups
         .par_iter()
         .enumerate()
@@ -317,11 +306,7 @@ fn run_value(
             let mut p = match &outcomes[g.starts[0]] {
                 Err(e) => failed_point(index, value, found_from, e.clone()),
                 Ok(r) => {
-                    let floquet = check_periodic_label(&model, r, &shooting);
-                    let mut regime = r.regime.clone();
-                    if floquet.as_ref().is_some_and(|f| !f.passed()) {
-                        regime.motion = Motion::Unconverged;
-                    }
+                    let (regime, floquet) = checked_regime(&model, r);
                     SweepPoint {
                         index,
                         value,

@@ -84,6 +84,29 @@ impl FloquetCheck {
     }
 }
 
+/// The shooting settings of a label check: the orbit starts at the run's own Poincaré point, so
+/// Newton needs one or two iterations; 12 is the limit before the label is refused.
+pub fn label_check_settings() -> ShootingSettings {
+    ShootingSettings {
+        max_iterations: 12,
+        ..ShootingSettings::default()
+    }
+}
+
+/// A labelled run's regime after its label check: a P-n whose orbit cannot be shot, is
+/// Floquet-unstable or lies elsewhere becomes [`Motion::Unconverged`]; other labels stand.
+pub fn checked_regime(
+    model: &Model,
+    run: &RegimeRun,
+) -> (crate::regime::Regime, Option<FloquetCheck>) {
+    let floquet = check_periodic_label(model, run, &label_check_settings());
+    let mut regime = run.regime.clone();
+    if floquet.as_ref().is_some_and(|f| !f.passed()) {
+        regime.motion = Motion::Unconverged;
+    }
+    (regime, floquet)
+}
+
 /// Shoots the P-n orbit of a periodic run from its last Poincaré point and checks it (see the
 /// module doc). `None` if the run's label is not P-n (nothing to check).
 pub fn check_periodic_label(

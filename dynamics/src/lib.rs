@@ -123,7 +123,7 @@ pub use continuation::{
 pub use continuation_events::{BifurcationKind, BifurcationPoint};
 pub use error::{DynamicsError, Result, RowLocation};
 pub use floquet::Multiplier;
-pub use floquet_check::{check_periodic_label, FloquetCheck, FloquetStatus};
+pub use floquet_check::{check_periodic_label, checked_regime, FloquetCheck, FloquetStatus};
 pub use gear_radius::{gear_radius, gear_radius_from_table, GearRadiusSource};
 pub use integrate::Integrator;
 pub use mesh_excitation::PeriodicLinear;

@@ -9,6 +9,8 @@
 //! - Resume: cells whose index is in `done` are skipped.
 //! - Every cell starts from q = v = 0: a map shows the attractor reached from rest at every
 //!   (x, y). Coexisting attractors are the business of `bifurcation --starts`.
+//! - A P-n label is checked as in the sweeps ([`crate::floquet_check::checked_regime`]): it
+//!   stands only with its shot, Floquet-stable orbit, whose max |μ| the cell carries.
 
 use std::collections::BTreeSet;
 
@@ -18,6 +20,7 @@ use serde::{Deserialize, Serialize};
 use crate::bifurcation::Shard;
 use crate::classify::Motion;
 use crate::error::{DynamicsError, Result};
+use crate::floquet_check::checked_regime;
 use crate::model::{Model, NSTATE};
 use crate::params::DynamicsParams;
 use crate::regime::{run_regime, RegimeSettings};
@@ -282,6 +285,8 @@ pub struct MapCell {
     pub lambda_rms_m: Option<f64>,
     /// Whether the label survived the accuracy check.
     pub accuracy_passed: Option<bool>,
+    /// max |μ| of a P-n cell's shot orbit (its Floquet multipliers), where computed.
+    pub max_abs_multiplier: Option<f64>,
     /// The error of a failed run.
     pub error: Option<String>,
 }
@@ -342,19 +347,23 @@ where
                 name: format!("{} × y", spec.x_param.name()),
                 value: x,
             };
-            run_regime(&model, settings, regime, &zero, &label)
+            let run = run_regime(&model, settings, regime, &zero, &label)?;
+            // The label check of the sweeps: a P-n stands only with its shot, stable orbit.
+            let (checked, floquet) = checked_regime(&model, &run);
+            Ok::<_, DynamicsError>((run, checked, floquet))
         })();
         on_cell(match run {
-            Ok(r) => MapCell {
+            Ok((r, checked, floquet)) => MapCell {
                 index: c,
                 x,
                 y,
-                motion: r.regime.motion,
+                motion: checked.motion,
                 lyapunov_per_s: r.output.lyapunov.map(|l| l.per_s),
                 contact_loss_fraction: Some(r.output.statistics.contact_loss_fraction),
                 dynamic_factor: r.output.statistics.dynamic_factor,
                 lambda_rms_m: Some(r.output.statistics.lambda_rms_m),
                 accuracy_passed: Some(r.regime.accuracy.passed),
+                max_abs_multiplier: floquet.and_then(|f| f.max_abs_multiplier),
                 error: None,
             },
             Err(e) => MapCell {
@@ -367,6 +376,7 @@ where
                 dynamic_factor: None,
                 lambda_rms_m: None,
                 accuracy_passed: None,
+                max_abs_multiplier: None,
                 error: Some(e.to_string()),
             },
         });
