@@ -52,7 +52,7 @@ use std::fmt::Write as _;
 use crate::element::Formulation;
 use crate::error::FemError;
 use crate::export::write_id_list;
-use crate::fe_bodies::GEAR_LOADED_FLANK;
+use crate::fe_bodies::{GEAR_LOADED_FLANK, PINION_LOADED_FLANK};
 use crate::material::Material;
 use crate::mesh::settings::MeshSettings;
 use crate::mesh::spur::{spur_body, SpurBodyMesh};
@@ -347,7 +347,7 @@ pub fn spur_contact_deck(
         write_surface(
             &mut s,
             &name,
-            &flank_and_tip(&p.mesh, k, n1, ToothSide::Left)?,
+            &flank_and_tip(&p.mesh, k, n1, PINION_LOADED_FLANK)?,
             0,
         );
         contact_pairs.push((k, name));

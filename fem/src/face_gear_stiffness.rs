@@ -246,8 +246,9 @@ pub fn face_flank_compliance_with_loads(
     Ok((fc, points))
 }
 
-/// The loaded flank (the analytic method's default: the pinion drives with its right flank).
-pub const LOADED_SIDE: ToothSide = ToothSide::Right;
+/// The tooth side of the loaded flank on both members, [`geometry::Flank::Drive`] (the right
+/// flanks, closed by a pinion turning −φ₁): the side every face-gear cycle, body and deck loads.
+pub const LOADED_SIDE: ToothSide = geometry::Flank::Drive.face_gear_side();
 
 /// The FE compliance of both bodies of a face-gear drive, computed once: the pinion as a spur
 /// body ([`crate::mesh::spur::spur_body`], centred on tooth `centre`, hub held) and the face-gear

@@ -73,11 +73,14 @@ pub struct FaceGearFeBodies {
     pub stats: FeRunStats,
 }
 
-/// The gear flank that the pinion's left flank drives, in the gear's own frame. The gear's pose
-/// turns its frame by π + π/N₂, so the flank that faces the pinion's left flank is the gear's
-/// left flank (x < 0 in its frame); `stiffness_table`'s test
-/// `mating_flank_touches_at_the_pitch_point` checks it on the geometry's poses.
-pub const GEAR_LOADED_FLANK: ToothSide = ToothSide::Left;
+/// The spur gear's loaded flank in its own frame, [`geometry::Flank::Drive`]: the pinion's left
+/// flank drives the gear's left flank (the gear's pose turns its frame by π + π/N₂, so the flank
+/// that faces the pinion's left flank is the gear's left, x < 0 in its frame);
+/// `stiffness_table`'s test `mating_flank_touches_at_the_pitch_point` checks it on the
+/// geometry's poses.
+pub const GEAR_LOADED_FLANK: ToothSide = geometry::Flank::Drive.spur_gear_side();
+/// The spur pinion's loaded flank, [`geometry::Flank::Drive`].
+pub const PINION_LOADED_FLANK: ToothSide = geometry::Flank::Drive.spur_pinion_side();
 
 /// A body with the node set `held` held, C3D8I, factorized once (faer sequential: the two
 /// bodies are factorized side by side).
@@ -184,7 +187,7 @@ pub fn spur_fe_bodies(
     let material = Material::new(pair.material.youngs_modulus_pa, pair.material.poisson_ratio)?;
     let n2 = pair.gear.teeth as i32;
     let (p, g) = rayon::join(
-        || spur_body_with_grid(&pair.pinion, mesh, material, 0, ToothSide::Left, group),
+        || spur_body_with_grid(&pair.pinion, mesh, material, 0, PINION_LOADED_FLANK, group),
         || spur_body_with_grid(&pair.gear, mesh, material, n2 - 1, GEAR_LOADED_FLANK, group),
     );
     let ((pinion, pc), (gear, gc)) = (p?, g?);

@@ -38,8 +38,8 @@
 use nalgebra::{Isometry3, Point3, Vector2};
 
 use crate::error::FemError;
-use crate::fe_bodies::GEAR_LOADED_FLANK;
-use geometry::spur::{SpurPair, ToothSide};
+use crate::fe_bodies::{GEAR_LOADED_FLANK, PINION_LOADED_FLANK};
+use geometry::spur::SpurPair;
 
 pub(crate) fn rotate(v: Vector2<f64>, angle: f64) -> Vector2<f64> {
     let (s, c) = angle.sin_cos();
@@ -142,7 +142,7 @@ impl<'a> Spur<'a> {
         roll: f64,
         axial_m: f64,
     ) -> Point3<f64> {
-        let (mut p, n) = self.pair.pinion.involute_point(ToothSide::Left, roll);
+        let (mut p, n) = self.pair.pinion.involute_point(PINION_LOADED_FLANK, roll);
         let delta = self.removal_m(roll, axial_m);
         if delta != 0.0 {
             p -= delta * n;
@@ -175,7 +175,7 @@ impl<'a> Spur<'a> {
         let q = rotate(Vector2::new(q.x, q.y), -f64::from(k) * self.pinion_pitch);
         self.pair
             .pinion
-            .involute_normal_distance(ToothSide::Left, q)
+            .involute_normal_distance(PINION_LOADED_FLANK, q)
     }
 
     /// Gap of the modified pinion point (k, t, z) against gear tooth j, with the gear foot roll,

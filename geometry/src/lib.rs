@@ -10,6 +10,7 @@
 //! | [`FaceGearDrive`] | pinion + shaper + face gear + misalignment; flank, fillet, sections, surfaces |
 //! | [`DesignLimits`] | undercut (inner) and pointing (outer) radii, [`FaceGearDrive::validate_limits`] |
 //! | [`FaceGearDrive::pinion_pose`], [`FaceGearDrive::face_gear_pose`] | S_1 → S_f and S_2 → S_f at each mesh position |
+//! | [`Flank`] | drive or coast: the loaded flank's tooth side on each member, one name for every crate |
 //! | [`FaceGearDrive::tca`], [`ContactPoint`], [`TcaResult`] | unloaded TCA, transmission error, contact path, contact ratio |
 //! | [`FaceGearDrive::gap_m`], [`FaceGearDrive::gap_root`], [`FaceGearDrive::gap_field`] | separation between the flanks around a contact point (with its rate dg/dφ₁) |
 //! | [`FaceGearDrive::face_top_edge_gap`] | the face gear's top edge against the pinion flank, closed form |
@@ -36,8 +37,9 @@
 //! - Senses: φ_s and φ1 about +x_f, φ2 about +z_f; conjugate positions φ2 = φ1·N1/N2 =
 //!   φ_s·Ns/N2. Transmission error Δφ2 = φ2 − (N1/N2)·φ1.
 //! - Flank sides: `Right` is the +y side of a tooth seen from outside with the tooth pointing
-//!   up (+y_2 on the face gear, +x_1 on a spur gear); a pinion turning +φ1 drives on the left
-//!   flanks.
+//!   up (+y_2 on the face gear, +x_1 on a spur gear); a pinion turning +φ1 closes the left
+//!   flanks, one turning −φ1 the right ones. The loaded (drive) flanks are [`Flank::Drive`]: the
+//!   right flanks of a face-gear drive ([`flank`]).
 //!
 //! # Equations (each module gives its own, with its source)
 //!
@@ -70,6 +72,7 @@ pub mod error;
 pub mod errors;
 pub mod export;
 pub mod face_gear;
+pub mod flank;
 pub mod involute;
 pub mod limits;
 pub mod misalignment;
@@ -84,6 +87,7 @@ pub mod tca;
 pub use error::{GeometryError, Result};
 pub use errors::{ErrorsConfig, ManufacturingErrors};
 pub use face_gear::{FaceFilletPoint, FaceFlankPoint, FaceGearDesign, FaceGearDrive, SectionPoint};
+pub use flank::Flank;
 pub use limits::DesignLimits;
 pub use modification::{FlankModification, ModificationConfig, ProfileRelief, ReliefShape};
 pub use modified_contact::{UnloadedContact, UnloadedTe};

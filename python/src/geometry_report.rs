@@ -2,7 +2,7 @@
 //! through the library calls `facegear geometry` makes (its report.json plus the per-position
 //! results), the surfaces as NumPy arrays instead of files.
 
-use ::geometry::{Design as GDesign, Misalignment, ToothSide, ToothSurface};
+use ::geometry::{Design as GDesign, Flank, Misalignment, ToothSide, ToothSurface};
 use numpy::{PyArray1, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -83,28 +83,28 @@ pub fn geometry<'py>(
                 .map_err(from_geometry)?;
             let path_points = 41;
             let drive = d
-                .tca(ToothSide::Left, positions, cycles, path_points)
+                .tca(Flank::Drive.face_gear_side(), positions, cycles, path_points)
                 .map_err(from_geometry)?;
             let coast = d
-                .tca(ToothSide::Right, positions, cycles, path_points)
+                .tca(Flank::Coast.face_gear_side(), positions, cycles, path_points)
                 .map_err(from_geometry)?;
             let mut standard = d.clone();
             standard.misalignment = Misalignment::default();
             let std_drive = standard
-                .tca(ToothSide::Left, positions, cycles, path_points)
+                .tca(Flank::Drive.face_gear_side(), positions, cycles, path_points)
                 .map_err(from_geometry)?;
             let drive_mod = d
-                .unloaded_te(ToothSide::Left, positions, cycles)
+                .unloaded_te(Flank::Drive.face_gear_side(), positions, cycles)
                 .map_err(from_geometry)?;
             let coast_mod = d
-                .unloaded_te(ToothSide::Right, positions, cycles)
+                .unloaded_te(Flank::Coast.face_gear_side(), positions, cycles)
                 .map_err(from_geometry)?;
             let report = json!({
                 "kind": "face_gear",
                 "config": name,
                 "frame": ::geometry::face_gear::FACE_GEAR_FRAME,
                 "units": "SI: metres, radians",
-                "drive_flank_note": "drive = left flanks, loaded by a pinion turning +phi1 about x_f; coast = right flanks",
+                "drive_flank_note": "drive = right flanks (y > 0 side of each tooth), closed by a pinion turning -phi1 about x_f: the flanks the FE loads (geometry::Flank); coast = left flanks",
                 "inner_radius_limit_m": limits.inner_radius_limit_m,
                 "outer_radius_limit_m": limits.outer_radius_limit_m,
                 "limits": limits,

@@ -7,8 +7,8 @@ use anyhow::{Context, Result};
 use clap::Args;
 use geometry::export::{write_stl_binary, write_surface_csv, write_vtk_structured_grid};
 use geometry::{
-    ContactPathSummary, ContactPoint, Design, DesignLimits, FaceGearDrive, FlankModification,
-    Misalignment, SpurPair, TcaResult, ToothSide, ToothSurface, UnloadedTe,
+    ContactPathSummary, ContactPoint, Design, DesignLimits, FaceGearDrive, Flank,
+    FlankModification, Misalignment, SpurPair, TcaResult, ToothSide, ToothSurface, UnloadedTe,
 };
 use nalgebra::{Point3, Vector3};
 use serde::Serialize;
@@ -257,22 +257,37 @@ fn run_face_gear(args: &GeometryArgs, positions: usize, d: &FaceGearDrive) -> Re
 
     let path_points = 41;
     let drive = d
-        .tca(ToothSide::Left, positions, args.cycles, path_points)
+        .tca(
+            Flank::Drive.face_gear_side(),
+            positions,
+            args.cycles,
+            path_points,
+        )
         .context("TCA of the drive flank")?;
     let coast = d
-        .tca(ToothSide::Right, positions, args.cycles, path_points)
+        .tca(
+            Flank::Coast.face_gear_side(),
+            positions,
+            args.cycles,
+            path_points,
+        )
         .context("TCA of the coast flank")?;
     let mut standard = d.clone();
     standard.misalignment = Misalignment::default();
     let std_drive = standard
-        .tca(ToothSide::Left, positions, args.cycles, path_points)
+        .tca(
+            Flank::Drive.face_gear_side(),
+            positions,
+            args.cycles,
+            path_points,
+        )
         .context("TCA of the standard (aligned) drive")?;
 
     let drive_modified = d
-        .unloaded_te(ToothSide::Left, positions, args.cycles)
+        .unloaded_te(Flank::Drive.face_gear_side(), positions, args.cycles)
         .context("unloaded TE of the modified drive flanks")?;
     let coast_modified = d
-        .unloaded_te(ToothSide::Right, positions, args.cycles)
+        .unloaded_te(Flank::Coast.face_gear_side(), positions, args.cycles)
         .context("unloaded TE of the modified coast flanks")?;
 
     write_tca_csv(
@@ -300,7 +315,7 @@ fn run_face_gear(args: &GeometryArgs, positions: usize, d: &FaceGearDrive) -> Re
         config: args.config.display().to_string(),
         frame: geometry::face_gear::FACE_GEAR_FRAME,
         units: "SI: metres, radians",
-        drive_flank_note: "drive = left flanks (y < 0 side of the face-gear tooth), loaded by a pinion turning +phi1 about x_f; coast = right flanks",
+        drive_flank_note: "drive = right flanks (y > 0 side of each tooth), closed by a pinion turning -phi1 about x_f: the flanks the FE loads (geometry::Flank); coast = left flanks",
         inner_radius_limit_m: limits.inner_radius_limit_m,
         outer_radius_limit_m: limits.outer_radius_limit_m,
         limits,
@@ -408,7 +423,9 @@ fn plot_contact_path(
     for i in 0..n {
         let r = r1 + (r2 - r1) * i as f64 / (n - 1) as f64;
         top.push((1e3 * r, 1e3 * d.top_land_z_m()));
-        if let Ok(p) = d.flank_point_at_radius(ToothSide::Left, r, d.shaper.tip_roll_rad()) {
+        if let Ok(p) =
+            d.flank_point_at_radius(Flank::Drive.face_gear_side(), r, d.shaper.tip_roll_rad())
+        {
             bottom.push((1e3 * r, 1e3 * p.point_m.z));
         }
     }

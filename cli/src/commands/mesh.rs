@@ -33,7 +33,7 @@ use fem::material::Material;
 use fem::mesh::face_gear::{face_gear_sector, mid_flank_load};
 use fem::mesh::spur::{pitch_line_load, spur_body, SpurBodyMesh};
 use fem::solve::{nodal_forces, FactorizedBody, Par};
-use geometry::{Design, SpurGearDesign, ToothSide};
+use geometry::{Design, Flank, SpurGearDesign, ToothSide};
 
 use crate::io::write_atomic;
 
@@ -251,7 +251,8 @@ pub fn run(args: MeshArgs) -> Result<()> {
         let sector = face_gear_sector(drive, &settings, 0).context("meshing the face gear")?;
         // The normal force of one tooth pair: F_n = T_p / r_bp (pinion torque over base radius).
         let force_n = torque_p_n_m / drive.pinion.base_radius_m();
-        let loads = mid_flank_load(&sector, drive, 0, ToothSide::Right, force_n)?;
+        let side = Flank::Drive.face_gear_side();
+        let loads = mid_flank_load(&sector, drive, 0, side, force_n)?;
         let fine = vec![1.0; sector.mesh.n_elements()];
         eprintln!(
             "face-gear sector: {} nodes, {} C3D8I elements, teeth {:?}, base at z = {:.3} mm held; load F_n = {:.1} N at mid-flank of tooth 0",
@@ -268,17 +269,17 @@ pub fn run(args: MeshArgs) -> Result<()> {
             loads,
             fine,
             force_n,
-            side: ToothSide::Right,
+            side,
         }
     } else {
         let (gear, material, torque_ratio) = pick_gear(&design, args.body)?;
         let torque_n_m = torque_p_n_m * torque_ratio;
         let body: SpurBodyMesh = spur_body(&gear, &settings, 0).context("meshing the body")?;
-        // The pinion (turning counter-clockwise) drives on its left flanks; the driven gear is
-        // loaded on its right flanks (geometry::spur's convention).
+        // The loaded flank of each member (`geometry::Flank`): the pinion's left flank drives
+        // the gear's left flank.
         let side = match args.body {
-            MeshBody::Pinion => ToothSide::Left,
-            _ => ToothSide::Right,
+            MeshBody::Pinion => Flank::Drive.spur_pinion_side(),
+            _ => Flank::Drive.spur_gear_side(),
         };
         let force_n = torque_n_m / gear.base_radius_m();
         let loads = pitch_line_load(&body, &gear, 0, side, force_n)?;
