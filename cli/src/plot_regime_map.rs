@@ -19,6 +19,40 @@ pub struct HeatCell {
     pub class: String,
 }
 
+/// A located bifurcation curve drawn over the map: a polyline through its points (one per map
+/// row where it was located), a marker at each.
+pub struct CurveOverlay {
+    /// The legend's name of its type (`period-doubling`, …).
+    pub kind: String,
+    /// (x, y) of its located points, in row order.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// The marker of a curve type: its index in the legend order (fold, period-doubling,
+/// neimark-sacker, grazing).
+fn curve_style(kind: &str) -> usize {
+    match kind {
+        "fold" => 0,
+        "period-doubling" => 1,
+        "neimark-sacker" => 2,
+        _ => 3,
+    }
+}
+
+fn draw_marker<DB: DrawingBackend, C: Copy, CT: plotters::coord::CoordTranslate<From = C>>(
+    area: &DrawingArea<DB, CT>,
+    at: C,
+    style: usize,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let s = ShapeStyle::from(&BLACK).stroke_width(2);
+    match style {
+        0 => area.draw(&TriangleMarker::new(at, 7, s)),
+        1 => area.draw(&Circle::new(at, 6, s)),
+        2 => area.draw(&plotters::element::Cross::new(at, 6, s)),
+        _ => area.draw(&(EmptyElement::at(at) + Rectangle::new([(-5, -5), (5, 5)], s))),
+    }
+}
+
 /// The colour of a class: the bifurcation diagram's colours (P1 green, P2 blue, other periods
 /// purple, quasi-periodic orange, chaos red, unresolved grey, failed or unconverged brown).
 pub fn class_colour(class: &str) -> RGBColor {
@@ -106,6 +140,7 @@ pub fn save_heat_map(
     (xs, ys): (&[f64], &[f64]),
     cells: &[HeatCell],
     legend: &[(String, RGBColor)],
+    curves: &[CurveOverlay],
 ) -> Result<[PathBuf; 2]> {
     register_font();
     let png = PathBuf::from(format!("{}.png", stem.display()));
@@ -114,7 +149,7 @@ pub fn save_heat_map(
     let tmp_png = crate::io::temp_sibling(&png);
     let drawn = (|| {
         let root = BitMapBackend::new(&tmp_png, size).into_drawing_area();
-        draw(&root, title, (x_label, y_label), (xs, ys), cells, legend)
+        draw(&root, title, (x_label, y_label), (xs, ys), cells, legend, curves)
             .map_err(|e| anyhow!("drawing {}: {e}", png.display()))?;
         root.present()
             .map_err(|e| anyhow!("writing {}: {e:?}", png.display()))?;
@@ -129,7 +164,7 @@ pub fn save_heat_map(
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
-        draw(&root, title, (x_label, y_label), (xs, ys), cells, legend)
+        draw(&root, title, (x_label, y_label), (xs, ys), cells, legend, curves)
             .map_err(|e| anyhow!("drawing {}: {e}", svg.display()))?;
         root.present()
             .map_err(|e| anyhow!("rendering {}: {e:?}", svg.display()))?;
@@ -145,6 +180,7 @@ fn draw<DB: DrawingBackend>(
     (xs, ys): (&[f64], &[f64]),
     cells: &[HeatCell],
     legend: &[(String, RGBColor)],
+    curves: &[CurveOverlay],
 ) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{e:?}");
     root.fill(&WHITE).map_err(err)?;
@@ -200,6 +236,31 @@ fn draw<DB: DrawingBackend>(
         .axis_desc_style(("sans-serif", 16))
         .draw()
         .map_err(err)?;
+    for c in curves {
+        chart
+            .draw_series(LineSeries::new(
+                c.points.iter().copied(),
+                ShapeStyle::from(&BLACK).stroke_width(2),
+            ))
+            .map_err(err)?;
+        for &p in &c.points {
+            draw_marker(chart.plotting_area(), p, curve_style(&c.kind)).map_err(err)?;
+        }
+    }
+    let mut kinds: Vec<&str> = curves.iter().map(|c| c.kind.as_str()).collect();
+    kinds.sort_by_key(|k| curve_style(k));
+    kinds.dedup();
+    for (k, kind) in kinds.iter().enumerate() {
+        let y = 60 + 26 * (legend.len() + 1 + k) as i32;
+        draw_marker(&legend_area, (19, y + 8), curve_style(kind)).map_err(err)?;
+        legend_area
+            .draw(&Text::new(
+                kind.to_string(),
+                (36, y + 1),
+                ("sans-serif", 14).into_font(),
+            ))
+            .map_err(err)?;
+    }
     for (k, (class, colour)) in legend.iter().enumerate() {
         let y = 60 + 26 * k as i32;
         legend_area

@@ -14,7 +14,9 @@ use anyhow::{bail, Context, Result};
 use dynamics::{MapCell, Motion};
 
 use crate::commands::regime_map::{axis_label, MapRecord};
-use crate::plot_regime_map::{bin_label, binned_legend, class_legend, save_heat_map, HeatCell};
+use crate::plot_regime_map::{
+    bin_label, binned_legend, class_legend, save_heat_map, CurveOverlay, HeatCell,
+};
 
 /// The record of a map folder.
 pub const MAP: &str = "map.json";
@@ -200,7 +202,12 @@ fn parse_row(
 ///
 /// # Errors
 /// A file or drawing error.
-pub fn write_cells(dir: &Path, record: &MapRecord, cells: &BTreeMap<usize, MapCell>) -> Result<()> {
+pub fn write_cells(
+    dir: &Path,
+    record: &MapRecord,
+    cells: &BTreeMap<usize, MapCell>,
+    curves: Option<&dynamics::BifurcationCurves>,
+) -> Result<()> {
     let mut text = header(record);
     for c in cells.values() {
         text.push_str(&row_line(c));
@@ -229,6 +236,7 @@ pub fn write_cells(dir: &Path, record: &MapRecord, cells: &BTreeMap<usize, MapCe
         xs.len() * ys.len()
     );
     let labels = (axis_label(&record.x_param), axis_label(&record.y_param));
+    let overlay = curves.map(overlay_of).unwrap_or_default();
     save_heat_map(
         &dir.join("regime_map"),
         &title,
@@ -236,6 +244,7 @@ pub fn write_cells(dir: &Path, record: &MapRecord, cells: &BTreeMap<usize, MapCe
         (&xs, &ys),
         &heat,
         &class_legend(&heat),
+        &overlay,
     )?;
     // The dynamic factor K_v = max mesh force / static mesh force of each cell, binned.
     let edges = DYNAMIC_FACTOR_BINS;
@@ -260,8 +269,23 @@ pub fn write_cells(dir: &Path, record: &MapRecord, cells: &BTreeMap<usize, MapCe
         (&xs, &ys),
         &kv,
         &legend,
+        &overlay,
     )?;
     Ok(())
+}
+
+/// The curves of [`dynamics::bifurcation_curves`] as polylines over the map.
+fn overlay_of(curves: &dynamics::BifurcationCurves) -> Vec<CurveOverlay> {
+    (0..curves.curve_count())
+        .filter_map(|id| {
+            let pts: Vec<_> = curves.points.iter().filter(|p| p.curve == id).collect();
+            let first = pts.first()?;
+            Some(CurveOverlay {
+                kind: first.kind.name().to_string(),
+                points: pts.iter().map(|p| (p.x, p.y)).collect(),
+            })
+        })
+        .collect()
 }
 
 /// The bin edges of the dynamic-factor map.
@@ -425,7 +449,7 @@ pub fn merge(
     rec.shard = None;
     claim(out, &rec, false, force)?;
     crate::io::write_json_atomic(&out.join(MAP), &rec)?;
-    write_cells(out, &rec, &all)?;
+    write_cells(out, &rec, &all, None)?;
     if !missing.is_empty() {
         eprintln!(
             "warning: --allow-partial: {} of {} cells are in none of the shards",

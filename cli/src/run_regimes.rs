@@ -59,6 +59,7 @@ pub fn run_regime_stage(stage: &RegimeStage<'_>) -> Result<Vec<Section>> {
             shard: None,
             resume: false,
             force: true,
+            curves: false,
             integration: stage.integration.clone(),
             out: dir.clone(),
         })
@@ -92,6 +93,7 @@ pub fn run_regime_stage(stage: &RegimeStage<'_>) -> Result<Vec<Section>> {
                 shard: None,
                 resume: false,
                 force: true,
+                curves: false,
                 integration: stage.integration.clone(),
                 out: dir.clone(),
             })

@@ -85,6 +85,7 @@
 mod arclength_steps;
 pub mod attractors;
 pub mod bifurcation;
+pub mod bifurcation_curves;
 pub mod branch_switching;
 pub mod cancel;
 pub mod classify;
@@ -118,6 +119,9 @@ pub mod variational;
 pub mod zero_one_test;
 
 pub use attractors::StartKind;
+pub use bifurcation_curves::{
+    bifurcation_curves, curves_csv, BifurcationCurves, CurvePoint, CurveRow, CurveRowInput,
+};
 pub use bifurcation::{run_sweep, run_sweep_cancellable, Shard, SweepPoint, SweepSpec};
 pub use cancel::Cancel;
 pub use classify::{classify, Classification, ClassifySettings, Evidence, Motion};

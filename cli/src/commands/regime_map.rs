@@ -76,12 +76,20 @@ pub struct RegimeMapArgs {
     /// refused).
     #[arg(long)]
     pub force: bool,
+    /// After the cells, locate the bifurcation curves (fold, period doubling, Neimark–Sacker,
+    /// grazing) by continuing the periodic branch in x at every y of the map, write
+    /// `bifurcation_curves.csv` and draw them over the maps (a whole map only, not a shard).
+    #[arg(long, conflicts_with = "shard")]
+    pub curves: bool,
     #[command(flatten)]
     pub integration: IntegrationArgs,
     /// Output folder.
     #[arg(long)]
     pub out: PathBuf,
 }
+
+/// The file of the located bifurcation curves (`--curves`).
+pub const CURVES_CSV: &str = "bifurcation_curves.csv";
 
 /// A table of a float axis, as `map.json` records it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -338,7 +346,7 @@ pub fn run(args: RegimeMapArgs) -> Result<()> {
     let _lock = crate::out_dir::OutDirLock::acquire(dir)?;
     let kept = crate::regime_map_store::claim(dir, &record, args.resume, args.force)?;
     crate::io::write_json_atomic(&dir.join(MAP), &record)?;
-    write_cells(dir, &record, &kept)?;
+    write_cells(dir, &record, &kept, None)?;
     let done: BTreeSet<usize> = kept.keys().copied().collect();
     let file = OpenOptions::new()
         .append(true)
@@ -384,7 +392,18 @@ pub fn run(args: RegimeMapArgs) -> Result<()> {
     }
     drop(file);
     let (cells, _) = read_cells(dir, &record)?;
-    write_cells(dir, &record, &cells)?;
+    let curves = if args.curves {
+        let c = map_curves(&record, &params, single.as_ref(), &tables)?;
+        let (xc, yc) = record.columns();
+        crate::io::write_atomic(
+            &dir.join(CURVES_CSV),
+            dynamics::curves_csv(&c, &xc, &yc).as_bytes(),
+        )?;
+        Some(c)
+    } else {
+        None
+    };
+    write_cells(dir, &record, &cells, curves.as_ref())?;
     let mut counts: BTreeMap<String, usize> = BTreeMap::new();
     for c in cells.values() {
         *counts.entry(c.motion.to_string()).or_default() += 1;
@@ -401,6 +420,77 @@ pub fn run(args: RegimeMapArgs) -> Result<()> {
         dir.display()
     );
     Ok(())
+}
+
+/// The bifurcation curves of the map's plane: the branch continued in x at every y row
+/// (`dynamics::bifurcation_curves`), with the continuation's default settings; a row whose
+/// continuation fails is named on stderr and in the CSV.
+fn map_curves(
+    record: &MapRecord,
+    params: &dynamics::DynamicsParams,
+    single: Option<&(PathBuf, StiffnessTable, dynamics::DynamicsParams)>,
+    tables: &[FloatTable],
+) -> Result<dynamics::BifurcationCurves> {
+    let x_param = ModelParam::from_name(&record.x_param).context("x parameter")?;
+    let (_, ys) = record.grid()?;
+    let sources: Vec<String> = tables.iter().map(|t| t.path.display().to_string()).collect();
+    let row_params: Vec<dynamics::DynamicsParams> = match single {
+        Some(_) => {
+            let y_param = ModelParam::from_name(&record.y_param).context("y parameter")?;
+            ys.iter()
+                .map(|&y| y_param.apply(params, y, "--y-from/--y-to"))
+                .collect::<std::result::Result<_, _>>()?
+        }
+        None => tables.iter().map(|t| t.params.clone()).collect(),
+    };
+    let single_source = single.map(|s| s.0.display().to_string());
+    let rows: Vec<dynamics::CurveRowInput<'_>> = ys
+        .iter()
+        .enumerate()
+        .map(|(j, &y)| match (single, &single_source) {
+            (Some(s), Some(src)) => dynamics::CurveRowInput {
+                y,
+                params: &row_params[j],
+                table: &s.1,
+                source: src.as_str(),
+            },
+            _ => dynamics::CurveRowInput {
+                y,
+                params: &row_params[j],
+                table: &tables[j].table,
+                source: sources[j].as_str(),
+            },
+        })
+        .collect();
+    let started = std::time::Instant::now();
+    eprintln!(
+        "bifurcation curves: continuing the branch in {} at {} rows …",
+        record.x_param,
+        rows.len()
+    );
+    let curves = dynamics::bifurcation_curves(
+        x_param,
+        record.x.from,
+        record.x.to,
+        None,
+        &rows,
+        &dynamics::ContinuationSettings::default(),
+    )?;
+    for r in curves.rows.iter().filter(|r| r.error.is_some()) {
+        eprintln!(
+            "warning: bifurcation curves: row {} = {}: continuation failed: {}",
+            record.y_param,
+            r.y,
+            r.error.as_deref().unwrap_or_default()
+        );
+    }
+    eprintln!(
+        "bifurcation curves: {} located points on {} curves in {:.1} s",
+        curves.points.len(),
+        curves.curve_count(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(curves)
 }
 
 /// Whether a folder holds a regime map.
