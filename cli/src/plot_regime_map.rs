@@ -149,8 +149,16 @@ pub fn save_heat_map(
     let tmp_png = crate::io::temp_sibling(&png);
     let drawn = (|| {
         let root = BitMapBackend::new(&tmp_png, size).into_drawing_area();
-        draw(&root, title, (x_label, y_label), (xs, ys), cells, legend, curves)
-            .map_err(|e| anyhow!("drawing {}: {e}", png.display()))?;
+        draw(
+            &root,
+            title,
+            (x_label, y_label),
+            (xs, ys),
+            cells,
+            legend,
+            curves,
+        )
+        .map_err(|e| anyhow!("drawing {}: {e}", png.display()))?;
         root.present()
             .map_err(|e| anyhow!("writing {}: {e:?}", png.display()))?;
         drop(root);
@@ -164,8 +172,16 @@ pub fn save_heat_map(
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
-        draw(&root, title, (x_label, y_label), (xs, ys), cells, legend, curves)
-            .map_err(|e| anyhow!("drawing {}: {e}", svg.display()))?;
+        draw(
+            &root,
+            title,
+            (x_label, y_label),
+            (xs, ys),
+            cells,
+            legend,
+            curves,
+        )
+        .map_err(|e| anyhow!("drawing {}: {e}", svg.display()))?;
         root.present()
             .map_err(|e| anyhow!("rendering {}: {e:?}", svg.display()))?;
     }

@@ -316,3 +316,67 @@ fn a_float_axis_from_the_tables_and_the_refusals() {
     let e = refused(&map(&sweep, &[]));
     assert!(e.contains("holds a bifurcation sweep"), "{e}");
 }
+
+/// `--curves` on a whole map: the located points of `bifurcation_curves.csv` each lie inside
+/// the x interval on a y row of the map and carry their type; on the row e_a = 24 µm the P1
+/// branch period-doubles between 7700 and 8000 rpm (the PD lies at 7800 rpm for e_a* =
+/// 24.38 µm and at 7744.8 rpm for 24.02 µm, `dynamics/tests/bifurcation_curves.rs`: it moves
+/// down in speed as e_a falls, so 24 µm puts it just below 7744.8); with `--shard` the flag is
+/// refused.
+#[test]
+fn curves_are_located_points_on_the_map_rows() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let m = tmp.path().join("curves");
+    let mut a = map(&m, &["--curves"]);
+    // Speeds 7600–8000 at two static-TE amplitudes, where the P1 branch period-doubles.
+    for (flag, v) in [
+        ("--x-from", "7600"),
+        ("--x-to", "8000"),
+        ("--x-steps", "5"),
+        ("--y-from", "2.2e-5"),
+        ("--y-to", "2.4e-5"),
+    ] {
+        let i = a.iter().position(|x| x == flag).expect(flag);
+        a[i + 1] = v.into();
+    }
+    let i = a.iter().position(|x| x == "mesh-damping-ratio").expect("y");
+    a[i] = "static-te-amplitude-m".into();
+    ok(&a);
+    let text = read(&m.join("bifurcation_curves.csv"));
+    let header = text.lines().find(|l| !l.starts_with('#')).expect("header");
+    assert_eq!(
+        header,
+        "curve,kind,test,period_mesh_cycles,speed_rpm,static_te_amplitude_m,bracket_x,max_abs_multiplier"
+    );
+    let points: Vec<Vec<String>> = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    assert!(!points.is_empty(), "{text}");
+    let num = |t: &str| t.parse::<f64>().unwrap_or_else(|e| panic!("`{t}`: {e}"));
+    for p in &points {
+        let (x, y) = (num(&p[4]), num(&p[5]));
+        assert!((7600.0..=8000.0).contains(&x), "{p:?}");
+        assert!(y == 2.2e-5 || y == 2.4e-5, "{p:?}");
+        assert!(
+            ["fold", "period-doubling", "neimark-sacker", "grazing"].contains(&p[1].as_str()),
+            "{p:?}"
+        );
+    }
+    let pd = points
+        .iter()
+        .find(|p| p[1] == "period-doubling" && num(&p[5]) == 2.4e-5)
+        .expect("a period doubling on the row e_a = 24 µm");
+    eprintln!("PD at {} rpm, e_a = {} m", pd[4], pd[5]);
+    let x = num(&pd[4]);
+    assert!(x > 7700.0 && x < 7744.8, "PD at {x} rpm");
+    assert!(m.join("regime_map.png").exists());
+    // clap refuses the pair (a usage error, exit code 2) before any work.
+    let o = run(&map(&tmp.path().join("s"), &["--curves", "--shard", "0/2"]));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("--curves") && e.contains("--shard"), "{e}");
+    assert!(!tmp.path().join("s").exists());
+}

@@ -44,6 +44,10 @@ pub struct CurveRowInput<'a> {
     pub table: &'a StiffnessTable,
     /// The table's name, for errors.
     pub source: &'a str,
+    /// Where the row's orbit is shot: `None` at x_from (continued to x_to); `Some(x*)` inside
+    /// the interval (e.g. a cell the map labels P1), continued from x* down to x_from and up to
+    /// x_to.
+    pub start_x: Option<f64>,
 }
 
 /// A located bifurcation point of one row, on a curve.
@@ -97,10 +101,11 @@ impl BifurcationCurves {
 }
 
 /// The largest |Δx| between linked points of consecutive rows, as a fraction of the x range.
-pub const LINK_FRACTION: f64 = 0.2;
+pub const LINK_FRACTION: f64 = 0.1;
 
 /// Continues the branch in `x_param` over [x_from, x_to] at every row (rows in parallel; the
-/// orbit of `period` mesh cycles shot at x_from, the period read from the motion when `None`) and
+/// orbit of `period` mesh cycles shot at the row's start, x_from unless it says otherwise, the
+/// period read from the motion when `None`) and
 /// links the located points into curves (module doc). `settings` are those of
 /// [`continue_branches`] (`max_branches` > 1 also traces the 2n-branches born at period
 /// doublings, whose points carry their period).
@@ -144,53 +149,61 @@ pub fn bifurcation_curves(
             "two different finite values",
         ));
     }
-    let spec = ContinuationSpec {
-        param: x_param,
-        from: x_from,
-        to: x_to,
-        period,
-    };
     type RowPoints = Vec<(BifurcationKind, &'static str, usize, f64, f64, f64)>;
+    let solve_row = |r: &CurveRowInput<'_>| -> Result<(usize, RowPoints)> {
+        let legs: Vec<(f64, f64)> = match r.start_x {
+            None => vec![(x_from, x_to)],
+            Some(x) if x == x_from || x == x_to => {
+                vec![(x, if x == x_from { x_to } else { x_from })]
+            }
+            Some(x) => vec![(x, x_from), (x, x_to)],
+        };
+        let mut pts: RowPoints = Vec::new();
+        let mut n = 0;
+        for (from, to) in legs {
+            let spec = ContinuationSpec {
+                param: x_param,
+                from,
+                to,
+                period,
+            };
+            let branches = continue_branches(r.params, r.table, r.source, &spec, settings)?;
+            n += branches.iter().map(|b| b.points.len()).sum::<usize>();
+            pts.extend(branches.iter().flat_map(|b| {
+                b.bifurcations.iter().map(move |e| {
+                    (
+                        e.kind,
+                        e.detail,
+                        b.period_mesh_cycles,
+                        e.param_value,
+                        e.bracket,
+                        e.point.max_abs_multiplier,
+                    )
+                })
+            }));
+        }
+        pts.sort_by(|a, b| a.3.total_cmp(&b.3));
+        Ok((n, pts))
+    };
     let solved: Vec<(CurveRow, RowPoints)> = rows
         .par_iter()
-        .map(|r| {
-            match continue_branches(r.params, r.table, r.source, &spec, settings) {
-                Ok(branches) => {
-                    let mut pts: RowPoints = branches
-                        .iter()
-                        .flat_map(|b| {
-                            b.bifurcations.iter().map(move |e| {
-                                (
-                                    e.kind,
-                                    e.detail,
-                                    b.period_mesh_cycles,
-                                    e.param_value,
-                                    e.bracket,
-                                    e.point.max_abs_multiplier,
-                                )
-                            })
-                        })
-                        .collect();
-                    pts.sort_by(|a, b| a.3.total_cmp(&b.3));
-                    let n = branches.iter().map(|b| b.points.len()).sum();
-                    (
-                        CurveRow {
-                            y: r.y,
-                            branch_points: n,
-                            error: None,
-                        },
-                        pts,
-                    )
-                }
-                Err(e) => (
-                    CurveRow {
-                        y: r.y,
-                        branch_points: 0,
-                        error: Some(e.to_string()),
-                    },
-                    Vec::new(),
-                ),
-            }
+        .map(|r| match solve_row(r) {
+            Ok((n, pts)) => (
+                CurveRow {
+                    y: r.y,
+                    branch_points: n,
+                    error: None,
+                },
+                pts,
+            ),
+            Err(e) => (
+                CurveRow {
+                    y: r.y,
+                    branch_points: 0,
+                    error: Some(e.to_string()),
+                },
+                Vec::new(),
+            ),
         })
         .collect();
     let link = LINK_FRACTION * (x_to - x_from).abs();

@@ -119,10 +119,10 @@ pub mod variational;
 pub mod zero_one_test;
 
 pub use attractors::StartKind;
+pub use bifurcation::{run_sweep, run_sweep_cancellable, Shard, SweepPoint, SweepSpec};
 pub use bifurcation_curves::{
     bifurcation_curves, curves_csv, BifurcationCurves, CurvePoint, CurveRow, CurveRowInput,
 };
-pub use bifurcation::{run_sweep, run_sweep_cancellable, Shard, SweepPoint, SweepSpec};
 pub use cancel::Cancel;
 pub use classify::{classify, Classification, ClassifySettings, Evidence, Motion};
 pub use continuation::{

@@ -7,8 +7,8 @@
 use std::path::Path;
 
 use dynamics::{
-    bifurcation_curves, continue_branches, BifurcationKind, ContinuationSettings,
-    ContinuationSpec, CurveRowInput, DynamicsParams, ModelParam, StiffnessTable,
+    bifurcation_curves, continue_branches, BifurcationKind, ContinuationSettings, ContinuationSpec,
+    CurveRowInput, DynamicsParams, ModelParam, StiffnessTable,
 };
 
 const TABLE: &str = "../examples/seed-helicopter-stiffness-synthetic.csv";
@@ -64,14 +64,28 @@ fn the_period_doubling_curve_in_speed_passes_through_the_point_located_in_amplit
             params: p,
             table: &table,
             source: TABLE,
+            start_x: None,
         })
         .collect();
-    let curves = bifurcation_curves(ModelParam::SpeedRpm, 7500.0, 8100.0, Some(1), &rows, &settings)
-        .expect("curves");
+    let curves = bifurcation_curves(
+        ModelParam::SpeedRpm,
+        7500.0,
+        8100.0,
+        Some(1),
+        &rows,
+        &settings,
+    )
+    .expect("curves");
     for p in &curves.points {
         eprintln!(
             "curve {} {} ({}) P{}: {:.4} rpm at e_a = {:e} m (bracket {:.1e} rpm)",
-            p.curve, p.kind.name(), p.detail, p.period_mesh_cycles, p.x, p.y, p.bracket_x
+            p.curve,
+            p.kind.name(),
+            p.detail,
+            p.period_mesh_cycles,
+            p.x,
+            p.y,
+            p.bracket_x
         );
     }
     for r in &curves.rows {
@@ -83,7 +97,11 @@ fn the_period_doubling_curve_in_speed_passes_through_the_point_located_in_amplit
         .filter(|p| p.kind == BifurcationKind::PeriodDoubling && p.period_mesh_cycles == 1)
         .collect();
     let at_star: Vec<_> = pd_points.iter().filter(|p| p.y == ea).collect();
-    assert_eq!(at_star.len(), 1, "one P1 period doubling at e_a*: {at_star:?}");
+    assert_eq!(
+        at_star.len(),
+        1,
+        "one P1 period doubling at e_a*: {at_star:?}"
+    );
     let x = at_star[0].x;
     assert!((x - 7800.0).abs() <= 0.01, "PD at {x} rpm, e_a* = {ea:e} m");
     // The PD points of the three rows on one curve.

@@ -393,12 +393,14 @@ pub fn run(args: RegimeMapArgs) -> Result<()> {
     drop(file);
     let (cells, _) = read_cells(dir, &record)?;
     let curves = if args.curves {
-        let c = map_curves(&record, &params, single.as_ref(), &tables)?;
+        let (c, without_p1) = map_curves(&record, &cells, &params, single.as_ref(), &tables)?;
         let (xc, yc) = record.columns();
-        crate::io::write_atomic(
-            &dir.join(CURVES_CSV),
-            dynamics::curves_csv(&c, &xc, &yc).as_bytes(),
-        )?;
+        let mut text = dynamics::curves_csv(&c, &xc, &yc);
+        for y in without_p1 {
+            text +=
+                &format!("# row {yc} = {y}: no cell labelled P1 to start the continuation from\n");
+        }
+        crate::io::write_atomic(&dir.join(CURVES_CSV), text.as_bytes())?;
         Some(c)
     } else {
         None
@@ -422,18 +424,23 @@ pub fn run(args: RegimeMapArgs) -> Result<()> {
     Ok(())
 }
 
-/// The bifurcation curves of the map's plane: the branch continued in x at every y row
-/// (`dynamics::bifurcation_curves`), with the continuation's default settings; a row whose
-/// continuation fails is named on stderr and in the CSV.
+/// The bifurcation curves of the map's plane: at every y row with a cell labelled P1, the P1
+/// orbit shot at the first such cell and continued in x both ways
+/// (`dynamics::bifurcation_curves`, the continuation's default settings). A row without a P1
+/// cell, or whose continuation fails, is named on stderr and in the CSV.
 fn map_curves(
     record: &MapRecord,
+    cells: &BTreeMap<usize, MapCell>,
     params: &dynamics::DynamicsParams,
     single: Option<&(PathBuf, StiffnessTable, dynamics::DynamicsParams)>,
     tables: &[FloatTable],
-) -> Result<dynamics::BifurcationCurves> {
+) -> Result<(dynamics::BifurcationCurves, Vec<f64>)> {
     let x_param = ModelParam::from_name(&record.x_param).context("x parameter")?;
-    let (_, ys) = record.grid()?;
-    let sources: Vec<String> = tables.iter().map(|t| t.path.display().to_string()).collect();
+    let (xs, ys) = record.grid()?;
+    let sources: Vec<String> = tables
+        .iter()
+        .map(|t| t.path.display().to_string())
+        .collect();
     let row_params: Vec<dynamics::DynamicsParams> = match single {
         Some(_) => {
             let y_param = ModelParam::from_name(&record.y_param).context("y parameter")?;
@@ -444,24 +451,42 @@ fn map_curves(
         None => tables.iter().map(|t| t.params.clone()).collect(),
     };
     let single_source = single.map(|s| s.0.display().to_string());
-    let rows: Vec<dynamics::CurveRowInput<'_>> = ys
-        .iter()
-        .enumerate()
-        .map(|(j, &y)| match (single, &single_source) {
-            (Some(s), Some(src)) => dynamics::CurveRowInput {
-                y,
-                params: &row_params[j],
-                table: &s.1,
-                source: src.as_str(),
-            },
-            _ => dynamics::CurveRowInput {
-                y,
-                params: &row_params[j],
-                table: &tables[j].table,
-                source: sources[j].as_str(),
-            },
-        })
-        .collect();
+    let mut without_p1 = Vec::new();
+    let mut rows: Vec<dynamics::CurveRowInput<'_>> = Vec::new();
+    for (j, &y) in ys.iter().enumerate() {
+        let start = (0..xs.len())
+            .filter_map(|i| cells.get(&(j * xs.len() + i)))
+            .find(|c| c.motion.to_string() == "P1")
+            .map(|c| c.x);
+        let Some(start_x) = start else {
+            without_p1.push(y);
+            continue;
+        };
+        let (table, source) = match (single, &single_source) {
+            (Some(s), Some(src)) => (&s.1, src.as_str()),
+            _ => (&tables[j].table, sources[j].as_str()),
+        };
+        rows.push(dynamics::CurveRowInput {
+            y,
+            params: &row_params[j],
+            table,
+            source,
+            start_x: Some(start_x),
+        });
+    }
+    for y in &without_p1 {
+        eprintln!(
+            "warning: bifurcation curves: row {} = {y}: no cell labelled P1 to start the continuation from",
+            record.y_param
+        );
+    }
+    if rows.len() < 2 {
+        bail!(
+            "--curves: {} of the map's {} rows have a cell labelled P1 to start from; the curves need two",
+            rows.len(),
+            ys.len()
+        );
+    }
     let started = std::time::Instant::now();
     eprintln!(
         "bifurcation curves: continuing the branch in {} at {} rows …",
@@ -472,7 +497,7 @@ fn map_curves(
         x_param,
         record.x.from,
         record.x.to,
-        None,
+        Some(1),
         &rows,
         &dynamics::ContinuationSettings::default(),
     )?;
@@ -490,7 +515,7 @@ fn map_curves(
         curves.curve_count(),
         started.elapsed().as_secs_f64()
     );
-    Ok(curves)
+    Ok((curves, without_p1))
 }
 
 /// Whether a folder holds a regime map.
