@@ -1,6 +1,11 @@
 //! The spur validation case by FE contact: `cargo run --release -p facegear-fem --example
 //! spur_stiffness -- [config] [refine] [group_roll] [group_z] [positions] [profile_points]
-//! [axial_points] [raw]` (`raw`: no near-field correction).
+//! [axial_points] [raw|near] [keep-face]` (`raw`: no near-field correction; `keep-face`: the
+//! refinement leaves `face_width_elements` as the config has it, an in-plane refinement).
+//!
+//! `refine` multiplies every element count and keeps the flank compliance's patch grid (that
+//! of the unrefined mesh, or the config's `contact_profile_patches`, `contact_face_patches`);
+//! `group_roll`, `group_z` group that grid's patches further (1 1: as they are).
 
 use fem::mesh::settings::MeshSettings;
 use fem::stiffness_table::{cycle_table, spur_fe_compliance, spur_mesh_cycle, MeshCycleSettings};
@@ -33,7 +38,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let Design::Spur(pair) = Design::from_toml_str(&text, path)? else {
         return Err("not a spur pair".into());
     };
-    let mesh = MeshSettings::from_toml_str(&text)?.refined(refine);
+    let base = MeshSettings::from_toml_str(&text)?;
+    let mut mesh = base.refined(refine);
+    if args.get(9).is_some_and(|s| s == "keep-face") {
+        mesh.face_width_elements = base.face_width_elements;
+    }
     let t0 = Instant::now();
     let (pc, gc, stats) = spur_fe_compliance(&pair, &mesh, [gr, gz])?;
     let t1 = Instant::now();

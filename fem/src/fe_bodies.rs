@@ -154,6 +154,9 @@ fn spur_body_with_grid(
     let fb = factorize_held(&info.mesh, material, "hub")?;
     let half = (mesh.fine_teeth as i32 - 1) / 2;
     let teeth: Vec<i32> = (centre - half..=centre + half).collect();
+    // `group` facets of the settings' patches (MeshSettings::contact_patch_group).
+    let per_patch = mesh.contact_patch_group()?;
+    let group = [group[0] * per_patch[0], group[1] * per_patch[1]];
     let (fc, grid_loads) = spur_flank_compliance_with_loads(g, &fb, &info, side, &teeth, group)?;
     let flank_facets = flank_facets(&fb, side, &teeth, g.teeth)?;
     let element_tooth = info.element_tooth.clone();

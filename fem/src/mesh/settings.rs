@@ -19,6 +19,8 @@
 //! face_sector_teeth = 5         # face gear: teeth of the sector (its base held)
 //! face_radial_elements = 10     # face gear: elements from the inner to the outer radius
 //! face_rim_depth_modules = 2.5  # face gear: rim depth below the root, in modules
+//! contact_profile_patches = 0   # spur flank compliance patches along the profile (0: per element)
+//! contact_face_patches = 0      # and across the face width; each divides its element count
 //! ```
 //! The defaults are the coarsest mesh we use: on the spur validation case (m = 4 mm, z = 25/40,
 //! b = 20 mm, whole bodies) 68 445 + 100 035 dofs, mean mesh stiffness against refinement
@@ -94,6 +96,10 @@ pub struct MeshSettings {
     pub face_radial_elements: usize,
     /// face gear: depth of the rim below the root over the module (dimensionless)
     pub face_rim_depth_modules: f64,
+    /// spur flank compliance grid: coarse patches along the profile (0: one per flank element)
+    pub contact_profile_patches: usize,
+    /// spur flank compliance grid: coarse patches across the face width (0: one per element)
+    pub contact_face_patches: usize,
 }
 
 impl Default for MeshSettings {
@@ -116,6 +122,8 @@ impl Default for MeshSettings {
             face_sector_teeth: 5,
             face_radial_elements: 10,
             face_rim_depth_modules: 2.5,
+            contact_profile_patches: 0,
+            contact_face_patches: 0,
         }
     }
 }
@@ -129,7 +137,7 @@ struct FemOfFile {
 impl MeshSettings {
     /// Every key, in the order of the fields (checked against a serialized default in the
     /// tests of [`crate::params`]).
-    pub const KEYS: [&'static str; 17] = [
+    pub const KEYS: [&'static str; 19] = [
         "model",
         "sector_teeth",
         "bore_radius_ratio",
@@ -147,6 +155,8 @@ impl MeshSettings {
         "face_sector_teeth",
         "face_radial_elements",
         "face_rim_depth_modules",
+        "contact_profile_patches",
+        "contact_face_patches",
     ];
 
     /// Reads the `[fem]` section of a config (TOML text) through
@@ -166,8 +176,12 @@ impl MeshSettings {
     }
 
     /// Every count times `factor`, rounded, at least 1 (a refinement study: factor 2 halves the
-    /// element size everywhere).
+    /// element size everywhere). The spur flank compliance grid keeps its physical size: a
+    /// grid of one patch per facet (`0`) becomes the unrefined mesh's patch counts, so that the
+    /// FE is refined under the same coarse patches (a patch of one facet is a load the FE does
+    /// not resolve, and refining it with the mesh keeps that error; README, mesh convergence).
     pub fn refined(&self, factor: f64) -> Self {
+        let keep = |patches: usize, elements: usize| if patches == 0 { elements } else { patches };
         let f = |n: usize| ((n as f64 * factor).round() as usize).max(1);
         Self {
             face_width_elements: f(self.face_width_elements),
@@ -179,8 +193,46 @@ impl MeshSettings {
             lower_fillet_elements: f(self.lower_fillet_elements),
             root_land_elements: f(self.root_land_elements),
             rim_grading: self.rim_grading.powf(1.0 / factor),
+            contact_profile_patches: keep(self.contact_profile_patches, self.flank_elements),
+            contact_face_patches: keep(self.contact_face_patches, self.face_width_elements),
             ..*self
         }
+    }
+
+    /// Flank facets per coarse patch of the spur flank compliance grid, [along the profile,
+    /// across the face width]: `flank_elements / contact_profile_patches` and
+    /// `face_width_elements / contact_face_patches` (1 for a count of 0).
+    ///
+    /// # Errors
+    /// [`FemError::InvalidSetting`] when a patch count does not divide its element count (a
+    /// patch is a whole number of facets).
+    pub fn contact_patch_group(&self) -> Result<[usize; 2], FemError> {
+        let group = |key: &'static str, patches: usize, elements: usize| {
+            if patches == 0 {
+                Ok(1)
+            } else if elements % patches == 0 {
+                Ok(elements / patches)
+            } else {
+                Err(FemError::InvalidSetting {
+                    key,
+                    value: patches as f64,
+                    valid: "0 (one patch per element) or a divisor of the element count \
+                            (flank_elements, face_width_elements): a patch is whole facets",
+                })
+            }
+        };
+        Ok([
+            group(
+                "fem.contact_profile_patches",
+                self.contact_profile_patches,
+                self.flank_elements,
+            )?,
+            group(
+                "fem.contact_face_patches",
+                self.contact_face_patches,
+                self.face_width_elements,
+            )?,
+        ])
     }
 
     /// Checks every range.
@@ -214,6 +266,13 @@ impl MeshSettings {
         count("fem.root_land_elements", self.root_land_elements, 1)?;
         count("fem.face_sector_teeth", self.face_sector_teeth, 1)?;
         count("fem.face_radial_elements", self.face_radial_elements, 1)?;
+        count(
+            "fem.contact_profile_patches",
+            self.contact_profile_patches,
+            0,
+        )?;
+        count("fem.contact_face_patches", self.contact_face_patches, 0)?;
+        self.contact_patch_group()?;
         let real = |key: &'static str, v: f64, lo: f64, hi: f64, valid: &'static str| {
             if v.is_finite() && v >= lo && v <= hi {
                 Ok(())
@@ -268,5 +327,35 @@ mod tests {
         assert!(MeshSettings::from_toml_str("[fem]\nbore_radius_ratio = 1.5\n").is_err());
         assert!(MeshSettings::from_toml_str("").is_ok());
         assert!(MeshSettings::from_toml_str("[fem]\nface_width_element = 3\n").is_err());
+    }
+
+    #[test]
+    fn refinement_keeps_the_contact_patch_grid() {
+        // One patch per facet by default; refined ×2 and ×3 the grid stays the unrefined one's
+        // (2 and 3 facets per patch), and a patch count that does not divide is refused by name.
+        let s = MeshSettings::default();
+        assert_eq!(s.contact_patch_group().expect("divides"), [1, 1]);
+        let r2 = s.refined(2.0);
+        assert_eq!(r2.contact_profile_patches, s.flank_elements);
+        assert_eq!(r2.contact_patch_group().expect("divides"), [2, 2]);
+        assert_eq!(
+            s.refined(3.0).contact_patch_group().expect("divides"),
+            [3, 3]
+        );
+        assert_eq!(r2.refined(1.0).contact_patch_group().expect("kept"), [2, 2]);
+        let e = s
+            .refined(1.5)
+            .contact_patch_group()
+            .expect_err("12 facets in 8 patches");
+        assert!(e.to_string().contains("fem.contact_profile_patches"), "{e}");
+        assert!(MeshSettings::from_toml_str(
+            "[fem]\nflank_elements = 10\ncontact_profile_patches = 4\n"
+        )
+        .is_err());
+        let ok = MeshSettings::from_toml_str(
+            "[fem]\nflank_elements = 10\ncontact_profile_patches = 5\n",
+        )
+        .expect("5 divides 10");
+        assert_eq!(ok.contact_patch_group().expect("divides"), [2, 1]);
     }
 }
