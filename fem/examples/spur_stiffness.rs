@@ -1,7 +1,9 @@
 //! The spur validation case by FE contact: `cargo run --release -p facegear-fem --example
 //! spur_stiffness -- [config] [refine] [group_roll] [group_z] [positions] [profile_points]
-//! [axial_points] [raw|near] [keep-face]` (`raw`: no near-field correction; `keep-face`: the
-//! refinement leaves `face_width_elements` as the config has it, an in-plane refinement).
+//! [axial_points] [raw|near] [options]` (`raw`: no near-field correction; options, comma
+//! separated: `keep-face`, the refinement leaves `face_width_elements` as the config has it, an
+//! in-plane refinement; `facet-grid`, one patch per facet of the refined mesh, the grid refined
+//! with the mesh as before it was held).
 //!
 //! `refine` multiplies every element count and keeps the flank compliance's patch grid (that
 //! of the unrefined mesh, or the config's `contact_profile_patches`, `contact_face_patches`);
@@ -40,8 +42,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let base = MeshSettings::from_toml_str(&text)?;
     let mut mesh = base.refined(refine);
-    if args.get(9).is_some_and(|s| s == "keep-face") {
-        mesh.face_width_elements = base.face_width_elements;
+    let options: Vec<&str> = args
+        .get(9)
+        .map(|s| s.split(',').collect())
+        .unwrap_or_default();
+    for o in &options {
+        match *o {
+            "keep-face" => mesh.face_width_elements = base.face_width_elements,
+            "facet-grid" => {
+                mesh.contact_profile_patches = 0;
+                mesh.contact_face_patches = 0;
+            }
+            other => return Err(format!("unknown option {other:?}: keep-face, facet-grid").into()),
+        }
     }
     let t0 = Instant::now();
     let (pc, gc, stats) = spur_fe_compliance(&pair, &mesh, [gr, gz])?;

@@ -24,7 +24,8 @@
 //! ```
 //! The defaults are the coarsest mesh we use: on the spur validation case (m = 4 mm, z = 25/40,
 //! b = 20 mm, whole bodies) 68 445 + 100 035 dofs, mean mesh stiffness against refinement
-//! (measured, `examples/spur_stiffness.rs`):
+//! (measured, `fem/examples/spur_stiffness.rs`, with the flank compliance's patch grid refined
+//! with the mesh, one patch per facet, as before the grid was held):
 //!
 //! ```text
 //! counts × 0.5 (12k + 18k dofs)     4.0138e8 N/m   +4.5 %
@@ -40,6 +41,20 @@
 //! face width 6, rim 8 (grading 1.3), lower fillet 3, root land 3, half width 5, flank 10,
 //! fillet 4 (102k + 153k dofs): 3.8091e8 N/m, −0.98 % at its own × 1.5 and −1.54 % at × 2
 //! (647k + 943k dofs). The observed order is about 0.6 in the element size for both meshes.
+//!
+//! That order is the patch grid's, not the FE's: a patch of one facet is a load the FE does not
+//! resolve, and refined with the mesh it keeps that error. [`MeshSettings::refined`] therefore
+//! holds the grid (`contact_profile_patches`, `contact_face_patches`: 0 is one patch per element
+//! of this mesh; the refined mesh gets the unrefined counts), and the FE alone converges:
+//!
+//! ```text
+//! spur case, grid held at 5 × 3 patches      ×1 3.8082e8  ×1.5 3.7811e8  ×2 3.7717e8 N/m
+//!   observed order 2.0, Richardson limit 3.7596e8 N/m
+//! reduced case (fem/tests/spur_contact_convergence.rs), grid held at 10 patches
+//!                                            ×1 3.7357e8  ×2 3.6705e8    ×3 3.6563e8 N/m
+//!   observed order 1.73, limit 3.6423e8 N/m; one patch per facet: order 0.46
+//! ```
+//! The grid itself has an error that is not converged (README, mesh convergence).
 //!
 //! Every key is optional; `[fem]` as a whole (these keys and `positions`) is
 //! [`crate::params::FemSection`], which refuses any other key.
