@@ -191,12 +191,20 @@ impl MeshSettings {
     }
 
     /// Every count times `factor`, rounded, at least 1 (a refinement study: factor 2 halves the
-    /// element size everywhere). The spur flank compliance grid keeps its physical size: a
-    /// grid of one patch per facet (`0`) becomes the unrefined mesh's patch counts, so that the
-    /// FE is refined under the same coarse patches (a patch of one facet is a load the FE does
-    /// not resolve, and refining it with the mesh keeps that error; README, mesh convergence).
+    /// element size everywhere). A refinement (factor ≥ 1) keeps the spur flank compliance
+    /// grid's physical size: a grid of one patch per facet (`0`) becomes the unrefined mesh's
+    /// patch counts, so that the FE is refined under the same coarse patches (a patch of one
+    /// facet is a load the FE does not resolve, and refining it with the mesh keeps that error;
+    /// README, mesh convergence). A coarsening (factor < 1) cannot carry the finer grid and
+    /// leaves the patch counts as they are (0: one patch per facet of the coarser mesh).
     pub fn refined(&self, factor: f64) -> Self {
-        let keep = |patches: usize, elements: usize| if patches == 0 { elements } else { patches };
+        let keep = |patches: usize, elements: usize| {
+            if patches == 0 && factor >= 1.0 {
+                elements
+            } else {
+                patches
+            }
+        };
         let f = |n: usize| ((n as f64 * factor).round() as usize).max(1);
         Self {
             face_width_elements: f(self.face_width_elements),
@@ -358,6 +366,10 @@ mod tests {
             [3, 3]
         );
         assert_eq!(r2.refined(1.0).contact_patch_group().expect("kept"), [2, 2]);
+        // Coarsened, one patch per facet of the coarser mesh.
+        let half = s.refined(0.5);
+        assert_eq!(half.contact_profile_patches, 0);
+        assert_eq!(half.contact_patch_group().expect("facets"), [1, 1]);
         let e = s
             .refined(1.5)
             .contact_patch_group()
