@@ -128,6 +128,17 @@ pub enum FemError {
         /// what is wrong, with the numbers
         reason: String,
     },
+    /// An axis of a relief map ([`crate::relief_map`]) that is not a grid: a value out of range,
+    /// too few values, or values not increasing.
+    #[error("relief map: {axis} = {value} is invalid (valid: {valid})")]
+    InvalidGrid {
+        /// The axis, e.g. `amount_m`, `start_diameter_m`, `crowning_m`, `torque_n_m`.
+        axis: &'static str,
+        /// The offending value (or the number of values).
+        value: f64,
+        /// What is valid, with the numbers.
+        valid: String,
+    },
     /// An input of an analytic method or of a comparison outside its valid range.
     #[error("`{key}` = {value} is invalid (valid: {valid})")]
     InvalidInput {

@@ -34,7 +34,8 @@
 //!    (`geometry::modification`) enter the initial gaps of both cycles (the spur pair's modified
 //!    pinion point in closed form, the face gear's `modified_gap_root` and top edge), so the
 //!    tables' `unloaded_te_m` is the unloaded TE of the modified flanks; [`loaded_te`] sums the
-//!    loaded TE over load from cycles solved on the one compliance.
+//!    loaded TE over load from cycles solved on the one compliance, and [`relief_map`] the
+//!    peak-to-peak loaded TE over a grid of tip reliefs (the sizing map) on it.
 //! 5. **Stresses** ([`stress`]): the tooth-root stress of both members at every position (one
 //!    displacement solve per body for all positions, Gauss-point stress extrapolated and
 //!    averaged at the fillet nodes) and the stress fields of `--vtk`.
@@ -101,6 +102,7 @@ mod modified_gaps;
 pub mod params;
 pub mod position_fields;
 pub mod quadrature;
+pub mod relief_map;
 pub mod samples;
 pub mod single_pair;
 pub mod solve;
