@@ -13,6 +13,7 @@ mod out_dir;
 mod param_arg;
 mod plot;
 mod plot_regime_map;
+mod plot_relief_map;
 mod progress;
 #[cfg(test)]
 mod reader_fuzz;
@@ -57,6 +58,8 @@ enum Command {
     Merge(commands::merge::MergeArgs),
     /// RK4 steps per second per core and the wall time of a speed sweep.
     Bench(commands::bench::BenchArgs),
+    /// Peak-to-peak loaded TE on a grid of pinion tip reliefs (amount × start diameter, × crowning) per torque: relief_map.csv, contour plots, the minimum, --write-config.
+    ReliefMap(commands::relief_map::ReliefMapArgs),
     /// Mesh stiffness k_m(t) by contact analysis over one mesh cycle: the stiffness table and plots.
     Stiffness(commands::stiffness::StiffnessArgs),
     /// k_m of a spur pair from facegear and from CalculiX (ccx) on the same bodies, position by position.
@@ -81,6 +84,7 @@ fn main() {
         Command::Orbit(args) => commands::orbit::run(args),
         Command::Continue(args) => commands::continue_branch::run(args),
         Command::Bench(args) => commands::bench::run(args),
+        Command::ReliefMap(args) => commands::relief_map::run(args),
         Command::Stiffness(args) => commands::stiffness::run(args),
         Command::Validate(args) => commands::validate::run(args),
         Command::Crosscheck(args) => commands::crosscheck::run(args),

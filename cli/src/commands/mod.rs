@@ -11,6 +11,7 @@ pub mod merge;
 pub mod mesh;
 pub mod orbit;
 pub mod regime_map;
+pub mod relief_map;
 pub mod run;
 pub mod stiffness;
 pub mod stiffness_face_gear;
