@@ -3,6 +3,9 @@
 //! 1. `geometry/`: tooth surfaces, design limits, unloaded TCA (`facegear geometry`);
 //! 2. `stiffness/`: k_m(t) of the standard mesh (float 0) and of the floated mesh (the config's
 //!    `[misalignment] float_offset_m`), the compliance computed once for both (`facegear stiffness`);
+//!    A design with a `[modification]` is also run without it (`config-unmodified.toml`,
+//!    `stiffness-unmodified/`, the floated mesh) and its speed sweep goes beside the modified
+//!    one's (`bifurcation-speed-floated-unmodified/`), so the report shows both regimes;
 //! 3. `dynamics/`: one run at the configured speed on the floated table (`facegear dynamics`);
 //! 4. `bifurcation-speed-{floated,standard}/` and `bifurcation-support-{floated,standard}/`: the
 //!    speed sweep and the pinion-support-stiffness sweep (at `[run] support_sweep_speed_rpm`) on
@@ -263,6 +266,39 @@ pub fn run(mut args: RunArgs) -> Result<()> {
     })
     .context("stage stiffness")?;
 
+    // A design with a tooth modification is also run without it, on the same sweep, so the
+    // report shows the regimes with and without the modification side by side.
+    let unmodified = if config.has_modification() {
+        let copy = out.join("config-unmodified.toml");
+        let text = without_modification(config.text(), &config.file())?;
+        crate::io::write_atomic(
+            &copy,
+            format!(
+                "# {} without its [modification] (facegear run: the regimes with and without it)\n{text}",
+                args.config.display()
+            )
+            .as_bytes(),
+        )?;
+        eprintln!("[2/5] stiffness of the unmodified design: float {float_mm:.3} mm");
+        let dir = out.join("stiffness-unmodified");
+        crate::commands::stiffness::run(StiffnessArgs {
+            config: copy.clone(),
+            float_mm: vec![float_mm],
+            torque_n_m: Vec::new(),
+            positions: args.positions,
+            method: args.method,
+            vtk: None,
+            out: dir.clone(),
+        })
+        .context("stage stiffness (unmodified design)")?;
+        Some((
+            copy,
+            crate::commands::stiffness::table_in(&dir, 1, float_mm),
+        ))
+    } else {
+        None
+    };
+
     eprintln!("[3/5] dynamics at the configured speed on the floated table");
     crate::commands::dynamics::run(DynamicsArgs {
         config: args.config.clone(),
@@ -298,10 +334,15 @@ pub fn run(mut args: RunArgs) -> Result<()> {
             3,
         ),
     ] {
-        for (label, table) in [("floated", &floated), ("standard", &standard)] {
+        let mut cases = vec![("floated", &floated, &args.config)];
+        if let (Some((copy, table)), "speed") = (&unmodified, name) {
+            cases.push(("floated-unmodified", table, copy));
+        }
+        cases.push(("standard", &standard, &args.config));
+        for (label, table, config_path) in cases {
             let dir = out.join(format!("bifurcation-{name}-{label}"));
             crate::commands::bifurcation::run(BifurcationArgs {
-                config: args.config.clone(),
+                config: config_path.clone(),
                 table: table.clone(),
                 param,
                 from,
@@ -320,8 +361,12 @@ pub fn run(mut args: RunArgs) -> Result<()> {
             .with_context(|| format!("stage bifurcation ({name}, {label} table)"))?;
             let intervals = regime_intervals(&dir.join("regimes.csv"))?;
             write_intervals(&dir.join("regime_intervals.csv"), name, &intervals)?;
+            let title = match label {
+                "floated-unmodified" => "floated mesh without the tooth modification".to_string(),
+                l => format!("{l} mesh"),
+            };
             sweep_tables.push((
-                format!("{name} sweep, {label} mesh: regime intervals"),
+                format!("{name} sweep, {title}: regime intervals"),
                 vec![
                     format!("from, {unit}"),
                     format!("to, {unit}"),
@@ -466,9 +511,41 @@ pub fn run(mut args: RunArgs) -> Result<()> {
     Ok(())
 }
 
+/// The config text without its `[modification]` section (and its subtables), everything else
+/// kept (`toml_edit`).
+///
+/// # Errors
+/// The text is not TOML.
+pub fn without_modification(text: &str, file: &str) -> Result<String> {
+    let mut doc: toml_edit::DocumentMut = text
+        .parse()
+        .with_context(|| format!("parsing {file} as TOML"))?;
+    doc.remove("modification");
+    Ok(doc.to_string())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The unmodified copy of the relieved example is the nominal design, every other key kept.
+    #[test]
+    fn the_unmodified_copy_drops_the_modification_only() {
+        let text = include_str!("../../../examples/seed-helicopter-relieved.toml");
+        let copy = without_modification(text, "relieved.toml").expect("TOML");
+        assert!(!copy.contains("[modification") && !copy.contains("tip_relief_m"));
+        let back = ConfigFile::from_text(&copy, Path::new("copy.toml")).expect("valid");
+        assert!(!back.has_modification());
+        let relieved = ConfigFile::from_text(text, Path::new("relieved.toml")).expect("valid");
+        let (geometry::Design::FaceGear(a), geometry::Design::FaceGear(b)) =
+            (back.design(), relieved.design())
+        else {
+            panic!("face-gear designs")
+        };
+        assert!(a.pinion_modification.is_none() && !b.pinion_modification.is_none());
+        assert_eq!(a.misalignment, b.misalignment);
+        assert_eq!(a.face_gear.inner_radius_m, b.face_gear.inner_radius_m);
+    }
 
     #[test]
     fn intervals_group_equal_motion_in_parameter_order() {
