@@ -15,7 +15,7 @@
 //! mesh positions and `stiffness` to 8 (the loaded-TE study of several torques needs more than
 //! 6; the FE compliance, which dominates, is unchanged), `float-equilibrium` to 8 positions per
 //! float, `run`'s sweeps to one start, `bench`'s sweep to
-//! 4 values (its fixed single-core timing stays). The `$ facegear` lines are the README's
+//! 4 values (its fixed single-core timing stays), `relief-map` to 2 × 2 cells at 8 positions. The `$ facegear` lines are the README's
 //! error examples: their `bad.toml` is made from the seed config as the line's comment says
 //! and the printed error must start as the README shows it (up to its `...`). `ccx` steps and the
 //! CalculiX cross-check (minutes of ccx per position) run only where `ccx` is installed and
@@ -108,6 +108,15 @@ fn set(args: &mut Vec<String>, flag: &str, value: &str) {
 }
 
 /// Lowers the count `flag` to at most `max` where it is given.
+/// A `FROM:TO:COUNT` grid flag reduced to its two ends (`FROM:TO:2`).
+fn two_values(args: &mut [String], flag: &str) {
+    if let Some(i) = args.iter().position(|a| a == flag) {
+        if let Some((range, _)) = args.get(i + 1).and_then(|v| v.rsplit_once(':')) {
+            args[i + 1] = format!("{range}:2");
+        }
+    }
+}
+
 fn at_most(args: &mut [String], flag: &str, max: usize) {
     if let Some(i) = args.iter().position(|a| a == flag) {
         if let Some(v) = args.get(i + 1).and_then(|v| v.parse::<usize>().ok()) {
@@ -137,6 +146,13 @@ fn reduce(args: &mut Vec<String>) {
             at_most(args, "--y-steps", 2);
         }
         "bench" => set(args, "--steps", "4"),
+        // 2 × 2 cells at 8 positions (the loaded TE's harmonics need more than 6); the FE
+        // compliance, computed once, is unchanged.
+        "relief-map" => {
+            two_values(args, "--amount-m");
+            two_values(args, "--start-diameter-m");
+            set(args, "--positions", "8");
+        }
         _ => {}
     }
 }
@@ -506,6 +522,15 @@ fn the_shell_words_and_the_reduction_keep_what_the_document_wrote() {
     )
     .expect("runs");
     assert_eq!(line, "facegear config --defaults > all-keys.toml");
+    let line = runnable(
+        "facegear relief-map --config c.toml --amount-m 0:40e-6:10 --start-diameter-m 61e-3:66e-3:10 --positions 32 --out out/r",
+        false,
+    )
+    .expect("runs");
+    assert_eq!(
+        line,
+        "facegear relief-map --config c.toml --amount-m 0:40e-6:2 --start-diameter-m 61e-3:66e-3:2 --positions 8 --out out/r"
+    );
     let bad = bad_config("# [fem] position = 8");
     assert!(bad.contains("[fem]\nposition = 8"));
     let bad = bad_config("# [misalignement]");
