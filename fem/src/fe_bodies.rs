@@ -24,7 +24,7 @@ use crate::face_gear_stiffness::{
     face_flank_compliance_with_loads, FaceFlankCompliance, LOADED_SIDE,
 };
 use crate::material::Material;
-use crate::mesh::settings::MeshSettings;
+use crate::mesh::settings::{BodyModel, MeshSettings};
 use crate::mesh::Facet;
 use crate::solve::{FactorizedBody, LoadPoint};
 use crate::stiffness_table::FeRunStats;
@@ -63,11 +63,12 @@ pub struct SpurFeBodies {
 pub struct FaceGearFeBodies {
     /// The pinion body (hub held; grid on the [`LOADED_SIDE`] flanks).
     pub pinion: FeBody,
-    /// The face-gear sector (base held; facet grid on the [`LOADED_SIDE`] flanks).
+    /// The face gear, whole (bore held) or a sector (base held); facet grid on the
+    /// [`LOADED_SIDE`] flanks.
     pub face_gear: FeBody,
     /// The pinion's coarse flank compliance.
     pub pinion_flank: FlankCompliance,
-    /// The face-gear sector's flank compliance.
+    /// The face gear's flank compliance.
     pub face_flank: FaceFlankCompliance,
     /// Sizes and timings.
     pub stats: FeRunStats,
@@ -203,10 +204,42 @@ pub fn spur_fe_bodies(
     })
 }
 
+/// The body model of a face-gear FE run in words, for the table's metadata: the pinion's body
+/// and the face gear's (whole on its blank, with the blank's lengths, or the sector).
+pub fn face_gear_body_model(mesh: &MeshSettings) -> String {
+    let pinion = match mesh.model {
+        BodyModel::Whole => "whole".to_string(),
+        BodyModel::Sector => format!("{}-tooth sector", mesh.sector_teeth),
+    };
+    let face = match mesh.face_gear_model {
+        BodyModel::Whole => {
+            let b = &mesh.face_gear_blank;
+            format!(
+                "whole face gear ({} fine and 2 x {} coarse teeth, the rest of the ring toothless) on its blank: ring {} m below the root, web {} m thick at {} m above the ring's back face to the hub at radius {} m, held at the bore radius {} m",
+                mesh.fine_teeth,
+                mesh.face_coarse_teeth,
+                b.rim_thickness_m,
+                b.web_thickness_m,
+                b.web_offset_m,
+                b.web_hub_radius_m,
+                b.held_radius_m
+            )
+        }
+        BodyModel::Sector => format!(
+            "face-gear {}-tooth sector on a rim {} modules deep with its base held",
+            mesh.face_sector_teeth, mesh.face_rim_depth_modules
+        ),
+    };
+    format!("pinion {pinion} body, {face}")
+}
+
 /// Both bodies of a face-gear drive, computed once: the pinion as a spur body centred on tooth
 /// `centre` (hub held, grid on the [`LOADED_SIDE`] flanks of the fine teeth, one facet per
-/// patch) and the face-gear sector ([`crate::mesh::face_gear::face_gear_sector`], centred on
-/// tooth `centre`, base held, its flank facets on the [`LOADED_SIDE`] of the sector's teeth).
+/// patch) and the face gear as `[fem] face_gear_model` says: the whole face gear on
+/// `mesh.face_gear_blank` ([`crate::mesh::face_gear_whole::face_gear_whole`], held at the
+/// hub's bore, its grid on the [`LOADED_SIDE`] flank facets of the `fine_teeth` fine teeth) or
+/// the sector ([`crate::mesh::face_gear::face_gear_sector`], base held, grid on all its
+/// `face_sector_teeth` teeth), centred on tooth `centre`.
 ///
 /// # Errors
 /// Meshing, factorization and solve errors.
@@ -222,13 +255,33 @@ pub fn face_gear_fe_bodies(
     )?;
     let face = || -> Result<(FeBody, FaceFlankCompliance), FemError> {
         let n2 = drive.face_gear.teeth as i32;
-        let sec =
-            crate::mesh::face_gear::face_gear_sector(drive, mesh, centre.rem_euclid(n2) as usize)?;
-        let fb = factorize_held(&sec.mesh, material, "base")?;
-        let half = (mesh.face_sector_teeth as i32 - 1) / 2;
+        let c = centre.rem_euclid(n2) as usize;
+        // The body, its held set and the teeth of its compliance grid (the fine teeth).
+        let (body, held, grid_teeth) = match mesh.face_gear_model {
+            BodyModel::Sector => (
+                crate::mesh::face_gear::face_gear_sector(drive, mesh, c)?,
+                "base",
+                mesh.face_sector_teeth,
+            ),
+            BodyModel::Whole => {
+                let w = crate::mesh::face_gear_whole::face_gear_whole(
+                    drive,
+                    mesh,
+                    &mesh.face_gear_blank,
+                    c,
+                )?;
+                (
+                    w.body,
+                    crate::mesh::face_gear_whole::HELD_SET,
+                    mesh.fine_teeth,
+                )
+            }
+        };
+        let fb = factorize_held(&body.mesh, material, held)?;
+        let half = (grid_teeth as i32 - 1) / 2;
         let teeth: Vec<i32> = (centre - half..=centre + half).collect();
         let (fc, grid_loads) =
-            face_flank_compliance_with_loads(drive, &fb, &sec, LOADED_SIDE, &teeth)?;
+            face_flank_compliance_with_loads(drive, &fb, &body, LOADED_SIDE, &teeth)?;
         let flank_facets = flank_facets(&fb, LOADED_SIDE, &teeth, drive.face_gear.teeth)?;
         let element_tooth = element_tooth_by_angle(&fb, drive.face_gear.teeth, 0.0);
         Ok((

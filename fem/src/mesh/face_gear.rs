@@ -42,7 +42,7 @@ pub struct FaceGearSectorMesh {
     pub flank_roll_rad: Vec<Vec<f64>>,
 }
 
-fn geometric(n: usize, first_over_last: f64) -> Vec<f64> {
+pub(super) fn geometric(n: usize, first_over_last: f64) -> Vec<f64> {
     if n == 1 {
         return vec![0.0, 1.0];
     }
@@ -96,18 +96,25 @@ fn fillet_split(drive: &FaceGearDrive, radius_m: f64) -> Result<f64, FemError> {
 }
 
 /// Picks one node grid of a section.
-type GridOf = dyn Fn(&Section) -> &Vec<Vec<(f64, f64)>>;
+pub(super) type GridOf = dyn Fn(&Section) -> &Vec<Vec<(f64, f64)>>;
 
-struct Section {
-    tooth: Vec<Vec<(f64, f64)>>,
-    n_fillet: usize,
-    rim: Vec<Vec<(f64, f64)>>,
-    nw: usize,
-    n_lower_fillet: usize,
-    rolls: Vec<f64>,
+/// One radial section's (z, ψ) node grids of the right half pitch of tooth 0.
+pub(super) struct Section {
+    /// tooth block rows (fillet point F up to the top land) × columns (centre line to flank)
+    pub(super) tooth: Vec<Vec<(f64, f64)>>,
+    /// rows of the tooth block on the upper fillet
+    pub(super) n_fillet: usize,
+    /// rim block layers (base up to the top boundary) × columns (centre line to mid-space)
+    pub(super) rim: Vec<Vec<(f64, f64)>>,
+    /// columns of the tooth block
+    pub(super) nw: usize,
+    /// columns of the rim block on the lower fillet
+    pub(super) n_lower_fillet: usize,
+    /// shaper rolls of the flank rows (rad)
+    pub(super) rolls: Vec<f64>,
 }
 
-fn section(
+pub(super) fn section(
     drive: &FaceGearDrive,
     s: &MeshSettings,
     radius_m: f64,
@@ -181,7 +188,7 @@ fn section(
     })
 }
 
-fn face_with(conn: &[usize; 8], a: usize, b: usize, c: usize) -> usize {
+pub(super) fn face_with(conn: &[usize; 8], a: usize, b: usize, c: usize) -> usize {
     (0..6)
         .find(|&f| {
             let nodes = FACES[f].map(|k| conn[k]);

@@ -1,9 +1,11 @@
 //! Structured hexahedral meshes: the mesh type, a node-merging builder, the box (for the
 //! reference problems) and the gear bodies that follow the tooth surfaces of `geometry`.
 
+pub mod blank;
 pub mod block;
 pub mod builder;
 pub mod face_gear;
+pub mod face_gear_whole;
 pub mod settings;
 pub mod spur;
 

@@ -19,7 +19,15 @@
 //! face_sector_teeth = 5         # face gear: teeth of the sector (its base held)
 //! face_radial_elements = 10     # face gear: elements from the inner to the outer radius
 //! face_rim_depth_modules = 2.5  # face gear: rim depth below the root, in modules
+//! face_gear_model = "whole"     # face gear: "whole" (on its [face_gear_blank]) or "sector"
+//! face_coarse_teeth = 4         # whole face gear: coarse teeth either side of the fine ones
 //! ```
+//! The face gear's body: `"whole"` ([`crate::mesh::face_gear_whole`]) meshes `fine_teeth` fine
+//! teeth centred on the contact zone, `face_coarse_teeth` coarse teeth on either side and the
+//! rest of the ring without teeth, on the ring, web and hub of `[face_gear_blank]`
+//! ([`crate::mesh::blank::FaceGearBlank`]), held at the hub's bore; `"sector"`
+//! ([`crate::mesh::face_gear`]) meshes `face_sector_teeth` teeth on a rim
+//! `face_rim_depth_modules` deep with its base held (the blank is not read).
 //! The defaults are the coarsest mesh we use: on the spur validation case (m = 4 mm, z = 25/40,
 //! b = 20 mm, whole bodies) 68 445 + 100 035 dofs, mean mesh stiffness against refinement
 //! (measured, `examples/spur_stiffness.rs`):
@@ -94,6 +102,14 @@ pub struct MeshSettings {
     pub face_radial_elements: usize,
     /// face gear: depth of the rim below the root over the module (dimensionless)
     pub face_rim_depth_modules: f64,
+    /// face gear: whole body on its blank, or sector with its base held
+    pub face_gear_model: BodyModel,
+    /// whole face gear: coarse teeth on either side of the fine ones (the rest of the ring is
+    /// meshed without teeth)
+    pub face_coarse_teeth: usize,
+    /// whole face gear: the blank, read from `[face_gear_blank]` (not a `[fem]` key)
+    #[serde(skip)]
+    pub face_gear_blank: crate::mesh::blank::FaceGearBlank,
 }
 
 impl Default for MeshSettings {
@@ -116,6 +132,9 @@ impl Default for MeshSettings {
             face_sector_teeth: 5,
             face_radial_elements: 10,
             face_rim_depth_modules: 2.5,
+            face_gear_model: BodyModel::Whole,
+            face_coarse_teeth: 4,
+            face_gear_blank: crate::mesh::blank::FaceGearBlank::default(),
         }
     }
 }
@@ -124,12 +143,14 @@ impl Default for MeshSettings {
 struct FemOfFile {
     #[serde(default)]
     fem: Option<crate::params::FemSection>,
+    #[serde(default)]
+    face_gear_blank: Option<crate::mesh::blank::FaceGearBlank>,
 }
 
 impl MeshSettings {
     /// Every key, in the order of the fields (checked against a serialized default in the
     /// tests of [`crate::params`]).
-    pub const KEYS: [&'static str; 17] = [
+    pub const KEYS: [&'static str; 19] = [
         "model",
         "sector_teeth",
         "bore_radius_ratio",
@@ -147,11 +168,15 @@ impl MeshSettings {
         "face_sector_teeth",
         "face_radial_elements",
         "face_rim_depth_modules",
+        "face_gear_model",
+        "face_coarse_teeth",
     ];
 
     /// Reads the `[fem]` section of a config (TOML text) through
-    /// [`crate::params::FemSection`]; defaults where absent, unknown `[fem]` keys refused,
-    /// other sections left to their owners.
+    /// [`crate::params::FemSection`] and its `[face_gear_blank]` into
+    /// [`MeshSettings::face_gear_blank`]; defaults where absent, unknown keys of the two
+    /// refused, other sections left to their owners (the blank is checked against the drive
+    /// where the whole face gear is meshed).
     ///
     /// # Errors
     /// [`FemError::InvalidConfig`] for a syntax error or an unknown key,
@@ -160,9 +185,13 @@ impl MeshSettings {
         let s: FemOfFile = toml::from_str(text).map_err(|e| FemError::InvalidConfig {
             message: e.to_string(),
         })?;
+        let blank = s.face_gear_blank.unwrap_or_default();
         let s = s.fem.unwrap_or_default();
         s.validate()?;
-        Ok(s.mesh)
+        Ok(Self {
+            face_gear_blank: blank,
+            ..s.mesh
+        })
     }
 
     /// Every count times `factor`, rounded, at least 1 (a refinement study: factor 2 halves the
@@ -214,6 +243,7 @@ impl MeshSettings {
         count("fem.root_land_elements", self.root_land_elements, 1)?;
         count("fem.face_sector_teeth", self.face_sector_teeth, 1)?;
         count("fem.face_radial_elements", self.face_radial_elements, 1)?;
+        count("fem.face_coarse_teeth", self.face_coarse_teeth, 0)?;
         let real = |key: &'static str, v: f64, lo: f64, hi: f64, valid: &'static str| {
             if v.is_finite() && v >= lo && v <= hi {
                 Ok(())
