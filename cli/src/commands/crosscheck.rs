@@ -148,6 +148,9 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
         args.only.clone()
     };
     let mut mesh = cfg.fem.mesh;
+    // The CalculiX model of a face gear is the sector (fem::export_contact_face_gear), so
+    // facegear's side of the cross-check solves the same body.
+    mesh.face_gear_model = fem::mesh::settings::BodyModel::Sector;
     if let Some(n) = args.sector_teeth {
         mesh.model = fem::mesh::settings::BodyModel::Sector;
         mesh.sector_teeth = n;

@@ -33,7 +33,8 @@ pub(super) fn face_gear_fe(
     let mesh = *mesh;
     let t0 = std::time::Instant::now();
     eprintln!(
-        "FE compliance of the pinion and the face-gear sector (computed once for every float)…"
+        "FE compliance of the pinion and the face gear ({}; computed once for every float)…",
+        fem::fe_bodies::face_gear_body_model(&mesh)
     );
     // The factorized bodies stay for --vtk's fields; the peak memory is the compliance phase's
     // (both factors and the right-hand sides) either way.
@@ -43,7 +44,7 @@ pub(super) fn face_gear_fe(
     stage.finish_and_clear();
     let (pc, fc, stats) = (&bodies.pinion_flank, &bodies.face_flank, bodies.stats);
     eprintln!(
-        "FE bodies: pinion {} dofs, face-gear sector {} dofs meshed, factorized and their flank compliance ({} + {} patches) computed in {:.1} s",
+        "FE bodies: pinion {} dofs, face gear {} dofs meshed, factorized and their flank compliance ({} + {} patches) computed in {:.1} s",
         stats.pinion.n_free_dofs, stats.gear.n_free_dofs, stats.patches[0], stats.patches[1], stats.compliance_s
     );
     // The fillets' stress-recovery operators, once for every float and torque (fem::stress).
@@ -77,9 +78,9 @@ pub(super) fn face_gear_fe(
         let wall = t0.elapsed().as_secs_f64();
         let mut meta_f = set_torque(meta, torque);
         meta_f.extend([
-            ("method".to_string(), "fe: hex8 incompatible-modes (C3D8I) compliance of the spur pinion (flank facet patches) and the face-gear sector (base held, flank facets), Love half-space near-field correction, exact active-set contact (Conry-Seireg), gaps from the geometry's gap_m".to_string()),
+            ("method".to_string(), "fe: hex8 incompatible-modes (C3D8I) compliance of the spur pinion (flank facet patches) and the face gear (the body of `model`, flank facets), Love half-space near-field correction, exact active-set contact (Conry-Seireg), gaps from the geometry's gap_m".to_string()),
             ("element".to_string(), "C3D8I (8-node hexahedron, Wilson-Taylor incompatible modes)".to_string()),
-            ("model".to_string(), format!("pinion {:?} body, face gear {}-tooth sector with its base held", mesh.model, mesh.face_sector_teeth).to_lowercase()),
+            ("model".to_string(), fem::fe_bodies::face_gear_body_model(&mesh)),
             ("mesh_pinion".to_string(), format!("{} nodes, {} elements, {} free dofs", stats.pinion.n_nodes, stats.pinion.n_elements, stats.pinion.n_free_dofs)),
             ("mesh_face_gear".to_string(), format!("{} nodes, {} elements, {} free dofs", stats.gear.n_nodes, stats.gear.n_elements, stats.gear.n_free_dofs)),
             ("flank_patches".to_string(), format!("{} pinion, {} face gear", stats.patches[0], stats.patches[1])),
@@ -127,7 +128,7 @@ pub(super) fn face_gear_fe(
     }
     lte.write(&args.out, cfg_name)?;
     println!(
-        "pinion {} dofs, face-gear sector {} dofs; compliance {:.1} s; total {:.1} s",
+        "pinion {} dofs, face gear {} dofs; compliance {:.1} s; total {:.1} s",
         stats.pinion.n_free_dofs,
         stats.gear.n_free_dofs,
         stats.compliance_s,

@@ -9,6 +9,7 @@
 //! [operating]                 dynamics   dynamics::OperatingSection
 //! [dynamics]                  dynamics   dynamics::DynamicsSection
 //! [fem]                       fem        fem::params::FemSection
+//! [face_gear_blank]           fem        fem::mesh::blank::FaceGearBlank (into fem.mesh)
 //! [torque_split]              fem        fem::params::TorqueSplitSection
 //! [run]                       cli        RunSection
 //! ```
@@ -95,8 +96,18 @@ impl ConfigFile {
         if let Some(d) = &dynamics {
             d.validate(&file)?;
         }
-        let fem: FemSection = section(&root, "fem", &file)?.unwrap_or_default();
+        let mut fem: FemSection = section(&root, "fem", &file)?.unwrap_or_default();
         fem.validate().with_context(|| format!("{file}: [fem]"))?;
+        // The blank travels with the mesh settings to the face gear's FE body; it is checked
+        // against the drive it carries (a hub inside the annulus, a web inside the ring).
+        let blank: fem::mesh::blank::FaceGearBlank =
+            section(&root, "face_gear_blank", &file)?.unwrap_or_default();
+        if let Design::FaceGear(d) = &design {
+            blank
+                .validate(d)
+                .with_context(|| format!("{file}: [face_gear_blank]"))?;
+        }
+        fem.mesh.face_gear_blank = blank;
         let torque_split: Option<TorqueSplitSection> = section(&root, "torque_split", &file)?;
         if let Some(t) = &torque_split {
             t.validate()

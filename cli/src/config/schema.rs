@@ -156,6 +156,11 @@ pub fn sections() -> Vec<SectionSchema> {
                 "the mesh cycle's positions and the FE mesh",
             )
         },
+        SectionSchema::of::<fem::mesh::blank::FaceGearBlank>(
+            "face_gear_blank",
+            "fem",
+            "the whole face-gear body's ring, web and hub, and where it is held (m)",
+        ),
         SectionSchema::of::<fem::params::TorqueSplitSection>(
             "torque_split",
             "fem",

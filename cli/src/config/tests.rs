@@ -233,3 +233,27 @@ fn the_dynamics_takes_the_design_quantities() {
     let e = format!("{:#}", no_speed.require_dynamics().expect_err("no speed"));
     assert!(e.contains("pinion_speed_rpm"), "{e}");
 }
+
+#[test]
+fn the_face_gear_blank_refuses_an_unknown_key_and_a_hub_outside_the_ring() {
+    let e = err(&SEED.replace("web_hub_radius_m = 0.170", "web_hub_radius = 0.170"));
+    assert!(
+        e.contains(
+            "unknown key `web_hub_radius` in [face_gear_blank]; did you mean `web_hub_radius_m`?"
+        ),
+        "{e}"
+    );
+    // The hub must lie inside the annulus' inner radius (0.190 m): the typed error names the
+    // key, the value and the range.
+    let e = err(&SEED.replace("web_hub_radius_m = 0.170", "web_hub_radius_m = 0.200"));
+    assert!(
+        e.contains("[face_gear_blank]")
+            && e.contains("face_gear_blank.web_hub_radius_m = 0.2")
+            && e.contains("face_gear.inner_radius_m"),
+        "{e}"
+    );
+    // The seed's blank reaches the face gear's FE body with the mesh settings.
+    let cfg = read(SEED).expect("seed");
+    assert_eq!(cfg.fem.mesh.face_gear_blank.web_hub_radius_m, 0.170);
+    assert_eq!(cfg.fem.mesh.face_gear_blank.held_radius_m, 0.160);
+}
