@@ -28,6 +28,7 @@ fn seed() -> FaceGearDrive {
 fn reduced_mesh() -> MeshSettings {
     MeshSettings {
         model: BodyModel::Sector,
+        face_gear_model: BodyModel::Sector,
         sector_teeth: 5,
         fine_teeth: 5,
         face_width_elements: 4,
