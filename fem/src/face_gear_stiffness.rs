@@ -434,7 +434,12 @@ mod tests {
     /// TCA point; the 0.1 mm float still moves it outward by most of the TCA's shift.
     #[test]
     fn fe_face_gear_cycle_standard_and_floated() {
-        let mesh = crate::mesh::settings::MeshSettings::default();
+        // The contact cycle is the subject, on the held-base sector its figures were measured on
+        // (the whole face gear is tested in fem/tests/face_gear_whole_body.rs).
+        let mesh = crate::mesh::settings::MeshSettings {
+            face_gear_model: crate::mesh::settings::BodyModel::Sector,
+            ..crate::mesh::settings::MeshSettings::default()
+        };
         let t0 = std::time::Instant::now();
         let (pc, fc, stats) = match face_gear_fe_compliance(&drive(0.0), &mesh, 1) {
             Ok(v) => v,

@@ -31,7 +31,12 @@ fn drive(float_m: f64) -> FaceGearDrive {
 fn bodies() -> &'static (FlankCompliance, FaceFlankCompliance) {
     static BODIES: OnceLock<(FlankCompliance, FaceFlankCompliance)> = OnceLock::new();
     BODIES.get_or_init(|| {
-        let mesh = MeshSettings::default();
+        // The contact window is the subject, on the held-base sector its figures were measured
+        // on (the whole face gear's factorization would add minutes to the suite).
+        let mesh = MeshSettings {
+            face_gear_model: fem::mesh::settings::BodyModel::Sector,
+            ..MeshSettings::default()
+        };
         match face_gear_fe_compliance(&drive(0.0), &mesh, 1) {
             Ok((p, f, _)) => (p, f),
             Err(e) => panic!("{e}"),

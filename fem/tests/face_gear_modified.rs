@@ -38,7 +38,12 @@ fn drive(file: &str) -> FaceGearDrive {
 fn the_fe_unloaded_te_of_the_relieved_seed_is_the_geometrys_least_separation() {
     let nominal = drive("seed-helicopter.toml");
     let relieved = drive("seed-helicopter-relieved.toml");
-    let (pc, fc, _) = face_gear_fe_compliance(&nominal, &MeshSettings::default(), 1).unwrap();
+    // On the held-base sector, as measured (the modification, not the body, is the subject).
+    let sector = MeshSettings {
+        face_gear_model: fem::mesh::settings::BodyModel::Sector,
+        ..MeshSettings::default()
+    };
+    let (pc, fc, _) = face_gear_fe_compliance(&nominal, &sector, 1).unwrap();
     let settings = FaceCycleSettings {
         positions: 8,
         pinion_torque_n_m: 40.0,
