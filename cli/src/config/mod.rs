@@ -262,6 +262,9 @@ impl ConfigFile {
             put(&mut t, "dynamics", d)?;
         }
         put(&mut t, "fem", &self.fem)?;
+        if matches!(self.design, Design::FaceGear(_)) {
+            put(&mut t, "face_gear_blank", &self.fem.mesh.face_gear_blank)?;
+        }
         if let Some(s) = &self.torque_split {
             put(&mut t, "torque_split", s)?;
         }
