@@ -21,7 +21,15 @@
 //! face_rim_depth_modules = 2.5  # face gear: rim depth below the root, in modules
 //! contact_profile_patches = 0   # spur flank compliance patches along the profile (0: per element)
 //! contact_face_patches = 0      # and across the face width; each divides its element count
+//! face_gear_model = "whole"     # face gear: "whole" (on its [face_gear_blank]) or "sector"
+//! face_coarse_teeth = 4         # whole face gear: coarse teeth either side of the fine ones
 //! ```
+//! The face gear's body: `"whole"` ([`crate::mesh::face_gear_whole`]) meshes `fine_teeth` fine
+//! teeth centred on the contact zone, `face_coarse_teeth` coarse teeth on either side and the
+//! rest of the ring without teeth, on the ring, web and hub of `[face_gear_blank]`
+//! ([`crate::mesh::blank::FaceGearBlank`]), held at the hub's bore; `"sector"`
+//! ([`crate::mesh::face_gear`]) meshes `face_sector_teeth` teeth on a rim
+//! `face_rim_depth_modules` deep with its base held (the blank is not read).
 //! The defaults are the coarsest mesh we use: on the spur validation case (m = 4 mm, z = 25/40,
 //! b = 20 mm, whole bodies) 68 445 + 100 035 dofs, mean mesh stiffness against refinement
 //! (measured, `fem/examples/spur_stiffness.rs`, with the flank compliance's patch grid refined
@@ -115,6 +123,14 @@ pub struct MeshSettings {
     pub contact_profile_patches: usize,
     /// spur flank compliance grid: coarse patches across the face width (0: one per element)
     pub contact_face_patches: usize,
+    /// face gear: whole body on its blank, or sector with its base held
+    pub face_gear_model: BodyModel,
+    /// whole face gear: coarse teeth on either side of the fine ones (the rest of the ring is
+    /// meshed without teeth)
+    pub face_coarse_teeth: usize,
+    /// whole face gear: the blank, read from `[face_gear_blank]` (not a `[fem]` key)
+    #[serde(skip)]
+    pub face_gear_blank: crate::mesh::blank::FaceGearBlank,
 }
 
 impl Default for MeshSettings {
@@ -139,6 +155,9 @@ impl Default for MeshSettings {
             face_rim_depth_modules: 2.5,
             contact_profile_patches: 0,
             contact_face_patches: 0,
+            face_gear_model: BodyModel::Whole,
+            face_coarse_teeth: 4,
+            face_gear_blank: crate::mesh::blank::FaceGearBlank::default(),
         }
     }
 }
@@ -147,12 +166,14 @@ impl Default for MeshSettings {
 struct FemOfFile {
     #[serde(default)]
     fem: Option<crate::params::FemSection>,
+    #[serde(default)]
+    face_gear_blank: Option<crate::mesh::blank::FaceGearBlank>,
 }
 
 impl MeshSettings {
     /// Every key, in the order of the fields (checked against a serialized default in the
     /// tests of [`crate::params`]).
-    pub const KEYS: [&'static str; 19] = [
+    pub const KEYS: [&'static str; 21] = [
         "model",
         "sector_teeth",
         "bore_radius_ratio",
@@ -172,11 +193,15 @@ impl MeshSettings {
         "face_rim_depth_modules",
         "contact_profile_patches",
         "contact_face_patches",
+        "face_gear_model",
+        "face_coarse_teeth",
     ];
 
     /// Reads the `[fem]` section of a config (TOML text) through
-    /// [`crate::params::FemSection`]; defaults where absent, unknown `[fem]` keys refused,
-    /// other sections left to their owners.
+    /// [`crate::params::FemSection`] and its `[face_gear_blank]` into
+    /// [`MeshSettings::face_gear_blank`]; defaults where absent, unknown keys of the two
+    /// refused, other sections left to their owners (the blank is checked against the drive
+    /// where the whole face gear is meshed).
     ///
     /// # Errors
     /// [`FemError::InvalidConfig`] for a syntax error or an unknown key,
@@ -185,9 +210,13 @@ impl MeshSettings {
         let s: FemOfFile = toml::from_str(text).map_err(|e| FemError::InvalidConfig {
             message: e.to_string(),
         })?;
+        let blank = s.face_gear_blank.unwrap_or_default();
         let s = s.fem.unwrap_or_default();
         s.validate()?;
-        Ok(s.mesh)
+        Ok(Self {
+            face_gear_blank: blank,
+            ..s.mesh
+        })
     }
 
     /// Every count times `factor`, rounded, at least 1 (a refinement study: factor 2 halves the
@@ -296,6 +325,7 @@ impl MeshSettings {
         )?;
         count("fem.contact_face_patches", self.contact_face_patches, 0)?;
         self.contact_patch_group()?;
+        count("fem.face_coarse_teeth", self.face_coarse_teeth, 0)?;
         let real = |key: &'static str, v: f64, lo: f64, hi: f64, valid: &'static str| {
             if v.is_finite() && v >= lo && v <= hi {
                 Ok(())
