@@ -2,52 +2,12 @@
 
 use anyhow::{Context, Result};
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// The temporary sibling a file is written to before it is renamed into place.
-///
-/// The temporary keeps the final extension (`a.png` → `.a.png.tmp-<pid>.png`) so that writers that
-/// choose the format by extension (the PNG encoder) still work.
-pub fn temp_sibling(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".to_string());
-    let ext = path
-        .extension()
-        .map(|e| format!(".{}", e.to_string_lossy()))
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp-{}{ext}", std::process::id()))
-}
-
-/// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename, so a
-/// reader never sees a half-written file and an interrupted run leaves the old file intact.
-///
-/// # Errors
-/// The folder cannot be created, or the file cannot be written or renamed (the error names it).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        fs::create_dir_all(dir).with_context(|| format!("creating folder {}", dir.display()))?;
-    }
-    let tmp = temp_sibling(path);
-    let written = fs::File::create(&tmp)
-        .with_context(|| format!("creating {}", tmp.display()))
-        .and_then(|mut f| {
-            f.write_all(bytes)
-                .and_then(|_| f.sync_all())
-                .with_context(|| format!("writing {}", tmp.display()))
-        })
-        .and_then(|_| {
-            fs::rename(&tmp, path)
-                .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
-        });
-    if written.is_err() {
-        // A full disk or a failed rename leaves no hidden temporary behind.
-        let _ = fs::remove_file(&tmp);
-    }
-    written
-}
+/// The workspace's one atomic write and its temporary's name (`geometry::atomic_write`): a
+/// temporary file in the same folder, synced, then renamed, so a reader never sees a
+/// half-written file and an interrupted run leaves the old file intact.
+pub use geometry::{temp_sibling, write_atomic};
 
 /// Serializes `value` as pretty JSON and writes it atomically.
 ///
@@ -57,7 +17,7 @@ pub fn write_json_atomic<T: serde::Serialize>(path: &Path, value: &T) -> Result<
     let mut text = serde_json::to_string_pretty(value)
         .with_context(|| format!("serializing {}", path.display()))?;
     text.push('\n');
-    write_atomic(path, text.as_bytes())
+    Ok(write_atomic(path, text.as_bytes())?)
 }
 
 /// Reads a whole text file, naming it in the error.

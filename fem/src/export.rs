@@ -111,42 +111,17 @@ pub fn vtk_string(mesh: &HexMesh, title: &str, fields: &VtkFields<'_>) -> Result
     Ok(s)
 }
 
-/// Writes `text` to `path` atomically: a temporary file in the same folder, then a rename.
-///
-/// # Errors
-/// [`FemError::Io`] naming the file.
-pub fn write_atomic(path: &Path, text: &str) -> Result<(), FemError> {
-    let io = |source| FemError::Io {
-        path: path.display().to_string(),
-        source,
-    };
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-    let written = std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, path));
-    if written.is_err() {
-        let _ = std::fs::remove_file(&tmp); // no hidden temporary left behind
-    }
-    written.map_err(io)
-}
-
 /// Writes a VTK file (see [`vtk_string`]) atomically.
 ///
 /// # Errors
-/// As [`vtk_string`] and [`write_atomic`].
+/// As [`vtk_string`] and [`geometry::write_atomic`].
 pub fn write_vtk(
     path: &Path,
     mesh: &HexMesh,
     title: &str,
     fields: &VtkFields<'_>,
 ) -> Result<(), FemError> {
-    write_atomic(path, &vtk_string(mesh, title, fields)?)
+    Ok(geometry::write_atomic(path, vtk_string(mesh, title, fields)?.as_bytes())?)
 }
 
 /// A static linear-elastic analysis as an Abaqus/CalculiX model.
@@ -260,9 +235,9 @@ pub fn inp_string(model: &InpModel<'_>) -> Result<String, FemError> {
 /// Writes an `.inp` deck (see [`inp_string`]) atomically.
 ///
 /// # Errors
-/// As [`inp_string`] and [`write_atomic`].
+/// As [`inp_string`] and [`geometry::write_atomic`].
 pub fn write_inp(path: &Path, model: &InpModel<'_>) -> Result<(), FemError> {
-    write_atomic(path, &inp_string(model)?)
+    Ok(geometry::write_atomic(path, inp_string(model)?.as_bytes())?)
 }
 
 #[cfg(test)]

@@ -148,7 +148,7 @@ pub fn run_contact_deck(
     threads: usize,
 ) -> Result<CcxContactResult, FemError> {
     let inp: PathBuf = dir.join(format!("{stem}.inp"));
-    crate::export::write_atomic(&inp, &deck.inp)?;
+    geometry::write_atomic(&inp, deck.inp.as_bytes())?;
     let file = inp.display().to_string();
     let t0 = std::time::Instant::now();
     let threads = threads.max(1).to_string();
@@ -167,7 +167,7 @@ pub fn run_contact_deck(
         })?;
     let wall_s = t0.elapsed().as_secs_f64();
     let log = String::from_utf8_lossy(&out.stdout).to_string();
-    crate::export::write_atomic(&dir.join(format!("{stem}.log")), &log)?;
+    geometry::write_atomic(&dir.join(format!("{stem}.log")), log.as_bytes())?;
     if let Some(e) = log.lines().find(|l| l.contains("*ERROR")) {
         return Err(FemError::Calculix {
             file,

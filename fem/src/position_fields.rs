@@ -58,7 +58,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
 use crate::error::FemError;
-use crate::export::{write_atomic, write_vtk, VtkFields};
+use crate::export::{write_vtk, VtkFields};
 use crate::face_gear_stiffness::FacePositionResult;
 use crate::fe_bodies::{FaceGearFeBodies, FeBody, SpurFeBodies};
 use crate::mesh::HexMesh;
@@ -332,7 +332,7 @@ pub fn write_vtk_series(path: &Path, files: &[(String, f64)]) -> Result<(), FemE
         s.push_str(if i + 1 < files.len() { ",\n" } else { "\n" });
     }
     s.push_str("  ]\n}\n");
-    write_atomic(path, &s)
+    Ok(geometry::write_atomic(path, s.as_bytes())?)
 }
 
 /// What one position's fields carry, for checks and the summary line.

@@ -9,6 +9,7 @@ use nalgebra::{Vector2, Vector3};
 use std::io::Write;
 use std::path::Path;
 
+use crate::atomic_write::write_atomic;
 use crate::error::{GeometryError, Result};
 use crate::face_gear::FaceGearDrive;
 use crate::spur::SpurGearDesign;
@@ -40,33 +41,6 @@ impl Triangle {
             normal: -self.normal,
         }
     }
-}
-
-/// Writes `bytes` to `path` atomically: a temporary file beside it, then a rename.
-///
-/// # Errors
-/// [`GeometryError::Write`] naming the file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let err = |source| GeometryError::Write {
-        file: path.display().to_string(),
-        source,
-    };
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let written = std::fs::File::create(&tmp)
-        .and_then(|mut f| f.write_all(bytes).and_then(|_| f.sync_all()))
-        .and_then(|_| std::fs::rename(&tmp, path));
-    if written.is_err() {
-        let _ = std::fs::remove_file(&tmp); // no hidden temporary left behind
-    }
-    written.map_err(err)
 }
 
 /// The grid's quads split into triangles, oriented so that each triangle's normal agrees with

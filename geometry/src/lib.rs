@@ -66,6 +66,7 @@
 //!   transmissions", ASME J. Mech. Des. 116 (1994) 672–676.
 #![warn(missing_docs)]
 
+pub mod atomic_write;
 pub mod error;
 pub mod errors;
 pub mod export;
@@ -81,6 +82,7 @@ pub mod spur;
 pub mod surface;
 pub mod tca;
 
+pub use atomic_write::{temp_sibling, write_atomic};
 pub use error::{GeometryError, Result};
 pub use errors::{ErrorsConfig, ManufacturingErrors};
 pub use face_gear::{FaceFilletPoint, FaceFlankPoint, FaceGearDesign, FaceGearDrive, SectionPoint};
