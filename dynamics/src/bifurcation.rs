@@ -33,7 +33,7 @@ use crate::model_param::ModelParam;
 use crate::params::DynamicsParams;
 use crate::regime::{run_regime, with_enough_steps, Regime, RegimeRun, RegimeSettings};
 use crate::simulation::{simulate, IntegratorSettings, LyapunovEstimate, RunLabel, RunStatistics};
-use crate::stiffness_table::StiffnessTable;
+use table::StiffnessTable;
 
 /// A shard `index/count` of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -42,7 +42,7 @@ use crate::orbit_statistics::{orbit_statistics, OrbitStatistics};
 use crate::params::DynamicsParams;
 use crate::relative_coordinates::{RelMatrix, RelState, RelativeCoordinates, NREL};
 use crate::shooting::{find_periodic_orbit, ShootingSettings};
-use crate::stiffness_table::StiffnessTable;
+use table::StiffnessTable;
 use crate::variational::{MapSettings, OrbitSample, PoincareMap};
 
 /// Unknowns of the extended system: 10 relative coordinates and the parameter.

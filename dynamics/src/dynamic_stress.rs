@@ -15,8 +15,8 @@
 //! the dynamic factor of the root stress.
 
 use crate::error::{DynamicsError, Result};
-use crate::mesh_excitation::PeriodicLinear;
-use crate::stiffness_table::StiffnessTable;
+use table::PeriodicLinear;
+use table::StiffnessTable;
 use serde::{Deserialize, Serialize};
 
 /// The root stress per unit mesh force of both members over the mesh cycle.

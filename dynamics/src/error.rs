@@ -1,26 +1,6 @@
 //! The dynamics crate's error type: every variant carries the file, the key or row, and the
 //! offending number, so that a message alone tells the user what to fix.
 
-use std::fmt;
-
-/// Where in a stiffness table a problem sits: the 1-based data row (header and `#` lines not
-/// counted) and, when the table came from text, the 1-based line of that text.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct RowLocation {
-    /// 1-based data row (the first row after the header is row 1).
-    pub row: usize,
-    /// 1-based line number in the source text, when the table was read from text.
-    pub line: Option<usize>,
-}
-
-impl fmt::Display for RowLocation {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.line {
-            Some(line) => write!(f, "line {line} (data row {})", self.row),
-            None => write!(f, "data row {}", self.row),
-        }
-    }
-}
 
 /// Errors of the dynamics crate.
 #[derive(Debug, thiserror::Error)]
@@ -37,21 +17,9 @@ pub enum DynamicsError {
         source: std::io::Error,
     },
 
-    /// The stiffness table has no header row (the text is empty or holds only `#` lines).
-    #[error("{file}: the stiffness table is empty (no header row; expected columns `mesh_phase,k_mesh_n_per_m`)")]
-    TableEmpty {
-        /// The table's file (or source name).
-        file: String,
-    },
-
-    /// The stiffness table has fewer than two data rows (a piecewise-linear interpolant needs two).
-    #[error("{file}: the stiffness table has {rows} data row(s); at least 2 are needed")]
-    TableTooFewRows {
-        /// The table's file (or source name).
-        file: String,
-        /// The number of data rows found.
-        rows: usize,
-    },
+    /// The stiffness table is invalid (the `table` crate's reader or validation).
+    #[error("{0}")]
+    Table(#[from] table::TableError),
 
     /// A required column is missing from the header.
     #[error("{file}: the stiffness table has no column `{column}` (header: `{header}`)")]
@@ -62,122 +30,6 @@ pub enum DynamicsError {
         column: String,
         /// The header row as found.
         header: String,
-    },
-
-    /// Two columns of the header carry the same name.
-    #[error("{file}: the stiffness table's header names column `{column}` twice")]
-    TableDuplicateColumn {
-        /// The table's file (or source name).
-        file: String,
-        /// The repeated column name.
-        column: String,
-    },
-
-    /// A row has a different number of fields than the header.
-    #[error("{file}: {location}: {found} field(s), but the header has {expected}")]
-    TableRowLength {
-        /// The table's file (or source name).
-        file: String,
-        /// The row.
-        location: RowLocation,
-        /// Fields in this row.
-        found: usize,
-        /// Fields in the header.
-        expected: usize,
-    },
-
-    /// A field is not a number.
-    #[error("{file}: {location}, column `{column}`: `{text}` is not a number")]
-    TableNotANumber {
-        /// The table's file (or source name).
-        file: String,
-        /// The row.
-        location: RowLocation,
-        /// The column.
-        column: String,
-        /// The text found.
-        text: String,
-    },
-
-    /// A field is NaN or infinite.
-    #[error("{file}: {location}, column `{column}`: {value} is not finite")]
-    TableNonFinite {
-        /// The table's file (or source name).
-        file: String,
-        /// The row.
-        location: RowLocation,
-        /// The column.
-        column: String,
-        /// The value found.
-        value: f64,
-    },
-
-    /// A mesh phase lies outside [0, cycles).
-    #[error("{file}: {location}, column `mesh_phase`: {value} is outside [0, {cycles}) (the table spans {cycles} mesh cycle(s), metadata `cycles`)")]
-    TablePhaseOutOfRange {
-        /// The table's file (or source name).
-        file: String,
-        /// The row.
-        location: RowLocation,
-        /// The phase found.
-        value: f64,
-        /// The mesh cycles the table spans.
-        cycles: usize,
-    },
-
-    /// The metadata `cycles` is not a positive integer.
-    #[error("{file}: metadata `cycles: {value}` is not valid: the mesh cycles the table spans, an integer in 1..=1000 (absent: 1)")]
-    TableBadCycles {
-        /// The table's file (or source name).
-        file: String,
-        /// The value found.
-        value: String,
-    },
-
-    /// The mesh phases do not increase strictly.
-    #[error("{file}: {location}, column `mesh_phase`: {value} does not exceed the previous row's {previous} (phases must increase strictly)")]
-    TablePhaseNotIncreasing {
-        /// The table's file (or source name).
-        file: String,
-        /// The row.
-        location: RowLocation,
-        /// This row's phase.
-        value: f64,
-        /// The previous row's phase.
-        previous: f64,
-    },
-
-    /// A mesh stiffness is zero or negative.
-    #[error("{file}: {location}, column `k_mesh_n_per_m`: {value} N/m must be > 0")]
-    TableNonPositiveStiffness {
-        /// The table's file (or source name).
-        file: String,
-        /// The row.
-        location: RowLocation,
-        /// The stiffness found, N/m.
-        value: f64,
-    },
-
-    /// Columns of one table have different lengths (an in-memory table built wrongly).
-    #[error("{file}: column `{column}` has {found} value(s) but `mesh_phase` has {expected}")]
-    TableColumnLength {
-        /// The table's source name.
-        file: String,
-        /// The column.
-        column: String,
-        /// Its length.
-        found: usize,
-        /// The length of `mesh_phase`.
-        expected: usize,
-    },
-
-    /// The CSV text could not be split into records.
-    #[error("{file}: malformed CSV: {message}")]
-    TableCsv {
-        /// The table's file (or source name).
-        file: String,
-        /// The CSV reader's message.
-        message: String,
     },
 
     /// The configuration file is not valid TOML.

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{DynamicsError, Result};
 use crate::params::{check, DynamicsSection, Range};
-use crate::stiffness_table::StiffnessTable;
+use table::StiffnessTable;
 
 /// Where R_g came from (for the run's output).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -38,8 +38,7 @@ pub enum GearRadiusSource {
 /// is refused rather than averaged around it).
 pub fn gear_radius_from_table(table: &StiffnessTable, source: &str) -> Result<Option<f64>> {
     let key = "load_centre_radius_m";
-    if let Some(text) = table.metadata_value(key) {
-        let v: f64 = text.trim().parse().unwrap_or(f64::NAN);
+    if let Some(v) = table.meta.load_centre_radius_m {
         check(source, key, v, Range::Positive)?;
         return Ok(Some(v));
     }
@@ -95,7 +94,9 @@ mod tests {
             .dynamics
     }
 
-    fn table_with(meta: Vec<(String, String)>, load_centre: Option<Vec<f64>>) -> StiffnessTable {
+    fn table_with(load_centre_m: Option<f64>, load_centre: Option<Vec<f64>>) -> StiffnessTable {
+        let mut meta = table::TableMeta::default();
+        meta.load_centre_radius_m = load_centre_m;
         let extra = load_centre
             .map(|c| vec![("load_centre_radius_m".to_string(), c)])
             .unwrap_or_default();
@@ -107,18 +108,15 @@ mod tests {
     fn r_g_is_the_tables_load_centre_and_the_config_only_without_one() {
         let s = sections();
         // The column's mean over the cycle: (0.20 + 0.21 + 0.22 + 0.21)/4 = 0.21 exactly.
-        let t = table_with(vec![], Some(vec![0.20, 0.21, 0.22, 0.21]));
+        let t = table_with(None, Some(vec![0.20, 0.21, 0.22, 0.21]));
         let (r, src) = gear_radius(&t, "t.csv", &s, "cfg.toml").expect("from the column");
         assert_relative_eq!(r, 0.21, max_relative = 1e-15);
         assert_eq!(src, GearRadiusSource::TableLoadCentre);
         // Metadata wins over the column.
-        let t = table_with(
-            vec![("load_centre_radius_m".into(), "0.2103".into())],
-            Some(vec![0.20; 4]),
-        );
+        let t = table_with(Some(0.2103), Some(vec![0.20; 4]));
         assert_eq!(gear_radius(&t, "t", &s, "c").expect("meta").0, 0.2103);
         // No load centre: the config's value, said so.
-        let t = table_with(vec![], None);
+        let t = table_with(None, None);
         let (r, src) = gear_radius(&t, "t.csv", &s, "cfg.toml").expect("config");
         assert_eq!((r, src), (0.206, GearRadiusSource::Config));
         // Neither: an error naming the table and the key.
@@ -134,7 +132,7 @@ mod tests {
             "{e}"
         );
         // A row without a load centre is refused, not averaged around.
-        let t = table_with(vec![], Some(vec![0.2, 0.0, 0.2, 0.2]));
+        let t = table_with(None, Some(vec![0.2, 0.0, 0.2, 0.2]));
         assert!(gear_radius(&t, "t.csv", &s, "cfg.toml").is_err());
     }
 }

@@ -8,7 +8,7 @@
 //!
 //! | type / function | what it is |
 //! |---|---|
-//! | [`StiffnessTable`] | the k_m / e table over one mesh period (CSV with `# key: value` metadata) |
+//! | [`StiffnessTable`] | the k_m / e table over one mesh period, re-exported from the `table` crate with its typed [`TableMeta`] |
 //! | [`DynamicsParams`] | validated inputs from the TOML config |
 //! | [`Model`] | M, K, C, g, p, the excitation interpolants; the right-hand side (pure data) |
 //! | [`IntegratorSettings`], [`simulate`] | one run: rk4 (fixed step) or dopri5 (adaptive, events) |
@@ -97,7 +97,6 @@ pub mod floquet_check;
 pub mod gear_radius;
 pub mod integrate;
 pub mod lyapunov;
-pub mod mesh_excitation;
 pub mod model;
 pub mod model_param;
 pub mod orbit_statistics;
@@ -112,7 +111,6 @@ pub mod shooting;
 pub mod simulation;
 pub mod spectrum;
 pub mod step_choice;
-pub mod stiffness_table;
 pub mod tangent_renormalization;
 pub mod variational;
 pub mod zero_one_test;
@@ -125,12 +123,11 @@ pub use continuation::{
     continue_branches, Branch, BranchPoint, ContinuationSettings, ContinuationSpec,
 };
 pub use continuation_events::{BifurcationKind, BifurcationPoint};
-pub use error::{DynamicsError, Result, RowLocation};
+pub use error::{DynamicsError, Result};
 pub use floquet::Multiplier;
 pub use floquet_check::{check_periodic_label, checked_regime, FloquetCheck, FloquetStatus};
 pub use gear_radius::{gear_radius, gear_radius_from_table, GearRadiusSource};
 pub use integrate::Integrator;
-pub use mesh_excitation::PeriodicLinear;
 pub use model::{ContactMode, Model, State, NSTATE, STATE_NAMES};
 pub use model_param::ModelParam;
 pub use orbit_statistics::{orbit_statistics, OrbitStatistics};
@@ -144,6 +141,8 @@ pub use relative_coordinates::{RelativeCoordinates, NREL};
 pub use shooting::{find_periodic_orbit, shoot, PeriodicOrbit, ShootingSettings};
 pub use simulation::{simulate, IntegratorSettings, RunLabel, RunOutput, RunStatistics};
 pub use spectrum::{amplitude_spectrum, Spectrum};
-pub use stiffness_table::StiffnessTable;
+// The table is the `table` crate's (below fem and dynamics); re-exported for code written
+// against `dynamics::StiffnessTable`.
+pub use table::{PeriodicLinear, RowLocation, StiffnessTable, TableError, TableMeta, TableMethod};
 pub use variational::{MapSettings, OrbitSample, PoincareMap};
 pub use zero_one_test::zero_one_test;

@@ -28,9 +28,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
-use crate::mesh_excitation::PeriodicLinear;
+use table::PeriodicLinear;
 use crate::params::DynamicsParams;
-use crate::stiffness_table::StiffnessTable;
+use table::StiffnessTable;
 
 /// Number of generalized coordinates.
 pub const NDOF: usize = 6;

@@ -27,7 +27,7 @@ use crate::model_param::ModelParam;
 use crate::params::DynamicsParams;
 use crate::regime::{run_regime, RegimeSettings};
 use crate::simulation::{IntegratorSettings, RunLabel};
-use crate::stiffness_table::StiffnessTable;
+use table::StiffnessTable;
 
 /// One axis of a map: `steps` values from `from` to `to`, both included.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -3,7 +3,7 @@
 
 use crate::error::Result;
 use crate::integrate::{OdeSystem, TangentSystem};
-use crate::stiffness_table::StiffnessTable;
+use table::{columns, ColumnUnit, StiffnessTable, TableMeta, TableMethod};
 
 /// The Lorenz system x' = σ(y − x), y' = x(ρ − z) − y, z' = xy − βz.
 /// At σ = 10, ρ = 28, β = 8/3 its largest Lyapunov exponent is ≈ 0.9056 (Sprott, *Chaos and
@@ -214,19 +214,15 @@ impl SyntheticMeshStiffness {
             .iter()
             .map(|v| v * self.mean_n_per_m / mean_raw)
             .collect();
-        let metadata = vec![
-            (
-                "source".to_string(),
-                format!(
+        let mut meta = TableMeta::new(TableMethod::Synthetic);
+        meta.source = Some(format!(
                     "SYNTHETIC double/single-contact shape from dynamics::samples::SyntheticMeshStiffness (not an FE or analytic result): mean stiffness {:e} N/m (ISO 6336-1 Method B c_gamma_alpha x face width for z = 25/160, x = 0, alpha = 25 deg, 36 mm), contact ratio {} (assumed), double/single stiffness ratio {}, ramp width {} of a mesh period",
                     self.mean_n_per_m, self.contact_ratio, self.double_over_single, self.ramp_phase
-                ),
-            ),
-            ("units".to_string(), "mesh_phase 1, k_mesh_n_per_m N/m".to_string()),
-            ("method".to_string(), "synthetic".to_string()),
-            ("tool".to_string(), format!("facegear-dynamics {}", env!("CARGO_PKG_VERSION"))),
-        ];
-        StiffnessTable::new(metadata, phases, k, None, vec![])
+                ));
+        meta.tool_version = Some(format!("facegear-dynamics {}", env!("CARGO_PKG_VERSION")));
+        meta.contact_ratio = Some(self.contact_ratio);
+        meta.units = vec![ColumnUnit::of(columns::MESH_PHASE), ColumnUnit::of(columns::K_MESH)];
+        Ok(StiffnessTable::new(meta, phases, k, None, vec![])?)
     }
 }
 
@@ -281,8 +277,11 @@ mod tests {
         let s = SyntheticMeshStiffness::bundled_example();
         let t = s.table().expect("valid");
         assert!(t
-            .metadata_value("source")
+            .meta
+            .source
+            .as_ref()
             .is_some_and(|v| v.contains("SYNTHETIC")));
+        assert_eq!(t.meta.method, TableMethod::Synthetic);
         // The mean of the interpolant is the requested one (to rounding).
         assert_relative_eq!(t.mean_k_mesh_n_per_m(), 8.1e8, max_relative = 1e-12);
         // Mid double zone (φ = 0.3) over mid single zone (φ = 0.8): the ratio 2.

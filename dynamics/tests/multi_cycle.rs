@@ -23,8 +23,10 @@ fn revolution_table() -> StiffnessTable {
         .iter()
         .map(|&p| 2e-6 * (1.0 + 0.5 * (TAU * p / CYCLES as f64).cos()) * (TAU * p).sin())
         .collect();
+    let mut meta = dynamics::TableMeta::default();
+    meta.cycles = CYCLES;
     StiffnessTable::new(
-        vec![("cycles".into(), CYCLES.to_string())],
+        meta,
         phase,
         vec![8.1e8; n],
         Some(te),
@@ -43,16 +45,21 @@ fn a_table_over_cycles_validates_against_its_metadata_and_interpolates_periodica
     assert!((e.value(3.25) - e.value(4.25)).abs() > 1e-7);
     // A phase beyond the declared cycles, and a bad `cycles`, are refused with the file's name.
     let mut bad = t.clone();
-    bad.metadata[0].1 = "24".into();
+    bad.meta.cycles = 24;
     let err = bad.validate("rev.csv").unwrap_err().to_string();
     assert!(
         err.contains("rev.csv") && err.contains("outside [0, 24)"),
         "{err}"
     );
-    bad.metadata[0].1 = "zero".into();
+    bad.meta.cycles = 0;
     let err = bad.validate("rev.csv").unwrap_err().to_string();
+    assert!(err.contains("cycles: 0") && err.contains("1..=1000"), "{err}");
+    let text = t.to_csv_string().replace("# cycles: 25", "# cycles: zero");
+    let err = StiffnessTable::from_csv_str(&text, "rev.csv")
+        .unwrap_err()
+        .to_string();
     assert!(
-        err.contains("cycles: zero") && err.contains("1..=1000"),
+        err.contains("rev.csv") && err.contains("cycles: zero"),
         "{err}"
     );
     // The CSV round trip keeps it.

@@ -23,7 +23,7 @@ fn valid() -> String {
         .expect("valid synthetic table");
     let n = 12;
     let t = StiffnessTable::new(
-        full.metadata.clone(),
+        full.meta.clone(),
         full.mesh_phase[..n].to_vec(),
         full.k_mesh_n_per_m[..n].to_vec(),
         None,

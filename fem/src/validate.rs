@@ -3,20 +3,8 @@
 //!
 //! # The reference file
 //!
-//! A CSV file: `# key: value` metadata lines (a `# source:` line with the citation is
-//! required), a header, then rows. The stiffness column is `k_mesh_n_per_m` (N/m); the
-//! abscissa one of
-//!
-//! ```text
-//! mesh_phase        φ directly (dimensionless)
-//! pinion_angle_rad  φ = θ_p · N_p / (2π)                  (N_p pinion teeth)
-//! time_s            φ = f_m · t,  f_m = N_p · n_p / 60    (n_p from `# pinion_speed_rpm:`)
-//! ```
-//!
-//! The abscissa must increase strictly and span at most one mesh cycle (a last row exactly one
-//! cycle after the first is dropped as the repeat of the first). The phases are then taken
-//! modulo 1, so a curve may start anywhere in the cycle. Both curves are read as periodic
-//! piecewise-linear interpolants over one cycle, as the dynamics reads a stiffness table.
+//! Read by `table::ReferenceCurve` (its module doc gives the format): a `# source:` line, a
+//! `k_mesh_n_per_m` column over `mesh_phase`, `pinion_angle_rad` or `time_s`, one mesh cycle.
 //!
 //! # Alignment
 //!
@@ -46,232 +34,11 @@ use crate::error::FemError;
 use crate::iso6336::{Iso6336Pair, Iso6336Stiffness};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+pub use table::{ReferenceAxis, ReferenceCurve};
+use table::PeriodicLinear;
 
 /// Samples per cycle for resampling, metrics and the shift search.
 pub const ALIGN_SAMPLES: usize = 2048;
-
-/// Which column a reference curve's abscissa came from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ReferenceAxis {
-    /// `mesh_phase`.
-    MeshPhase,
-    /// `pinion_angle_rad`.
-    PinionAngle,
-    /// `time_s`.
-    Time,
-}
-
-/// A reference curve over one mesh cycle.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ReferenceCurve {
-    /// The file it was read from (for messages and reports).
-    pub file: String,
-    /// The `# source:` citation.
-    pub source: String,
-    /// All metadata `(key, value)` in file order.
-    pub metadata: Vec<(String, String)>,
-    /// The column the abscissa came from.
-    pub axis: ReferenceAxis,
-    /// Mesh phase, [0, 1), increasing.
-    pub mesh_phase: Vec<f64>,
-    /// Stiffness, N/m.
-    pub k_mesh_n_per_m: Vec<f64>,
-}
-
-impl ReferenceCurve {
-    /// Reads a reference file; `pinion_teeth` converts angles and times to phase.
-    ///
-    /// # Errors
-    /// See [`ReferenceCurve::from_csv_str`]; [`FemError::ReadFile`] if unreadable.
-    pub fn from_path(path: &Path, pinion_teeth: u32) -> Result<Self, FemError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| FemError::ReadFile {
-            file: file.clone(),
-            source,
-        })?;
-        Self::from_csv_str(&text, &file, pinion_teeth)
-    }
-
-    /// Parses a reference from CSV text; `file` names it in errors.
-    ///
-    /// # Errors
-    /// Missing `# source:`, no header, missing columns, a non-numeric field, a non-increasing
-    /// abscissa, a non-positive stiffness, fewer than 2 rows, a `time_s` curve without a speed,
-    /// a span over one cycle: each names the file and the line/row.
-    pub fn from_csv_str(text: &str, file: &str, pinion_teeth: u32) -> Result<Self, FemError> {
-        if pinion_teeth == 0 {
-            return Err(FemError::InvalidInput {
-                key: "pinion_teeth",
-                value: 0.0,
-                valid: ">= 1",
-            });
-        }
-        let f = || file.to_string();
-        let mut metadata = Vec::new();
-        let mut header: Option<(usize, Vec<String>)> = None;
-        let mut rows: Vec<(usize, Vec<String>)> = Vec::new();
-        // A UTF-8 byte-order mark (spreadsheet exports) is not part of the first line.
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        for (i, raw) in text.lines().enumerate() {
-            let line = raw.trim();
-            if line.is_empty() {
-                continue;
-            }
-            if let Some(rest) = line.strip_prefix('#') {
-                let (k, v) = rest.split_once(':').unwrap_or(("", rest));
-                metadata.push((k.trim().to_string(), v.trim().to_string()));
-                continue;
-            }
-            let fields: Vec<String> = line.split(',').map(|s| s.trim().to_string()).collect();
-            if header.is_none() {
-                header = Some((i + 1, fields));
-            } else {
-                rows.push((i + 1, fields));
-            }
-        }
-        let source = metadata
-            .iter()
-            .find(|(k, v)| k.eq_ignore_ascii_case("source") && !v.is_empty())
-            .map(|(_, v)| v.clone())
-            .ok_or_else(|| FemError::MissingSource { file: f() })?;
-        let (header_line, names) = header.ok_or_else(|| FemError::NoHeader { file: f() })?;
-        let col = |name: &str| names.iter().position(|n| n == name);
-        let k_col = col("k_mesh_n_per_m").ok_or_else(|| FemError::MissingColumn {
-            file: f(),
-            line: header_line,
-            header: names.join(","),
-            expected: "`k_mesh_n_per_m`",
-        })?;
-        let (axis, x_col, x_name) = if let Some(c) = col("mesh_phase") {
-            (ReferenceAxis::MeshPhase, c, "mesh_phase")
-        } else if let Some(c) = col("pinion_angle_rad") {
-            (ReferenceAxis::PinionAngle, c, "pinion_angle_rad")
-        } else if let Some(c) = col("time_s") {
-            (ReferenceAxis::Time, c, "time_s")
-        } else {
-            return Err(FemError::MissingColumn {
-                file: f(),
-                line: header_line,
-                header: names.join(","),
-                expected: "`mesh_phase`, `pinion_angle_rad` or `time_s`",
-            });
-        };
-        let cycles_per_unit = match axis {
-            ReferenceAxis::MeshPhase => 1.0,
-            ReferenceAxis::PinionAngle => f64::from(pinion_teeth) / (2.0 * std::f64::consts::PI),
-            ReferenceAxis::Time => {
-                let rpm = metadata
-                    .iter()
-                    .find(|(k, _)| k == "pinion_speed_rpm")
-                    .and_then(|(_, v)| v.split_whitespace().next()?.parse::<f64>().ok())
-                    .filter(|v| v.is_finite() && *v > 0.0)
-                    .ok_or_else(|| FemError::MissingSpeed { file: f() })?;
-                f64::from(pinion_teeth) * rpm / 60.0
-            }
-        };
-        let mut xs = Vec::with_capacity(rows.len());
-        let mut ks = Vec::with_capacity(rows.len());
-        for (r, (line, fields)) in rows.iter().enumerate() {
-            let get = |c: usize, name: &str| -> Result<f64, FemError> {
-                let text = fields.get(c).map(String::as_str).unwrap_or("");
-                text.parse::<f64>()
-                    .ok()
-                    .filter(|v| v.is_finite())
-                    .ok_or_else(|| FemError::BadValue {
-                        file: f(),
-                        line: *line,
-                        row: r + 1,
-                        column: name.to_string(),
-                        text: text.to_string(),
-                    })
-            };
-            let x = get(x_col, x_name)?;
-            let k = get(k_col, "k_mesh_n_per_m")?;
-            if let Some(&prev) = xs.last() {
-                if x <= prev {
-                    return Err(FemError::NonMonotonic {
-                        file: f(),
-                        line: *line,
-                        row: r + 1,
-                        column: x_name.to_string(),
-                        value: x,
-                        previous: prev,
-                    });
-                }
-            }
-            if k <= 0.0 {
-                return Err(FemError::NonPositive {
-                    file: f(),
-                    line: *line,
-                    row: r + 1,
-                    value: k,
-                });
-            }
-            xs.push(x);
-            ks.push(k);
-        }
-        if xs.len() < 2 {
-            return Err(FemError::TooFewRows {
-                file: f(),
-                rows: xs.len(),
-            });
-        }
-        let mut phases: Vec<f64> = xs.iter().map(|x| x * cycles_per_unit).collect();
-        let span = phases[phases.len() - 1] - phases[0];
-        if span > 1.0 + 1e-9 {
-            return Err(FemError::SpansMoreThanOneCycle {
-                file: f(),
-                span_cycles: span,
-            });
-        }
-        if span > 1.0 - 1e-9 {
-            // The last row repeats the first one cycle later: it must be the same value (to the
-            // 0.1 % a digitized curve carries), else one of them is wrong.
-            let (first, last) = (ks[0], ks[ks.len() - 1]);
-            if (last - first).abs() > 1e-3 * first.abs().max(last.abs()) {
-                return Err(FemError::RepeatMismatch {
-                    file: f(),
-                    line: rows[rows.len() - 1].0,
-                    value: last,
-                    first,
-                });
-            }
-            phases.pop();
-            ks.pop();
-        }
-        let mut pairs: Vec<(f64, f64)> = phases
-            .iter()
-            .zip(&ks)
-            .map(|(p, k)| (p.rem_euclid(1.0), *k))
-            .collect();
-        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
-        Ok(Self {
-            file: file.to_string(),
-            source,
-            metadata,
-            axis,
-            mesh_phase: pairs.iter().map(|p| p.0).collect(),
-            k_mesh_n_per_m: pairs.iter().map(|p| p.1).collect(),
-        })
-    }
-}
-
-/// Periodic piecewise-linear interpolation of (phase, value) at φ (phases in [0,1), increasing).
-fn periodic_linear(phase: &[f64], value: &[f64], phi: f64) -> f64 {
-    let n = phase.len();
-    let p = phi.rem_euclid(1.0);
-    let j = phase.partition_point(|&x| x <= p);
-    let (i0, i1, x0, x1) = if j == 0 {
-        (n - 1, 0, phase[n - 1] - 1.0, phase[0])
-    } else if j == n {
-        (n - 1, 0, phase[n - 1], phase[0] + 1.0)
-    } else {
-        (j - 1, j, phase[j - 1], phase[j])
-    };
-    let t = if x1 > x0 { (p - x0) / (x1 - x0) } else { 0.0 };
-    value[i0] + t * (value[i1] - value[i0])
-}
 
 /// Summary values of one curve over a cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -413,16 +180,27 @@ pub fn compare(
             });
         }
     }
+    let rp = &reference.mesh_phase;
+    let nr = rp.len();
+    let reference_ok = nr >= 2
+        && reference.k_mesh_n_per_m.len() == nr
+        && (0..nr).all(|i| {
+            rp[i].is_finite() && (0.0..1.0).contains(&rp[i]) && (i == 0 || rp[i] > rp[i - 1])
+        });
+    if !reference_ok {
+        return Err(FemError::InvalidInput {
+            key: "reference mesh_phase",
+            value: nr as f64,
+            valid: ">= 2 phases in [0, 1), strictly increasing, one stiffness each",
+        });
+    }
+    // Both curves as the dynamics reads a table: periodic piecewise-linear in the phase.
+    let reference_k = PeriodicLinear::new(rp, &reference.k_mesh_n_per_m);
+    let computed_k = PeriodicLinear::new(computed_phase, computed_k_n_per_m);
     let m = ALIGN_SAMPLES;
     let grid: Vec<f64> = (0..m).map(|i| i as f64 / m as f64).collect();
-    let r: Vec<f64> = grid
-        .iter()
-        .map(|&p| periodic_linear(&reference.mesh_phase, &reference.k_mesh_n_per_m, p))
-        .collect();
-    let c: Vec<f64> = grid
-        .iter()
-        .map(|&p| periodic_linear(computed_phase, computed_k_n_per_m, p))
-        .collect();
+    let r: Vec<f64> = grid.iter().map(|&p| reference_k.value(p)).collect();
+    let c: Vec<f64> = grid.iter().map(|&p| computed_k.value(p)).collect();
     // Discrete search: shift by j samples.
     let sq = |j: usize| -> f64 { (0..m).map(|i| (c[(i + j) % m] - r[i]).powi(2)).sum::<f64>() };
     let mut best = (0usize, f64::INFINITY);
@@ -436,9 +214,7 @@ pub fn compare(
     let cost = |delta: f64| -> f64 {
         grid.iter()
             .zip(&r)
-            .map(|(&p, &rv)| {
-                (periodic_linear(computed_phase, computed_k_n_per_m, p + delta) - rv).powi(2)
-            })
+            .map(|(&p, &rv)| (computed_k.value(p + delta) - rv).powi(2))
             .sum::<f64>()
     };
     let h = 1.0 / m as f64;
@@ -469,7 +245,7 @@ pub fn compare(
     let shift = shift.rem_euclid(1.0);
     let aligned_c: Vec<f64> = grid
         .iter()
-        .map(|&p| periodic_linear(computed_phase, computed_k_n_per_m, p + shift))
+        .map(|&p| computed_k.value(p + shift))
         .collect();
     let rms = (aligned_c
         .iter()
@@ -711,7 +487,7 @@ mod tests {
         let e = ReferenceCurve::from_csv_str(&csv(&p, &k), "r.csv", 25).expect_err("no repeat");
         // 1 metadata line + header + 50 rows: the repeat is line 53.
         assert!(
-            matches!(e, FemError::RepeatMismatch { line: 53, .. }),
+            matches!(e, table::TableError::RepeatMismatch { line: 53, .. }),
             "{e}"
         );
         assert!(e.to_string().contains("r.csv: line 53"), "{e}");
@@ -800,7 +576,7 @@ mod tests {
         for r in [ra, rt] {
             // Compare the interpolants (the first phase may wrap to 0.999… by round-off).
             for (x, y) in p.iter().zip(&k) {
-                let v = periodic_linear(&r.mesh_phase, &r.k_mesh_n_per_m, *x);
+                let v = PeriodicLinear::new(&r.mesh_phase, &r.k_mesh_n_per_m).value(*x);
                 assert_relative_eq!(v, *y, max_relative = 1e-6);
             }
         }
@@ -814,13 +590,13 @@ mod tests {
             25,
         )
         .expect_err("no source");
-        assert!(matches!(e, FemError::MissingSource { .. }));
+        assert!(matches!(e, table::TableError::MissingSource { .. }));
         assert!(e.to_string().contains("nosrc.csv"));
 
         let e =
             ReferenceCurve::from_csv_str("# source: x\nphase,stiffness\n0,1e8\n", "cols.csv", 25)
                 .expect_err("bad columns");
-        assert!(matches!(e, FemError::MissingColumn { line: 2, .. }), "{e}");
+        assert!(matches!(e, table::TableError::ReferenceMissingColumn { line: 2, .. }), "{e}");
         assert!(e.to_string().contains("cols.csv") && e.to_string().contains("k_mesh_n_per_m"));
 
         let e = ReferenceCurve::from_csv_str(
@@ -830,7 +606,7 @@ mod tests {
         )
         .expect_err("non-monotonic");
         match &e {
-            FemError::NonMonotonic { line, row, .. } => assert_eq!((*line, *row), (5, 3)),
+            table::TableError::NonMonotonic { line, row, .. } => assert_eq!((*line, *row), (5, 3)),
             other => panic!("{other}"),
         }
         assert!(e.to_string().contains("mono.csv") && e.to_string().contains("line 5"));
@@ -844,7 +620,7 @@ mod tests {
         assert!(
             matches!(
                 e,
-                FemError::BadValue {
+                table::TableError::BadValue {
                     line: 4,
                     row: 2,
                     ..
@@ -859,7 +635,7 @@ mod tests {
             25,
         )
         .expect_err("no speed");
-        assert!(matches!(e, FemError::MissingSpeed { .. }));
+        assert!(matches!(e, table::TableError::MissingSpeed { .. }));
 
         let e = ReferenceCurve::from_csv_str(
             "# source: x\nmesh_phase,k_mesh_n_per_m\n0,1e8\n1.5,2e8\n",
@@ -867,7 +643,7 @@ mod tests {
             25,
         )
         .expect_err("span");
-        assert!(matches!(e, FemError::SpansMoreThanOneCycle { .. }));
+        assert!(matches!(e, table::TableError::SpansMoreThanOneCycle { .. }));
 
         let e = ReferenceCurve::from_csv_str(
             "# source: x\nmesh_phase,k_mesh_n_per_m\n0,1e8\n0.5,-2e8\n",
@@ -875,7 +651,7 @@ mod tests {
             25,
         )
         .expect_err("negative");
-        assert!(matches!(e, FemError::NonPositive { row: 2, .. }));
+        assert!(matches!(e, table::TableError::ReferenceNonPositive { row: 2, .. }));
     }
 
     #[test]

@@ -6,7 +6,6 @@
 //! file in the same folder, then a rename).
 
 use nalgebra::{Vector2, Vector3};
-use std::io::Write;
 use std::path::Path;
 
 use crate::atomic_write::write_atomic;

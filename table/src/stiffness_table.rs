@@ -1,8 +1,9 @@
 //! The mesh-stiffness table: the file that hands the FE (or a paper's digitized curve) to the
-//! dynamics, in the format of `docs/dynamics-model.md`.
+//! dynamics, in the format of `docs/dynamics-model.md`; this is its one reader and writer.
 //!
 //! ```text
-//! # source: facegear stiffness 0.1.0 …          ← metadata lines `# key: value`, kept in order
+//! # schema_version: 2                            ← metadata lines `# key: value`: [`TableMeta`]
+//! # method: fe
 //! # units: mesh_phase 1, k_mesh_n_per_m N/m, static_te_m m
 //! mesh_phase,k_mesh_n_per_m,static_te_m,…        ← header; other columns are kept, not used
 //! 0,3.1e8,1.2e-6
@@ -10,7 +11,7 @@
 //! …
 //! ```
 //!
-//! `mesh_phase` lies in [0, C) and increases strictly, C the metadata `cycles` (absent: 1; a
+//! `mesh_phase` lies in [0, C) and increases strictly, C the metadata [`TableMeta::cycles`] (a
 //! table of a design with manufacturing errors spans one pinion revolution, C = N₁ mesh
 //! cycles); `k_mesh_n_per_m` is finite and > 0; `static_te_m` is optional. k_m(φ) and e(φ) are
 //! the periodic piecewise-linear interpolants of the columns (period C: the last row's segment
@@ -21,32 +22,28 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{DynamicsError, Result, RowLocation};
-use crate::mesh_excitation::PeriodicLinear;
+use crate::columns::{K_MESH, MESH_PHASE, STATIC_TE};
+use crate::error::{Result, RowLocation, TableError};
+use crate::meta::{TableMeta, MAX_CYCLES};
+use crate::periodic_linear::PeriodicLinear;
 
-/// Column name of the mesh phase (dimensionless, [0, 1)).
-pub const COL_MESH_PHASE: &str = "mesh_phase";
+/// Column name of the mesh phase (dimensionless, [0, cycles)).
+pub const COL_MESH_PHASE: &str = MESH_PHASE.name;
 /// Column name of the mesh stiffness, N/m.
-pub const COL_K_MESH: &str = "k_mesh_n_per_m";
+pub const COL_K_MESH: &str = K_MESH.name;
 /// Column name of the static transmission error, m.
-pub const COL_STATIC_TE: &str = "static_te_m";
-
-/// Metadata key of the number of mesh cycles a table spans (absent: 1).
-pub const META_CYCLES: &str = "cycles";
-
-/// The largest `cycles` a table may declare (a pinion of 1000 teeth).
-pub const MAX_CYCLES: usize = 1000;
+pub const COL_STATIC_TE: &str = STATIC_TE.name;
 
 /// Source name used in errors for tables built in memory.
 pub const IN_MEMORY: &str = "(in-memory stiffness table)";
 
 /// A mesh-stiffness table: k_m and optionally the static transmission error over one mesh
-/// period, with its `# key: value` metadata. Plain data; [`StiffnessTable::new`] validates.
+/// period, with its typed metadata. Plain data; [`StiffnessTable::new`] validates.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StiffnessTable {
-    /// Metadata `(key, value)` pairs from `# key: value` lines, in file order. A `#` line
-    /// without a colon is kept with an empty key.
-    pub metadata: Vec<(String, String)>,
+    /// The metadata: method, design, float, torque, mesh, units per column, and any other
+    /// `# key: value` line of the file in [`TableMeta::extras`].
+    pub meta: TableMeta,
     /// Mesh phase φ of each row, dimensionless, in [0, 1), strictly increasing.
     pub mesh_phase: Vec<f64>,
     /// Mesh stiffness k_m of each row (normal force over normal approach), N/m, > 0.
@@ -64,14 +61,14 @@ impl StiffnessTable {
     /// # Errors
     /// The same checks as for a file ([`StiffnessTable::validate`]), naming the data row.
     pub fn new(
-        metadata: Vec<(String, String)>,
+        meta: TableMeta,
         mesh_phase: Vec<f64>,
         k_mesh_n_per_m: Vec<f64>,
         static_te_m: Option<Vec<f64>>,
         extra_columns: Vec<(String, Vec<f64>)>,
     ) -> Result<Self> {
         let table = Self {
-            metadata,
+            meta,
             mesh_phase,
             k_mesh_n_per_m,
             static_te_m,
@@ -99,7 +96,7 @@ impl StiffnessTable {
         let cycles = self.cycles_in(source)?;
         let n = self.mesh_phase.len();
         if n < 2 {
-            return Err(DynamicsError::TableTooFewRows {
+            return Err(TableError::TooFewRows {
                 file: file(),
                 rows: n,
             });
@@ -113,7 +110,7 @@ impl StiffnessTable {
         }
         for (name, values) in &columns {
             if values.len() != n {
-                return Err(DynamicsError::TableColumnLength {
+                return Err(TableError::ColumnLength {
                     file: file(),
                     column: name.to_string(),
                     found: values.len(),
@@ -124,7 +121,7 @@ impl StiffnessTable {
         for i in 0..n {
             let phase = self.mesh_phase[i];
             if !phase.is_finite() {
-                return Err(DynamicsError::TableNonFinite {
+                return Err(TableError::NonFinite {
                     file: file(),
                     location: loc(i),
                     column: COL_MESH_PHASE.into(),
@@ -132,7 +129,7 @@ impl StiffnessTable {
                 });
             }
             if !(0.0..cycles as f64).contains(&phase) {
-                return Err(DynamicsError::TablePhaseOutOfRange {
+                return Err(TableError::PhaseOutOfRange {
                     file: file(),
                     location: loc(i),
                     value: phase,
@@ -140,7 +137,7 @@ impl StiffnessTable {
                 });
             }
             if i > 0 && phase <= self.mesh_phase[i - 1] {
-                return Err(DynamicsError::TablePhaseNotIncreasing {
+                return Err(TableError::PhaseNotIncreasing {
                     file: file(),
                     location: loc(i),
                     value: phase,
@@ -150,7 +147,7 @@ impl StiffnessTable {
             for (name, values) in &columns {
                 let v = values[i];
                 if !v.is_finite() {
-                    return Err(DynamicsError::TableNonFinite {
+                    return Err(TableError::NonFinite {
                         file: file(),
                         location: loc(i),
                         column: name.to_string(),
@@ -160,7 +157,7 @@ impl StiffnessTable {
             }
             let k = self.k_mesh_n_per_m[i];
             if k <= 0.0 {
-                return Err(DynamicsError::TableNonPositiveStiffness {
+                return Err(TableError::NonPositiveStiffness {
                     file: file(),
                     location: loc(i),
                     value: k,
@@ -173,11 +170,11 @@ impl StiffnessTable {
     /// Reads and validates a table from a CSV file.
     ///
     /// # Errors
-    /// [`DynamicsError::Io`] if the file cannot be read, else those of
+    /// [`TableError::Io`] if the file cannot be read, else those of
     /// [`StiffnessTable::from_csv_str`] with the path as the source name.
     pub fn from_csv_path(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| DynamicsError::Io {
+        let text = std::fs::read_to_string(path).map_err(|source| TableError::Io {
             file: path.display().to_string(),
             action: "cannot read the stiffness table",
             source,
@@ -196,17 +193,18 @@ impl StiffnessTable {
         // A UTF-8 byte-order mark (spreadsheet exports) is not part of the first line.
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let file = || source_name.to_string();
-        let mut metadata = Vec::new();
+        let mut lines_meta = Vec::new();
         for line in text.lines() {
             let trimmed = line.trim_start();
             if let Some(rest) = trimmed.strip_prefix('#') {
                 let rest = rest.trim();
                 match rest.split_once(':') {
-                    Some((k, v)) => metadata.push((k.trim().to_string(), v.trim().to_string())),
-                    None => metadata.push((String::new(), rest.to_string())),
+                    Some((k, v)) => lines_meta.push((k.trim().to_string(), v.trim().to_string())),
+                    None => lines_meta.push((String::new(), rest.to_string())),
                 }
             }
         }
+        let meta = TableMeta::from_lines(&lines_meta, source_name)?;
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(false)
             .comment(Some(b'#'))
@@ -216,9 +214,9 @@ impl StiffnessTable {
         let mut records = reader.records();
         let header = loop {
             match records.next() {
-                None => return Err(DynamicsError::TableEmpty { file: file() }),
+                None => return Err(TableError::Empty { file: file() }),
                 Some(Err(e)) => {
-                    return Err(DynamicsError::TableCsv {
+                    return Err(TableError::Csv {
                         file: file(),
                         message: e.to_string(),
                     })
@@ -231,14 +229,14 @@ impl StiffnessTable {
         let header_text = names.join(",");
         for (i, name) in names.iter().enumerate() {
             if names[..i].contains(name) {
-                return Err(DynamicsError::TableDuplicateColumn {
+                return Err(TableError::DuplicateColumn {
                     file: file(),
                     column: name.clone(),
                 });
             }
         }
         let find = |col: &str| names.iter().position(|n| n == col);
-        let missing = |col: &str| DynamicsError::TableMissingColumn {
+        let missing = |col: &str| TableError::MissingColumn {
             file: file(),
             column: col.to_string(),
             header: header_text.clone(),
@@ -250,7 +248,7 @@ impl StiffnessTable {
         let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
         let mut lines = Vec::new();
         for rec in records {
-            let rec = rec.map_err(|e| DynamicsError::TableCsv {
+            let rec = rec.map_err(|e| TableError::Csv {
                 file: file(),
                 message: e.to_string(),
             })?;
@@ -263,7 +261,7 @@ impl StiffnessTable {
                 line,
             };
             if rec.len() != names.len() {
-                return Err(DynamicsError::TableRowLength {
+                return Err(TableError::RowLength {
                     file: file(),
                     location,
                     found: rec.len(),
@@ -271,7 +269,7 @@ impl StiffnessTable {
                 });
             }
             for (j, field) in rec.iter().enumerate() {
-                let value: f64 = field.parse().map_err(|_| DynamicsError::TableNotANumber {
+                let value: f64 = field.parse().map_err(|_| TableError::NotANumber {
                     file: file(),
                     location,
                     column: names[j].clone(),
@@ -297,7 +295,7 @@ impl StiffnessTable {
             }
         }
         let table = Self {
-            metadata,
+            meta,
             mesh_phase,
             k_mesh_n_per_m: k_mesh,
             static_te_m: static_te,
@@ -312,7 +310,7 @@ impl StiffnessTable {
     pub fn to_csv_string(&self) -> String {
         use std::fmt::Write;
         let mut out = String::new();
-        for (k, v) in &self.metadata {
+        for (k, v) in &self.meta.to_lines() {
             if k.is_empty() {
                 let _ = writeln!(out, "# {v}");
             } else {
@@ -338,41 +336,35 @@ impl StiffnessTable {
         out
     }
 
-    /// Writes the table atomically: to a temporary file in the same folder, then renamed.
+    /// Writes the table atomically (`geometry::write_atomic`: a temporary in the same folder,
+    /// then renamed; the folder is created as needed).
     ///
     /// # Errors
-    /// [`DynamicsError::Io`] naming the path.
+    /// [`TableError::Write`] naming the path.
     pub fn write_csv_atomic(&self, path: impl AsRef<Path>) -> Result<()> {
-        write_atomic(path.as_ref(), self.to_csv_string().as_bytes())
+        Ok(geometry::write_atomic(
+            path.as_ref(),
+            self.to_csv_string().as_bytes(),
+        )?)
     }
 
-    /// The value of a metadata key, if present (first occurrence).
-    pub fn metadata_value(&self, key: &str) -> Option<&str> {
-        self.metadata
-            .iter()
-            .find(|(k, _)| k == key)
-            .map(|(_, v)| v.as_str())
-    }
-
-    /// The mesh cycles C the table spans: its metadata `cycles` (absent: 1).
+    /// The mesh cycles C the table spans ([`TableMeta::cycles`]).
     ///
     /// # Errors
-    /// [`DynamicsError::TableBadCycles`] if the value is not an integer in 1..=[`MAX_CYCLES`].
+    /// [`TableError::BadCycles`] if it is not in 1..=[`MAX_CYCLES`].
     pub fn cycles(&self) -> Result<usize> {
         self.cycles_in(IN_MEMORY)
     }
 
     fn cycles_in(&self, source: &str) -> Result<usize> {
-        match self.metadata_value(META_CYCLES) {
-            None => Ok(1),
-            Some(v) => v
-                .parse::<usize>()
-                .ok()
-                .filter(|c| (1..=MAX_CYCLES).contains(c))
-                .ok_or_else(|| DynamicsError::TableBadCycles {
-                    file: source.to_string(),
-                    value: v.to_string(),
-                }),
+        let c = self.meta.cycles;
+        if (1..=MAX_CYCLES).contains(&c) {
+            Ok(c)
+        } else {
+            Err(TableError::BadCycles {
+                file: source.to_string(),
+                value: c.to_string(),
+            })
         }
     }
 
@@ -417,38 +409,6 @@ impl StiffnessTable {
     }
 }
 
-/// Writes `bytes` to `path` atomically (temporary file in the same folder, then rename).
-///
-/// # Errors
-/// [`DynamicsError::Io`] naming the path.
-pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    use std::io::Write;
-    let io_err = |source| DynamicsError::Io {
-        file: path.display().to_string(),
-        action: "cannot write",
-        source,
-    };
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "table".into());
-    // The folder is created as needed: `stiffness --out new/folder/T.csv` just works.
-    std::fs::create_dir_all(&dir).map_err(io_err)?;
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let written = std::fs::File::create(&tmp)
-        .and_then(|mut f| f.write_all(bytes).and_then(|_| f.sync_all()))
-        .and_then(|_| std::fs::rename(&tmp, path));
-    if written.is_err() {
-        // A full disk or a failed rename leaves no hidden temporary behind.
-        let _ = std::fs::remove_file(&tmp);
-    }
-    written.map_err(io_err)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -459,11 +419,16 @@ mod tests {
     #[test]
     fn reads_metadata_columns_and_round_trips() {
         let t = StiffnessTable::from_csv_str(GOOD, "good.csv").expect("valid table");
-        assert_eq!(t.metadata[0], ("source".into(), "test".into()));
+        assert_eq!(t.meta.source.as_deref(), Some("test"));
+        assert_eq!(t.meta.schema_version, 1, "no schema_version line: schema 1");
         assert_eq!(t.mesh_phase, vec![0.0, 0.25, 0.5]);
         assert_eq!(t.static_te_m.as_deref(), Some(&[0.0, 1e-6, 0.0][..]));
         assert_eq!(t.extra_columns[0].0, "pressure_pa");
         let again = StiffnessTable::from_csv_str(&t.to_csv_string(), "again").expect("valid");
+        // The writer writes the current schema; everything else comes back as it was read.
+        assert_eq!(again.meta.schema_version, crate::meta::SCHEMA_VERSION);
+        let mut t = t;
+        t.meta.schema_version = crate::meta::SCHEMA_VERSION;
         assert_eq!(t, again);
     }
 
@@ -567,25 +532,31 @@ mod tests {
 
     #[test]
     fn in_memory_constructor_validates() {
-        let e = StiffnessTable::new(vec![], vec![0.0, 0.5], vec![1e8], None, vec![])
+        let e = StiffnessTable::new(TableMeta::default(), vec![0.0, 0.5], vec![1e8], None, vec![])
             .expect_err("length mismatch");
         assert!(e.to_string().contains("k_mesh_n_per_m"), "{e}");
-        let e = StiffnessTable::new(vec![], vec![0.0, 0.5], vec![1e8, -1.0], None, vec![])
+        let e = StiffnessTable::new(
+            TableMeta::default(),
+            vec![0.0, 0.5],
+            vec![1e8, -1.0],
+            None,
+            vec![],
+        )
             .expect_err("negative");
         assert!(e.to_string().contains("data row 2"), "{e}");
     }
 
     #[test]
     fn atomic_write_round_trips() {
-        let dir = std::env::temp_dir().join(format!("facegear-dyn-table-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("temp dir");
+        let tmp = tempfile::tempdir().expect("temp dir");
+        let dir = tmp.path().to_path_buf();
         let path = dir.join("k.csv");
-        let t = StiffnessTable::from_csv_str(GOOD, "good.csv").expect("valid");
+        let mut t = StiffnessTable::from_csv_str(GOOD, "good.csv").expect("valid");
+        t.meta.schema_version = crate::meta::SCHEMA_VERSION;
         t.write_csv_atomic(&path).expect("write");
         let back = StiffnessTable::from_csv_path(&path).expect("read");
         assert_eq!(t, back);
         let e = StiffnessTable::from_csv_path(dir.join("missing.csv")).expect_err("missing");
         assert!(e.to_string().contains("missing.csv"), "{e}");
-        let _ = std::fs::remove_dir_all(&dir);
     }
 }
