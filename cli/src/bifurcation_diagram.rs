@@ -49,30 +49,23 @@ fn param_words(param: ModelParam) -> &'static str {
 }
 
 /// A stiffness table in words for a title: its file name, its method and its float, from the
-/// table's metadata (`k_mesh_float0.10mm.csv, FE, float 0.10 mm`); the method is the `method`
-/// line's first word (`fe: hex8 …` → FE) or `--method` of the `source` line, and the float the
-/// `float_offset_m` line in mm (left out when the table has none).
-pub fn table_subject(path: &Path, table: &dynamics::StiffnessTable) -> String {
+/// table's typed metadata (`k_mesh_float0.1mm.csv, FE, float 0.1 mm`): its method (left out
+/// for a user's table that states none) and its float in mm (left out when the table has none).
+pub fn table_subject(path: &Path, table: &table::StiffnessTable) -> String {
+    use table::TableMethod;
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| path.display().to_string());
-    let from_source = table.metadata_value("source").and_then(|s| {
-        s.split_once("--method ")
-            .and_then(|(_, m)| m.split_whitespace().next())
-    });
-    let method = table
-        .metadata_value("method")
-        .map(|m| m.split(':').next().unwrap_or(m).trim())
-        .or(from_source)
-        .map(|m| match m {
-            "fe" => "FE".to_string(),
-            other => other.to_string(),
-        });
+    let method = match table.meta.method {
+        TableMethod::Fe => Some("FE".to_string()),
+        TableMethod::User => None,
+        m => Some(m.name().to_string()),
+    };
     let float_mm = table
-        .metadata_value("float_offset_m")
-        .and_then(|v| v.trim().parse::<f64>().ok())
-        .map(|f| format!("float {:.2} mm", f * 1e3));
+        .meta
+        .float_offset_m
+        .map(|f| format!("float {} mm", f * 1e3));
     let mut parts = vec![name];
     parts.extend(method);
     parts.extend(float_mm);
@@ -168,23 +161,23 @@ pub fn plot_diagram(
 mod tests {
     use super::*;
 
-    fn table(meta: &str) -> dynamics::StiffnessTable {
+    fn table(meta: &str) -> table::StiffnessTable {
         let text = format!("{meta}mesh_phase,k_mesh_n_per_m\n0,8e8\n0.5,9e8\n");
-        dynamics::StiffnessTable::from_csv_str(&text, "t.csv").expect("a table")
+        table::StiffnessTable::from_csv_str(&text, "t.csv").expect("a table")
     }
 
     #[test]
     fn the_title_names_the_table_its_method_and_its_float() {
         let fe = table("# method: fe: hex8 incompatible modes\n# float_offset_m: 1e-4\n");
         assert_eq!(
-            table_subject(Path::new("out/k_mesh_float0.10mm.csv"), &fe),
-            "k_mesh_float0.10mm.csv, FE, float 0.10 mm"
+            table_subject(Path::new("out/k_mesh_float0.1mm.csv"), &fe),
+            "k_mesh_float0.1mm.csv, FE, float 0.1 mm"
         );
         let analytic =
             table("# source: facegear 0.1.0 stiffness --method analytic\n# float_offset_m: 0e0\n");
         assert_eq!(
-            table_subject(Path::new("k_mesh_float0.00mm.csv"), &analytic),
-            "k_mesh_float0.00mm.csv, analytic, float 0.00 mm"
+            table_subject(Path::new("k_mesh_float0mm.csv"), &analytic),
+            "k_mesh_float0mm.csv, analytic, float 0 mm"
         );
         let synthetic = table("# method: synthetic\n");
         assert_eq!(

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use anyhow::Result;
-use dynamics::StiffnessTable;
+use table::StiffnessTable;
 
 use crate::plot::Figure;
 

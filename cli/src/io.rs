@@ -4,10 +4,18 @@ use anyhow::{Context, Result};
 use std::fs;
 use std::path::{Path, PathBuf};
 
-/// The workspace's one atomic write and its temporary's name (`geometry::atomic_write`): a
-/// temporary file in the same folder, synced, then renamed, so a reader never sees a
-/// half-written file and an interrupted run leaves the old file intact.
-pub use geometry::{temp_sibling, write_atomic};
+/// The temporary sibling a file is written to before the rename (`geometry::temp_sibling`).
+pub use geometry::temp_sibling;
+
+/// Writes `bytes` to `path` through the workspace's one atomic write
+/// (`geometry::write_atomic`: a temporary file in the same folder, synced, then renamed, so a
+/// reader never sees a half-written file and an interrupted run leaves the old file intact).
+///
+/// # Errors
+/// The folder cannot be created, or the file cannot be written or renamed (the error names it).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    Ok(geometry::write_atomic(path, bytes)?)
+}
 
 /// Serializes `value` as pretty JSON and writes it atomically.
 ///
@@ -17,7 +25,7 @@ pub fn write_json_atomic<T: serde::Serialize>(path: &Path, value: &T) -> Result<
     let mut text = serde_json::to_string_pretty(value)
         .with_context(|| format!("serializing {}", path.display()))?;
     text.push('\n');
-    Ok(write_atomic(path, text.as_bytes())?)
+    write_atomic(path, text.as_bytes())
 }
 
 /// Reads a whole text file, naming it in the error.

@@ -81,7 +81,7 @@ fn main() {
         Command::Orbit(args) => commands::orbit::run(args),
         Command::Continue(args) => commands::continue_branch::run(args),
         Command::Bench(args) => commands::bench::run(args),
-        Command::Stiffness(args) => commands::stiffness::run(args),
+        Command::Stiffness(args) => commands::stiffness::run(args).map(|_| ()),
         Command::Validate(args) => commands::validate::run(args),
         Command::Crosscheck(args) => commands::crosscheck::run(args),
         Command::Config(args) => commands::config::run(args),

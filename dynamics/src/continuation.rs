@@ -42,8 +42,8 @@ use crate::orbit_statistics::{orbit_statistics, OrbitStatistics};
 use crate::params::DynamicsParams;
 use crate::relative_coordinates::{RelMatrix, RelState, RelativeCoordinates, NREL};
 use crate::shooting::{find_periodic_orbit, ShootingSettings};
-use table::StiffnessTable;
 use crate::variational::{MapSettings, OrbitSample, PoincareMap};
+use table::StiffnessTable;
 
 /// Unknowns of the extended system: 10 relative coordinates and the parameter.
 pub(crate) const NEXT: usize = NREL + 1;

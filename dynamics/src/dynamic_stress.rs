@@ -15,9 +15,9 @@
 //! the dynamic factor of the root stress.
 
 use crate::error::{DynamicsError, Result};
+use serde::{Deserialize, Serialize};
 use table::PeriodicLinear;
 use table::StiffnessTable;
-use serde::{Deserialize, Serialize};
 
 /// The root stress per unit mesh force of both members over the mesh cycle.
 #[derive(Debug, Clone)]

@@ -1,7 +1,6 @@
 //! The dynamics crate's error type: every variant carries the file, the key or row, and the
 //! offending number, so that a message alone tells the user what to fix.
 
-
 /// Errors of the dynamics crate.
 #[derive(Debug, thiserror::Error)]
 pub enum DynamicsError {

@@ -28,8 +28,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
-use table::PeriodicLinear;
 use crate::params::DynamicsParams;
+use table::PeriodicLinear;
 use table::StiffnessTable;
 
 /// Number of generalized coordinates.

@@ -221,7 +221,10 @@ impl SyntheticMeshStiffness {
                 ));
         meta.tool_version = Some(format!("facegear-dynamics {}", env!("CARGO_PKG_VERSION")));
         meta.contact_ratio = Some(self.contact_ratio);
-        meta.units = vec![ColumnUnit::of(columns::MESH_PHASE), ColumnUnit::of(columns::K_MESH)];
+        meta.units = vec![
+            ColumnUnit::of(columns::MESH_PHASE),
+            ColumnUnit::of(columns::K_MESH),
+        ];
         Ok(StiffnessTable::new(meta, phases, k, None, vec![])?)
     }
 }

@@ -25,14 +25,7 @@ fn revolution_table() -> StiffnessTable {
         .collect();
     let mut meta = dynamics::TableMeta::default();
     meta.cycles = CYCLES;
-    StiffnessTable::new(
-        meta,
-        phase,
-        vec![8.1e8; n],
-        Some(te),
-        vec![],
-    )
-    .unwrap()
+    StiffnessTable::new(meta, phase, vec![8.1e8; n], Some(te), vec![]).unwrap()
 }
 
 #[test]
@@ -53,7 +46,10 @@ fn a_table_over_cycles_validates_against_its_metadata_and_interpolates_periodica
     );
     bad.meta.cycles = 0;
     let err = bad.validate("rev.csv").unwrap_err().to_string();
-    assert!(err.contains("cycles: 0") && err.contains("1..=1000"), "{err}");
+    assert!(
+        err.contains("cycles: 0") && err.contains("1..=1000"),
+        "{err}"
+    );
     let text = t.to_csv_string().replace("# cycles: 25", "# cycles: zero");
     let err = StiffnessTable::from_csv_str(&text, "rev.csv")
         .unwrap_err()

@@ -121,7 +121,10 @@ pub fn write_vtk(
     title: &str,
     fields: &VtkFields<'_>,
 ) -> Result<(), FemError> {
-    Ok(geometry::write_atomic(path, vtk_string(mesh, title, fields)?.as_bytes())?)
+    Ok(geometry::write_atomic(
+        path,
+        vtk_string(mesh, title, fields)?.as_bytes(),
+    )?)
 }
 
 /// A static linear-elastic analysis as an Abaqus/CalculiX model.

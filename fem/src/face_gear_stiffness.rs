@@ -393,10 +393,23 @@ pub fn face_gear_mesh_cycle(
 /// As [`crate::stiffness_table::cycle_table`].
 pub fn face_cycle_table(
     results: &[FacePositionResult],
-    metadata: Vec<(String, String)>,
+    meta: table::TableMeta,
 ) -> Result<StiffnessTable, FemError> {
+    use table::{columns, ColumnUnit};
     let base: Vec<PositionResult> = results.iter().map(|r| r.base.clone()).collect();
-    let mut t = crate::stiffness_table::cycle_table(&base, metadata)?;
+    let stated = !meta.units.is_empty();
+    let mut t = crate::stiffness_table::cycle_table(&base, meta)?;
+    if !stated {
+        for u in &mut t.meta.units {
+            if u.column.starts_with(columns::LOAD_SHARE_PREFIX) {
+                u.note = Some("(pair k = pinion tooth k with face tooth k)".into());
+            }
+        }
+        t.meta.units.extend([
+            ColumnUnit::of(columns::LOAD_CENTRE_RADIUS),
+            ColumnUnit::of(columns::TCA_CONTACT_RADIUS),
+        ]);
+    }
     t.extra_columns.push((
         "load_centre_radius_m".into(),
         results.iter().map(|r| r.load_centre_radius_m).collect(),

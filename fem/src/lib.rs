@@ -107,5 +107,6 @@ pub mod solve;
 mod spur_gaps;
 pub mod stiffness_table;
 pub mod stress;
+pub mod table_meta;
 pub mod torque_split;
 pub mod validate;

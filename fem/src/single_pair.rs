@@ -47,8 +47,8 @@ impl SinglePairSource {
 /// at the table's resolution).
 pub fn single_pair_stiffness(table: &StiffnessTable) -> Option<(f64, SinglePairSource)> {
     if let Some(v) = table
-        .metadata_value("pitch_point_pair_stiffness_n_per_m")
-        .and_then(|s| s.trim().parse::<f64>().ok())
+        .meta
+        .pitch_point_pair_stiffness_n_per_m
         .filter(|v| v.is_finite() && *v > 0.0)
     {
         return Some((v, SinglePairSource::PitchPointMetadata));

@@ -48,7 +48,8 @@ use crate::error::FemError;
 use crate::spur_gaps::Spur;
 use geometry::spur::SpurPair;
 
-pub use dynamics::StiffnessTable;
+pub use table::StiffnessTable;
+use table::{columns, ColumnUnit, TableMeta};
 
 /// Settings of the mesh-position loop.
 #[derive(Debug, Clone, Copy)]
@@ -652,25 +653,36 @@ pub fn spur_fe_compliance(
 /// elastic deflection twice) and the extra columns `loaded_te_m`, `unloaded_te_m`,
 /// `load_share_pinion_tooth_<k>` (fraction of the normal force on pinion tooth k, "m" for minus),
 /// `pairs_in_contact`, `max_contact_pressure_pa`, `contact_residual`. A cycle over several
-/// mesh cycles (a design with manufacturing errors: one pinion revolution) gets the metadata
-/// `cycles` its phases span, unless `metadata` already has it.
+/// mesh cycles (a design with manufacturing errors: one pinion revolution) gets the
+/// [`TableMeta::cycles`] its phases span, and `meta` gets the units of these columns unless it
+/// states units already.
 ///
 /// # Errors
 /// [`FemError::InvalidContactProblem`] if the table does not validate (a non-positive k_m).
 pub fn cycle_table(
     results: &[PositionResult],
-    mut metadata: Vec<(String, String)>,
+    mut meta: TableMeta,
 ) -> Result<StiffnessTable, FemError> {
     let cycles = results.last().map_or(1.0, |r| r.mesh_phase.floor() + 1.0);
-    if cycles > 1.0
-        && !metadata
-            .iter()
-            .any(|(k, _)| k == dynamics::stiffness_table::META_CYCLES)
-    {
-        metadata.push((
-            dynamics::stiffness_table::META_CYCLES.into(),
-            format!("{cycles}"),
-        ));
+    if cycles > 1.0 && meta.cycles == 1 {
+        meta.cycles = cycles as usize;
+    }
+    if meta.units.is_empty() {
+        meta.units = vec![
+            ColumnUnit::of(columns::MESH_PHASE),
+            ColumnUnit::of(columns::K_MESH),
+            ColumnUnit::noted(columns::STATIC_TE, "unloaded TE"),
+            ColumnUnit::of(columns::LOADED_TE),
+            ColumnUnit::of(columns::UNLOADED_TE),
+            ColumnUnit {
+                column: format!("{}_*", columns::LOAD_SHARE_PREFIX),
+                unit: "1".into(),
+                note: None,
+            },
+            ColumnUnit::of(columns::PAIRS_IN_CONTACT),
+            ColumnUnit::of(columns::MAX_CONTACT_PRESSURE),
+            ColumnUnit::of(columns::CONTACT_RESIDUAL),
+        ];
     }
     let mut teeth: Vec<i32> = results
         .iter()
@@ -725,7 +737,7 @@ pub fn cycle_table(
         results.iter().map(|r| r.residuals.max()).collect(),
     ));
     StiffnessTable::new(
-        metadata,
+        meta,
         results.iter().map(|r| r.mesh_phase).collect(),
         results.iter().map(|r| r.k_mesh_n_per_m).collect(),
         Some(results.iter().map(|r| r.unloaded_te_m).collect()),

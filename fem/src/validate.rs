@@ -33,9 +33,8 @@
 use crate::error::FemError;
 use crate::iso6336::{Iso6336Pair, Iso6336Stiffness};
 use serde::{Deserialize, Serialize};
-use std::path::Path;
-pub use table::{ReferenceAxis, ReferenceCurve};
 use table::PeriodicLinear;
+pub use table::{ReferenceAxis, ReferenceCurve};
 
 /// Samples per cycle for resampling, metrics and the shift search.
 pub const ALIGN_SAMPLES: usize = 2048;
@@ -243,10 +242,7 @@ pub fn compare(
         shift = best.0 as f64 * h;
     }
     let shift = shift.rem_euclid(1.0);
-    let aligned_c: Vec<f64> = grid
-        .iter()
-        .map(|&p| computed_k.value(p + shift))
-        .collect();
+    let aligned_c: Vec<f64> = grid.iter().map(|&p| computed_k.value(p + shift)).collect();
     let rms = (aligned_c
         .iter()
         .zip(&r)
@@ -596,7 +592,10 @@ mod tests {
         let e =
             ReferenceCurve::from_csv_str("# source: x\nphase,stiffness\n0,1e8\n", "cols.csv", 25)
                 .expect_err("bad columns");
-        assert!(matches!(e, table::TableError::ReferenceMissingColumn { line: 2, .. }), "{e}");
+        assert!(
+            matches!(e, table::TableError::ReferenceMissingColumn { line: 2, .. }),
+            "{e}"
+        );
         assert!(e.to_string().contains("cols.csv") && e.to_string().contains("k_mesh_n_per_m"));
 
         let e = ReferenceCurve::from_csv_str(
@@ -651,7 +650,10 @@ mod tests {
             25,
         )
         .expect_err("negative");
-        assert!(matches!(e, table::TableError::ReferenceNonPositive { row: 2, .. }));
+        assert!(matches!(
+            e,
+            table::TableError::ReferenceNonPositive { row: 2, .. }
+        ));
     }
 
     #[test]

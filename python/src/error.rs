@@ -115,6 +115,11 @@ pub fn from_dynamics(e: dynamics::DynamicsError) -> PyErr {
     }
 }
 
+/// A table error (reading, validating or writing a stiffness table) as a Python exception.
+pub fn from_table(e: table::TableError) -> PyErr {
+    FacegearError::new_err(chain(&e))
+}
+
 /// A fem error as a Python exception.
 pub fn from_fem(e: fem::error::FemError) -> PyErr {
     let message = chain(&e);

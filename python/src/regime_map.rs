@@ -80,9 +80,8 @@ pub fn regime_map<'py>(
             for item in list.iter() {
                 let (t, src) = table_of(&item)?;
                 let f = t
-                        .metadata_value("float_offset_m")
-                        .and_then(|s| s.trim().parse::<f64>().ok())
-                        .filter(|f| f.is_finite())
+                        .meta
+                        .float_offset_m
                         .ok_or_else(|| {
                             design_error(
                                 format!("tables: {src} has no finite `# float_offset_m:` line (the y axis of a table map is the tables' float offsets)"),

@@ -14,13 +14,8 @@ use crate::design::Design;
 use crate::error::{design_error, from_fem, FacegearError};
 use crate::table::Table;
 
-/// The FE tables' method and units lines (as the CLI writes them).
-const FE_SPUR_METHOD: &str = "fe: hex8 incompatible-modes (C3D8I) compliance at flank facet patches, Love half-space near-field correction, exact active-set contact (Conry-Seireg)";
-const FE_FACE_METHOD: &str = "fe: hex8 incompatible-modes (C3D8I) compliance of the spur pinion (flank facet patches) and the face-gear sector (base held, flank facets), Love half-space near-field correction, exact active-set contact (Conry-Seireg), gaps from the geometry's gap_m";
-const ELEMENT: &str = "C3D8I (8-node hexahedron, Wilson-Taylor incompatible modes)";
-const FE_SPUR_UNITS: &str = "mesh_phase 1, k_mesh_n_per_m N/m, static_te_m m (unloaded TE), loaded_te_m m, unloaded_te_m m, load_share_* 1, pairs_in_contact 1, max_contact_pressure_pa Pa, contact_residual 1";
-const FE_FACE_UNITS: &str = "mesh_phase 1, k_mesh_n_per_m N/m, static_te_m m (unloaded TE), loaded_te_m m, unloaded_te_m m, load_share_* 1 (pair k = pinion tooth k with face tooth k), pairs_in_contact 1, max_contact_pressure_pa Pa, contact_residual 1, load_centre_radius_m m, tca_contact_radius_m m";
-use fem::stress::cycle::{append_stress_columns, CycleStress, STRESS_COLUMN_UNITS};
+use fem::stress::cycle::{append_stress_columns, CycleStress};
+use table::{DesignSummary, TableMeta, TableMethod};
 
 /// One table to compute.
 #[derive(Clone, Copy)]
@@ -29,25 +24,24 @@ struct Case {
     torque_n_m: f64,
 }
 
-fn meta(d: &Design, method: &str, case: Case, positions: usize) -> Vec<(String, String)> {
+/// What every table of `stiffness()` states before its method adds its own fields.
+fn meta(d: &Design, method: &str, case: Case, positions: usize) -> TableMeta {
     let version = env!("CARGO_PKG_VERSION");
-    vec![
-        (
-            "source".into(),
-            format!("facegear-python {version} stiffness(method=\"{method}\")"),
-        ),
-        ("version".into(), version.into()),
-        ("design".into(), d.name.clone()),
-        ("pinion_torque_n_m".into(), format!("{}", case.torque_n_m)),
-        ("positions".into(), format!("{positions}")),
-    ]
-}
-
-fn stats_line(s: &fem::solve::FactorStats) -> String {
-    format!(
-        "{} nodes, {} elements, {} free dofs",
-        s.n_nodes, s.n_elements, s.n_free_dofs
-    )
+    TableMeta {
+        source: Some(format!(
+            "facegear-python {version} stiffness(method=\"{method}\")"
+        )),
+        tool_version: Some(version.into()),
+        design_file: Some(d.name.clone()),
+        design: Some(DesignSummary::of_design(&d.design)),
+        pinion_torque_n_m: Some(case.torque_n_m),
+        positions: Some(positions),
+        ..TableMeta::new(if method == "analytic" {
+            TableMethod::Analytic
+        } else {
+            TableMethod::Fe
+        })
+    }
 }
 
 /// The tables, one per float × torque (floats outer), computed on the calling thread.
@@ -57,7 +51,7 @@ fn compute(
     cases: &[Case],
     positions: usize,
     cancel: &dynamics::Cancel,
-) -> PyResult<Vec<dynamics::StiffnessTable>> {
+) -> PyResult<Vec<table::StiffnessTable>> {
     let mut out = Vec::with_capacity(cases.len());
     let fem_err = |what: String| move |e: fem::error::FemError| from_fem_in(e, &what);
     match (&d.design, method) {
@@ -76,11 +70,10 @@ fn compute(
                 };
                 let m = spur_mesh_stiffness(pair, &opts)
                     .map_err(fem_err(format!("analytic stiffness of {}", d.name)))?;
-                let mut md = meta(d, method, c, positions);
-                md.push((
-                    "units".into(),
-                    "mesh_phase 1, k_mesh_n_per_m N/m, max_contact_pressure_pa Pa".into(),
-                ));
+                let md = TableMeta {
+                    float_offset_m: Some(0.0),
+                    ..meta(d, method, c, positions)
+                };
                 out.push(m.to_table(md).map_err(from_fem)?);
             }
         }
@@ -100,9 +93,7 @@ fn compute(
                     "analytic face-gear stiffness of {}, float {:e} m",
                     d.name, c.float_m
                 )))?;
-                let mut md = meta(d, method, c, positions);
-                md.push(("float_offset_m".into(), format!("{:e}", c.float_m)));
-                out.push(m.to_table(md).map_err(from_fem)?);
+                out.push(m.to_table(meta(d, method, c, positions)).map_err(from_fem)?);
             }
         }
         (GDesign::Spur(pair), _) => {
@@ -133,38 +124,8 @@ fn compute(
                     &|| {},
                 )
                 .map_err(fem_err(format!("contact cycle of {}", d.name)))?;
-                let mut md = meta(d, method, c, positions);
-                md.extend([
-                    ("method".to_string(), FE_SPUR_METHOD.to_string()),
-                    ("element".to_string(), ELEMENT.to_string()),
-                    (
-                        "model".to_string(),
-                        format!("{:?}", mesh.model).to_lowercase(),
-                    ),
-                    ("sector_teeth".to_string(), format!("{}", mesh.sector_teeth)),
-                    ("mesh_pinion".to_string(), stats_line(&stats.pinion)),
-                    ("mesh_gear".to_string(), stats_line(&stats.gear)),
-                    (
-                        "flank_patches".to_string(),
-                        format!("{} pinion, {} gear", stats.patches[0], stats.patches[1]),
-                    ),
-                    (
-                        "contact_grid".to_string(),
-                        format!(
-                            "{} profile x {} axial points per pair",
-                            settings.profile_points, settings.axial_points
-                        ),
-                    ),
-                    ("float_offset_m".to_string(), "0".to_string()),
-                    (
-                        "units".to_string(),
-                        format!("{FE_SPUR_UNITS}, {STRESS_COLUMN_UNITS}"),
-                    ),
-                    (
-                        "k_mesh_definition".to_string(),
-                        "T_p / (r_b1^2 * (theta - theta_0)), gear held".to_string(),
-                    ),
-                ]);
+                let md =
+                    fem::table_meta::fe_spur(&meta(d, method, c, positions), &mesh, &stats, &settings);
                 let stresses = fillets
                     .positions(&bodies.pinion, &bodies.gear, &res)
                     .map_err(fem_err(format!("root stresses of {}", d.name)))?;
@@ -203,41 +164,13 @@ fn compute(
                     "FE face-gear contact cycle of {}, float {:e} m",
                     d.name, c.float_m
                 )))?;
-                let mut md = meta(d, method, c, positions);
-                md.extend([
-                    ("method".to_string(), FE_FACE_METHOD.to_string()),
-                    ("element".to_string(), ELEMENT.to_string()),
-                    (
-                        "model".to_string(),
-                        format!(
-                            "pinion {:?} body, face gear {}-tooth sector with its base held",
-                            mesh.model, mesh.face_sector_teeth
-                        )
-                        .to_lowercase(),
-                    ),
-                    ("mesh_pinion".to_string(), stats_line(&stats.pinion)),
-                    ("mesh_face_gear".to_string(), stats_line(&stats.gear)),
-                    (
-                        "flank_patches".to_string(),
-                        format!("{} pinion, {} face gear", stats.patches[0], stats.patches[1]),
-                    ),
-                    (
-                        "contact_grid".to_string(),
-                        format!(
-                            "{} profile points x axial strips every face/{} (following the contact)",
-                            settings.profile_points, settings.axial_points
-                        ),
-                    ),
-                    ("float_offset_m".to_string(), format!("{:e}", c.float_m)),
-                    (
-                        "units".to_string(),
-                        format!("{FE_FACE_UNITS}, {STRESS_COLUMN_UNITS} (gear = the face gear)"),
-                    ),
-                    (
-                        "k_mesh_definition".to_string(),
-                        "T_p / (r_b1^2 * (theta - theta_0)), face gear held".to_string(),
-                    ),
-                ]);
+                let md = fem::table_meta::fe_face_gear(
+                    &meta(d, method, c, positions),
+                    &mesh,
+                    &stats,
+                    &settings,
+                    c.float_m,
+                );
                 let base: Vec<fem::stiffness_table::PositionResult> =
                     res.iter().map(|r| r.base.clone()).collect();
                 let stresses = fillets

@@ -5,7 +5,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::error::from_dynamics;
+use crate::error::from_table;
 
 /// A mesh-stiffness table: `mesh_phase` (1), `k_mesh_n_per_m` (N/m), optionally `static_te_m`
 /// (m), any further columns, and the `# key: value` metadata (units, design, float, torque,
@@ -13,7 +13,7 @@ use crate::error::from_dynamics;
 #[pyclass(module = "facegear", frozen)]
 pub struct Table {
     /// The library's table.
-    pub table: dynamics::StiffnessTable,
+    pub table: table::StiffnessTable,
     /// Its name in errors (the file, or what computed it).
     pub source: String,
 }
@@ -35,7 +35,7 @@ impl Table {
     /// Reads a table (CSV with `# key: value` metadata lines), validated as the CLI does.
     #[staticmethod]
     fn from_csv(path: std::path::PathBuf) -> PyResult<Self> {
-        let table = dynamics::StiffnessTable::from_csv_path(&path).map_err(from_dynamics)?;
+        let table = table::StiffnessTable::from_csv_path(&path).map_err(from_table)?;
         Ok(Self {
             table,
             source: path.display().to_string(),
@@ -44,7 +44,7 @@ impl Table {
 
     /// Writes the table as the CLI writes it (shortest round-trip decimals).
     fn to_csv(&self, path: std::path::PathBuf) -> PyResult<()> {
-        self.table.write_csv_atomic(&path).map_err(from_dynamics)
+        self.table.write_csv_atomic(&path).map_err(from_table)
     }
 
     /// The CSV text.
@@ -88,11 +88,12 @@ impl Table {
         Ok(d)
     }
 
-    /// The `# key: value` metadata, numbers as int or float, the rest as str.
+    /// The metadata (`table::TableMeta`) as its `# key: value` lines: numbers as int or
+    /// float, the rest as str (`method` is `fe`, `analytic`, `iso6336`, `synthetic` or `user`).
     #[getter]
     fn metadata<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for (k, v) in &self.table.metadata {
+        for (k, v) in &self.table.meta.to_lines() {
             if !k.is_empty() && !d.contains(k)? {
                 d.set_item(k, typed(py, v)?)?;
             }

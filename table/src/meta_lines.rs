@@ -123,7 +123,10 @@ impl TableMeta {
                 "pinion_base_radius_m",
                 Some(number_text(d.pinion_base_radius_m)),
             );
-            put("pressure_angle_rad", Some(number_text(d.pressure_angle_rad)));
+            put(
+                "pressure_angle_rad",
+                Some(number_text(d.pressure_angle_rad)),
+            );
         }
         put("float_offset_m", num(self.float_offset_m));
         put("pinion_torque_n_m", num(self.pinion_torque_n_m));
@@ -183,7 +186,11 @@ impl TableMeta {
         // `float_offset_m`), a different one is an error.
         let mut seen: Vec<(&str, &str)> = Vec::new();
         for (k, v) in lines.iter().filter(|(k, _)| !k.is_empty()) {
-            let k = if k == "mesh_face_gear" { "mesh_gear" } else { k };
+            let k = if k == "mesh_face_gear" {
+                "mesh_gear"
+            } else {
+                k
+            };
             match seen.iter().find(|(s, _)| *s == k) {
                 Some((_, first)) if first != v => {
                     return Err(TableError::MetaConflict {
@@ -300,17 +307,14 @@ impl TableMeta {
         let mesh = |key: &str| -> Result<Option<MeshSize>> {
             get(key)
                 .map(|v| {
-                    parse_mesh(v)
-                        .ok_or_else(|| bad(key, v, "`N nodes, E elements, D free dofs`"))
+                    parse_mesh(v).ok_or_else(|| bad(key, v, "`N nodes, E elements, D free dofs`"))
                 })
                 .transpose()
         };
         meta.mesh_pinion = mesh("mesh_pinion")?;
         meta.mesh_gear = mesh("mesh_gear")?;
         meta.flank_patches = get("flank_patches")
-            .map(|v| {
-                parse_patches(v).ok_or_else(|| bad("flank_patches", v, "`P pinion, G gear`"))
-            })
+            .map(|v| parse_patches(v).ok_or_else(|| bad("flank_patches", v, "`P pinion, G gear`")))
             .transpose()?;
         meta.contact_grid = text("contact_grid");
         meta.positions = count("positions")?;

@@ -532,8 +532,14 @@ mod tests {
 
     #[test]
     fn in_memory_constructor_validates() {
-        let e = StiffnessTable::new(TableMeta::default(), vec![0.0, 0.5], vec![1e8], None, vec![])
-            .expect_err("length mismatch");
+        let e = StiffnessTable::new(
+            TableMeta::default(),
+            vec![0.0, 0.5],
+            vec![1e8],
+            None,
+            vec![],
+        )
+        .expect_err("length mismatch");
         assert!(e.to_string().contains("k_mesh_n_per_m"), "{e}");
         let e = StiffnessTable::new(
             TableMeta::default(),
@@ -542,7 +548,7 @@ mod tests {
             None,
             vec![],
         )
-            .expect_err("negative");
+        .expect_err("negative");
         assert!(e.to_string().contains("data row 2"), "{e}");
     }
 

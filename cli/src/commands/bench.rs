@@ -76,9 +76,7 @@ const SEED_TABLE: (&str, &str) = (
 );
 
 /// The model inputs: the files given, else the bundled ones (named "(built in)" in messages).
-fn inputs(
-    args: &BenchArgs,
-) -> Result<(dynamics::DynamicsParams, dynamics::StiffnessTable, String)> {
+fn inputs(args: &BenchArgs) -> Result<(dynamics::DynamicsParams, table::StiffnessTable, String)> {
     let cfg = match &args.config {
         Some(path) => crate::config::ConfigFile::read(path)?,
         None => crate::config::ConfigFile::from_text(
@@ -89,14 +87,14 @@ fn inputs(
     let (table, name) = match &args.table {
         Some(path) => {
             let name = path.display().to_string();
-            let t = dynamics::StiffnessTable::from_csv_path(path)
+            let t = table::StiffnessTable::from_csv_path(path)
                 .with_context(|| format!("reading the stiffness table {name}"))?;
             (t, name)
         }
         None => {
             let name = format!("{} (built in)", SEED_TABLE.0);
             (
-                dynamics::StiffnessTable::from_csv_str(SEED_TABLE.1, &name)?,
+                table::StiffnessTable::from_csv_str(SEED_TABLE.1, &name)?,
                 name,
             )
         }

@@ -189,19 +189,13 @@ fn read_tables(config: &Path, list: &str) -> Result<Vec<FloatTable>> {
         let path = PathBuf::from(item);
         let (params, table) = super::dynamics::load_inputs(config, &path).context("--tables")?;
         let float = table
-            .metadata_value("float_offset_m")
+            .meta
+            .float_offset_m
             .with_context(|| {
                 format!(
                     "--tables: {} has no `# float_offset_m:` line; the y axis of a table map is the tables' float offsets (write tables with `facegear stiffness`)",
                     path.display()
                 )
-            })?
-            .trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|f| f.is_finite())
-            .with_context(|| {
-                format!("--tables: {}: `float_offset_m` is not a finite number", path.display())
             })?;
         if let Some(other) = out.iter().find(|t| t.float_offset_m == float) {
             bail!(

@@ -73,6 +73,46 @@ pub struct RunArgs {
     pub out: PathBuf,
 }
 
+/// Stage 2 of `run`: the stiffness tables of the standard mesh (float 0) and of the floated
+/// mesh (`float_mm`) into `dir`, the compliance computed once for both; returns their paths as
+/// `stiffness` wrote them (the same path twice for an unfloated design, which has one table).
+/// The tables are taken by the paths written, never by a name rebuilt from the float, so any
+/// float, 3 µm as well as 0.1 mm, gets its own table beside the standard one.
+///
+/// # Errors
+/// As `facegear stiffness`; a stage that did not write the tables it was asked for.
+pub fn stiffness_stage(
+    config: &Path,
+    float_mm: f64,
+    positions: Option<usize>,
+    method: StiffnessMethod,
+    dir: &Path,
+) -> Result<(PathBuf, PathBuf)> {
+    let floats = if float_mm == 0.0 {
+        vec![0.0]
+    } else {
+        vec![0.0, float_mm]
+    };
+    let written = crate::commands::stiffness::run(StiffnessArgs {
+        config: config.to_path_buf(),
+        float_mm: floats.clone(),
+        torque_n_m: Vec::new(),
+        positions,
+        method,
+        vtk: None,
+        out: dir.to_path_buf(),
+    })
+    .context("stage stiffness")?;
+    let of = |f: f64| {
+        written
+            .iter()
+            .find(|w| w.float_mm == f)
+            .map(|w| w.path.clone())
+            .with_context(|| format!("stage stiffness wrote no table for float {f} mm"))
+    };
+    Ok((of(0.0)?, of(float_mm)?))
+}
+
 /// One interval of equal motion in a sweep: from, to (parameter units), motion.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RegimeInterval {
@@ -239,29 +279,15 @@ pub fn run(mut args: RunArgs) -> Result<()> {
     })
     .context("stage geometry")?;
 
-    eprintln!("[2/5] stiffness: standard mesh and float {float_mm:.3} mm");
-    let stiffness_dir = out.join("stiffness");
-    // An unfloated design has one table (`k_mesh.csv`), which is both the standard and the
-    // floated one; a floated design has `k_mesh_float0.00mm.csv` and `k_mesh_float<F>mm.csv`.
-    let unfloated = crate::commands::stiffness::float_tag(float_mm)
-        == crate::commands::stiffness::float_tag(0.0);
-    let n_floats = if unfloated { 1 } else { 2 };
-    let standard = crate::commands::stiffness::table_in(&stiffness_dir, n_floats, 0.0);
-    let floated = crate::commands::stiffness::table_in(&stiffness_dir, n_floats, float_mm);
-    crate::commands::stiffness::run(StiffnessArgs {
-        config: args.config.clone(),
-        float_mm: if unfloated {
-            vec![0.0]
-        } else {
-            vec![0.0, float_mm]
-        },
-        torque_n_m: Vec::new(),
-        positions: args.positions,
-        method: args.method,
-        vtk: None,
-        out: stiffness_dir.clone(),
-    })
-    .context("stage stiffness")?;
+    eprintln!("[2/5] stiffness: standard mesh and float {float_mm} mm");
+    let (standard, floated) = stiffness_stage(
+        &args.config,
+        float_mm,
+        args.positions,
+        args.method,
+        &out.join("stiffness"),
+    )?;
+    let unfloated = standard == floated;
 
     eprintln!("[3/5] dynamics at the configured speed on the floated table");
     crate::commands::dynamics::run(DynamicsArgs {
@@ -407,7 +433,7 @@ pub fn run(mut args: RunArgs) -> Result<()> {
                 between the two-pair and the single-pair zones (the parametric excitation)."
             .into(),
         paragraphs: vec![format!(
-            "Method: {method}. Standard mesh {} and mesh floated by {float_mm:.3} mm {}.",
+            "Method: {method}. Standard mesh {} and mesh floated by {float_mm} mm {}.",
             rel(&standard),
             rel(&floated)
         )],
@@ -469,6 +495,52 @@ pub fn run(mut args: RunArgs) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A float below 5 µm was once named `float0.00mm` like the standard mesh and overwrote
+    /// its table. Now the stage hands over the paths it wrote: 3 µm and 0 are two files, each
+    /// holding its own float; an unfloated design is one table used as both. (Analytic method,
+    /// 8 positions: milliseconds; the naming does not depend on the method.)
+    #[test]
+    fn a_float_of_3_um_and_the_standard_mesh_are_two_tables() {
+        let config = Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../examples/seed-helicopter.toml"
+        ));
+        let dir = tempfile::tempdir().expect("temp dir");
+        let (standard, floated) = stiffness_stage(
+            config,
+            0.003,
+            Some(8),
+            StiffnessMethod::Analytic,
+            &dir.path().join("stiffness"),
+        )
+        .expect("stage");
+        assert_ne!(standard, floated);
+        let s = table::StiffnessTable::from_csv_path(&standard).expect("standard table");
+        let f = table::StiffnessTable::from_csv_path(&floated).expect("floated table");
+        assert_eq!(s.meta.float_offset_m, Some(0.0));
+        assert_eq!(f.meta.float_offset_m, Some(0.003 * 1e-3));
+        assert_ne!(
+            s.k_mesh_n_per_m, f.k_mesh_n_per_m,
+            "two computations, not one copied"
+        );
+        let (a, b) = stiffness_stage(
+            config,
+            0.0,
+            Some(8),
+            StiffnessMethod::Analytic,
+            &dir.path().join("unfloated"),
+        )
+        .expect("stage");
+        assert_eq!(a, b);
+        assert_eq!(
+            table::StiffnessTable::from_csv_path(&a)
+                .expect("table")
+                .meta
+                .float_offset_m,
+            Some(0.0)
+        );
+    }
 
     #[test]
     fn intervals_group_equal_motion_in_parameter_order() {

@@ -9,18 +9,20 @@
 //! sector, compliance once for every float).
 //!
 //! `--out` is a folder: one table is `k_mesh.csv`; several `--float-mm` values write one table
-//! each, `k_mesh_float0.10mm.csv` (two decimals, `m` for minus), each with its plots
-//! `k_mesh_float0.10mm_k_mesh.png/.svg`.
+//! each, named by the float exactly as the number it is (`k_mesh_float0.1mm.csv`,
+//! `k_mesh_float0.003mm.csv`, `k_mesh_float0mm.csv`; `m` for minus), each with its plots
+//! `k_mesh_float0.1mm_k_mesh.png/.svg`. [`run`] returns the tables it wrote, so a caller (`facegear
+//! run`) takes them by the paths written rather than by rebuilding a name from a float.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
-use dynamics::StiffnessTable;
 use fem::analytic::{face_gear_mesh_stiffness, spur_mesh_stiffness, FaceGearOptions, SpurOptions};
 use fem::iso6336::Iso6336Pair;
 use fem::stiffness_table::PositionResult;
 use geometry::Design;
+use table::{DesignSummary, StiffnessTable, TableMeta, TableMethod};
 
 use super::stiffness_face_gear::{write_float_study, write_float_table};
 use crate::plot::Figure;
@@ -66,7 +68,7 @@ pub struct StiffnessArgs {
     #[arg(long)]
     pub vtk: Option<PathBuf>,
     /// Output folder: the table `k_mesh.csv` (one float and one torque), or one table per float
-    /// `k_mesh_float0.10mm.csv` and per torque `k_mesh_torque400Nm.csv`, with the plots of each
+    /// `k_mesh_float0.1mm.csv` (the float in mm, exactly) and per torque `k_mesh_torque400Nm.csv`, with the plots of each
     /// (`…_k_mesh.png`, `…_load_share.png`), `float_summary.csv` for several floats and
     /// `lte_summary.csv` for several torques.
     #[arg(long)]
@@ -80,18 +82,18 @@ pub const TABLE_FILE: &str = "k_mesh.csv";
 /// What `stiffness` writes into its folder, for the messages.
 const TABLE_NAMES: &str = "k_mesh.csv (or k_mesh_float<F>mm.csv per float) and its plots";
 
-/// The path of the table of float `float_mm` in a `stiffness --out` folder written with
-/// `n_floats` floats and one torque (`k_mesh.csv` for one float).
-pub fn table_in(folder: &Path, n_floats: usize, float_mm: f64) -> PathBuf {
-    let one = folder.join(TABLE_FILE);
-    if n_floats > 1 {
-        float_path(&one, float_mm)
-    } else {
-        one
-    }
+/// A table `stiffness` wrote: the case it holds and where it is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WrittenTable {
+    /// The pinion float, mm (as given to `--float-mm`, or the config's).
+    pub float_mm: f64,
+    /// The pinion torque, N·m.
+    pub torque_n_m: f64,
+    /// The table's path.
+    pub path: PathBuf,
 }
 
-/// `T.csv` → `T_float0.10mm.csv`.
+/// `T.csv` → `T_float0.1mm.csv`.
 pub fn float_path(out: &Path, float_mm: f64) -> PathBuf {
     let stem = out
         .file_stem()
@@ -100,22 +102,12 @@ pub fn float_path(out: &Path, float_mm: f64) -> PathBuf {
     out.with_file_name(format!("{stem}_float{}mm.csv", float_tag(float_mm)))
 }
 
-/// The float's tag in a table name, in mm: two decimals when they are exact to 1 pm (`0.10`;
-/// `m0.05` for −0.05 mm), otherwise the value to 1e-9 mm (`0.0042`, `0.0421`), so that floats
-/// that differ by more than 1 pm never share a name.
+/// The float's tag in a table name: the float in mm exactly, as the shortest decimal that
+/// reads back to the same number (`0.1`, `0.003`, `0`, `m0.05` for −0.05 mm; never an
+/// exponent), so two different floats never share a name and the name gives the float back.
 pub fn float_tag(float_mm: f64) -> String {
-    let a = float_mm.abs();
     let sign = if float_mm < 0.0 { "m" } else { "" };
-    let two = (a * 100.0).round() / 100.0;
-    let body = if (a - two).abs() <= 1e-9 {
-        format!("{two:.2}")
-    } else {
-        format!("{a:.9}")
-            .trim_end_matches('0')
-            .trim_end_matches('.')
-            .to_string()
-    };
-    format!("{sign}{body}")
+    format!("{sign}{}", float_mm.abs())
 }
 
 pub(crate) fn plot_table(
@@ -254,9 +246,11 @@ pub(crate) fn report_fields(
 
 /// Runs `facegear stiffness`.
 ///
+/// Returns the tables written, in the order of the floats (then the torques).
+///
 /// # Errors
 /// Unreadable or invalid config, FE or contact failures, unwritable outputs.
-pub fn run(args: StiffnessArgs) -> Result<()> {
+pub fn run(args: StiffnessArgs) -> Result<Vec<WrittenTable>> {
     let cfg = crate::config::ConfigFile::read(&args.config)?;
     let cfg_name = cfg.file();
     let design = cfg.design().clone();
@@ -303,7 +297,7 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
             .iter()
             .find(|b| float_tag(**b) == float_tag(*a))
         {
-            bail!("--float-mm lists {b} and {a}, the same float to 1e-9 mm: give each float once");
+            bail!("--float-mm lists {b} and {a}, the same float: give each float once");
         }
     }
     match &design {
@@ -345,24 +339,23 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
     let folder = crate::io::out_folder(&args.out, TABLE_NAMES)?;
     crate::out_dir::remove_stale_temporaries(&folder);
     // From here on `args.out` is the table's path in the folder, from which the names of
-    // several floats' or torques' tables derive (`k_mesh_float0.10mm.csv`).
+    // several floats' or torques' tables derive (`k_mesh_float0.1mm.csv`).
     let mut args = args;
     args.out = folder.join(TABLE_FILE);
     let version = env!("CARGO_PKG_VERSION");
-    let mut meta = vec![
-        (
-            "source".to_string(),
-            format!("facegear {version} stiffness --method {:?}", args.method).to_lowercase(),
-        ),
-        ("version".to_string(), version.to_string()),
-        ("design".to_string(), cfg_name.clone()),
-        ("pinion_torque_n_m".to_string(), format!("{torque}")),
-        ("positions".to_string(), format!("{positions}")),
-    ];
-    meta.extend(crate::commands::stiffness_torques::modification_metadata(
-        &design,
-    ));
-    match (&design, args.method) {
+    let mut meta = TableMeta::new(match args.method {
+        StiffnessMethod::Fe => TableMethod::Fe,
+        StiffnessMethod::Analytic => TableMethod::Analytic,
+    });
+    meta.source =
+        Some(format!("facegear {version} stiffness --method {:?}", args.method).to_lowercase());
+    meta.tool_version = Some(version.to_string());
+    meta.design_file = Some(cfg_name.clone());
+    meta.design = Some(DesignSummary::of_design(&design));
+    meta.pinion_torque_n_m = Some(torque);
+    meta.positions = Some(positions);
+    meta.extras = crate::commands::stiffness_torques::modification_metadata(&design);
+    let written = match (&design, args.method) {
         (Design::Spur(pair), StiffnessMethod::Fe) => crate::commands::stiffness_torques::spur_fe(
             pair,
             &args,
@@ -383,10 +376,7 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
             };
             let m = spur_mesh_stiffness(pair, &opts)
                 .with_context(|| format!("analytic stiffness of {cfg_name}"))?;
-            meta.push((
-                "units".to_string(),
-                "mesh_phase 1, k_mesh_n_per_m N/m, max_contact_pressure_pa Pa".to_string(),
-            ));
+            meta.float_offset_m = Some(0.0);
             let table = m.to_table(meta)?;
             table
                 .write_csv_atomic(&args.out)
@@ -400,6 +390,11 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
             )?;
             println!("mean k_m {:.4e} N/m (ISO c_γα·b {:.4e}); pitch-point pair {:.4e} N/m (ISO c′·b {:.4e})", table.mean_k_mesh_n_per_m(), iso.mesh_stiffness_n_per_m, m.pitch_point_pair_stiffness_n_per_m, iso.single_stiffness_n_per_m);
             println!("table: {}", args.out.display());
+            vec![WrittenTable {
+                float_mm: 0.0,
+                torque_n_m: torque,
+                path: args.out.clone(),
+            }]
         }
         (Design::FaceGear(drive), StiffnessMethod::Analytic) => {
             let floats = if args.float_mm.is_empty() {
@@ -408,6 +403,7 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
                 args.float_mm.clone()
             };
             let mut summary = Vec::with_capacity(floats.len());
+            let mut written = Vec::with_capacity(floats.len());
             for &f_mm in &floats {
                 let mut d = drive.clone();
                 d.misalignment.float_offset_m = f_mm * 1e-3;
@@ -419,9 +415,7 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
                 let m = face_gear_mesh_stiffness(&d, &opts).with_context(|| {
                     format!("analytic face-gear stiffness of {cfg_name}, float {f_mm} mm")
                 })?;
-                let mut meta_f = meta.to_vec();
-                meta_f.push(("float_offset_m".to_string(), format!("{:e}", f_mm * 1e-3)));
-                let table = m.to_table(meta_f)?;
+                let table = m.to_table(meta.clone())?;
                 let out = write_float_table(&table, &args, floats.len(), f_mm, "analytic")?;
                 println!(
                     "float {f_mm:.3} mm: mean k_m {:.4e} N/m → {}",
@@ -429,8 +423,14 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
                     out.display()
                 );
                 summary.push(crate::float_study::summarize(f_mm, &table));
+                written.push(WrittenTable {
+                    float_mm: f_mm,
+                    torque_n_m: torque,
+                    path: out,
+                });
             }
             write_float_study(&args, &summary, "analytic slices")?;
+            written
         }
         (Design::FaceGear(drive), StiffnessMethod::Fe) => super::stiffness_face_gear::face_gear_fe(
             drive,
@@ -441,30 +441,34 @@ pub fn run(args: StiffnessArgs) -> Result<()> {
             &torques,
             positions,
         )?,
-    }
-    Ok(())
+    };
+    Ok(written)
 }
 
-/// `--method fe` for a face-gear drive: the FE compliance of the pinion and the face-gear sector
-/// once, then the contact cycle for each float, one table each and the float study.
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn float_tags_keep_two_decimals_when_exact_and_never_collide() {
-        assert_eq!(float_tag(0.0), "0.00");
-        assert_eq!(float_tag(0.1), "0.10");
+    fn float_tags_are_the_float_exactly_and_never_collide() {
+        assert_eq!(float_tag(0.0), "0");
+        assert_eq!(float_tag(-0.0), "0");
+        assert_eq!(float_tag(0.1), "0.1");
         assert_eq!(float_tag(-0.05), "m0.05");
         assert_eq!(float_tag(0.0042), "0.0042");
-        assert_eq!(float_tag(1e-4 * 1e3), "0.10");
-        assert_eq!(float_tag(0.15), "0.15");
-        // A float below 5 µm used to be named float0.00mm and overwrote the standard table.
-        assert_ne!(float_tag(0.004), float_tag(0.0));
+        assert_eq!(float_tag(1e-4 * 1e3), "0.1");
+        // A float below 5 µm was once named float0.00mm and overwrote the standard table.
+        assert_eq!(float_tag(0.003), "0.003");
+        assert_ne!(float_tag(0.003), float_tag(0.0));
         assert_ne!(float_tag(0.0421), float_tag(0.04));
+        // Floats 1e-12 mm apart still get two names, and each name reads back to its float.
+        for f in [0.1, 0.1 + 1e-12, 1e-10, 0.123456789012345] {
+            assert_eq!(float_tag(f).parse::<f64>().expect("a number"), f);
+        }
+        assert_ne!(float_tag(0.1), float_tag(0.1 + 1e-12));
         assert_eq!(
-            float_path(Path::new("out/k.csv"), 0.004),
-            PathBuf::from("out/k_float0.004mm.csv")
+            float_path(Path::new("out/k.csv"), 0.003),
+            PathBuf::from("out/k_float0.003mm.csv")
         );
     }
 }

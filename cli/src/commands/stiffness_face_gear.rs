@@ -5,12 +5,12 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use dynamics::StiffnessTable;
 use fem::mesh::settings::MeshSettings;
 use fem::stiffness_table::PositionResult;
+use table::{StiffnessTable, TableMeta};
 
 use super::stiffness::{
-    float_path, float_tag, plot_table, report_fields, write_points_vtk, StiffnessArgs,
+    float_path, float_tag, plot_table, report_fields, write_points_vtk, StiffnessArgs, WrittenTable,
 };
 
 #[allow(clippy::too_many_arguments)]
@@ -19,11 +19,11 @@ pub(super) fn face_gear_fe(
     args: &StiffnessArgs,
     mesh: &MeshSettings,
     cfg_name: &str,
-    meta: &[(String, String)],
+    meta: &TableMeta,
     torques: &[f64],
     positions: usize,
-) -> Result<()> {
-    use crate::commands::stiffness_torques::{case_path, set_torque, LteStudy};
+) -> Result<Vec<WrittenTable>> {
+    use crate::commands::stiffness_torques::{case_path, LteStudy};
     use fem::face_gear_stiffness::{face_cycle_table, face_gear_mesh_cycle, FaceCycleSettings};
     let floats = if args.float_mm.is_empty() {
         vec![drive.misalignment.float_offset_m * 1e3]
@@ -51,6 +51,7 @@ pub(super) fn face_gear_fe(
         .with_context(|| format!("root-stress operators of {cfg_name}"))?;
     let mut summary = Vec::with_capacity(floats.len());
     let mut lte = LteStudy::new(torques.len());
+    let mut written = Vec::with_capacity(floats.len() * torques.len());
     for (&f_mm, &torque) in floats
         .iter()
         .flat_map(|f| torques.iter().map(move |t| (f, t)))
@@ -75,20 +76,10 @@ pub(super) fn face_gear_fe(
             .with_context(|| format!("root stresses of {cfg_name}, float {f_mm} mm"))?;
         let stress_s = ts.elapsed().as_secs_f64();
         let wall = t0.elapsed().as_secs_f64();
-        let mut meta_f = set_torque(meta, torque);
-        meta_f.extend([
-            ("method".to_string(), "fe: hex8 incompatible-modes (C3D8I) compliance of the spur pinion (flank facet patches) and the face-gear sector (base held, flank facets), Love half-space near-field correction, exact active-set contact (Conry-Seireg), gaps from the geometry's gap_m".to_string()),
-            ("element".to_string(), "C3D8I (8-node hexahedron, Wilson-Taylor incompatible modes)".to_string()),
-            ("model".to_string(), format!("pinion {:?} body, face gear {}-tooth sector with its base held", mesh.model, mesh.face_sector_teeth).to_lowercase()),
-            ("mesh_pinion".to_string(), format!("{} nodes, {} elements, {} free dofs", stats.pinion.n_nodes, stats.pinion.n_elements, stats.pinion.n_free_dofs)),
-            ("mesh_face_gear".to_string(), format!("{} nodes, {} elements, {} free dofs", stats.gear.n_nodes, stats.gear.n_elements, stats.gear.n_free_dofs)),
-            ("flank_patches".to_string(), format!("{} pinion, {} face gear", stats.patches[0], stats.patches[1])),
-            ("contact_grid".to_string(), format!("{} profile points x axial strips every face/{} (following the contact)", settings.profile_points, settings.axial_points)),
-            ("float_offset_m".to_string(), format!("{:e}", f_mm * 1e-3)),
-            ("units".to_string(), format!("mesh_phase 1, k_mesh_n_per_m N/m, static_te_m m (unloaded TE), loaded_te_m m, unloaded_te_m m, load_share_* 1 (pair k = pinion tooth k with face tooth k), pairs_in_contact 1, max_contact_pressure_pa Pa, contact_residual 1, load_centre_radius_m m, tca_contact_radius_m m, {} (gear = the face gear)", fem::stress::cycle::STRESS_COLUMN_UNITS)),
-            ("k_mesh_definition".to_string(), "T_p / (r_b1^2 * (theta - theta_0)), face gear held".to_string()),
-            ("wall_time_s".to_string(), format!("{wall:.2}")),
-        ]);
+        let meta_f = TableMeta {
+            wall_time_s: Some((wall * 100.0).round() / 100.0),
+            ..fem::table_meta::fe_face_gear(meta, &mesh, &stats, &settings, f_mm * 1e-3)
+        };
         let mut table = face_cycle_table(&res, meta_f)?;
         fem::stress::cycle::append_stress_columns(&mut table, &stresses)?;
         let out = case_path(&args.out, floats.len(), f_mm, torques.len(), torque);
@@ -124,6 +115,11 @@ pub(super) fn face_gear_fe(
         if floats.len() > 1 {
             summary.push(crate::float_study::summarize(f_mm, &table));
         }
+        written.push(WrittenTable {
+            float_mm: f_mm,
+            torque_n_m: torque,
+            path: out,
+        });
     }
     lte.write(&args.out, cfg_name)?;
     println!(
@@ -134,10 +130,10 @@ pub(super) fn face_gear_fe(
         t0.elapsed().as_secs_f64()
     );
     write_float_study(args, &summary, "FE contact")?;
-    Ok(())
+    Ok(written)
 }
 
-/// Writes one face-gear float's table (`T.csv`, or `T_float0.10mm.csv` when there are several
+/// Writes one face-gear float's table (`T.csv`, or `T_float0.1mm.csv` when there are several
 /// floats) and its plots; returns the table's path.
 pub(super) fn write_float_table(
     table: &StiffnessTable,

@@ -17,8 +17,10 @@ use geometry::Design;
 
 use super::stiffness::{
     float_path, plot_table, report_fields, write_points_vtk, StiffnessArgs, StiffnessMethod,
+    WrittenTable,
 };
 use crate::plot::Figure;
+use table::TableMeta;
 
 /// The torques to run: `--torque-n-m` (each finite and > 0, each once), else the config's.
 ///
@@ -61,7 +63,7 @@ pub fn torque_tag(torque_n_m: f64) -> String {
     format!("{body}Nm")
 }
 
-/// The table of one (float, torque) case: `T.csv` for a single case, `T_float0.10mm.csv` over
+/// The table of one (float, torque) case: `T.csv` for a single case, `T_float0.1mm.csv` over
 /// several floats, `T_torque50Nm.csv` over several torques.
 pub fn case_path(
     out: &Path,
@@ -81,19 +83,6 @@ pub fn case_path(
     } else {
         out.to_path_buf()
     }
-}
-
-/// The table metadata with `pinion_torque_n_m` set to `torque`.
-pub fn set_torque(meta: &[(String, String)], torque: f64) -> Vec<(String, String)> {
-    meta.iter()
-        .map(|(k, v)| {
-            if k == "pinion_torque_n_m" {
-                (k.clone(), format!("{torque}"))
-            } else {
-                (k.clone(), v.clone())
-            }
-        })
-        .collect()
 }
 
 /// The metadata rows that state a design's tooth modifications (none for nominal flanks, so
@@ -255,10 +244,10 @@ pub fn spur_fe(
     args: &StiffnessArgs,
     mesh: &MeshSettings,
     cfg_name: &str,
-    meta: &[(String, String)],
+    meta: &TableMeta,
     torques: &[f64],
     positions: usize,
-) -> Result<()> {
+) -> Result<Vec<WrittenTable>> {
     let mesh = *mesh;
     let t0 = std::time::Instant::now();
     eprintln!("FE compliance of both bodies (computed once)…");
@@ -278,6 +267,7 @@ pub fn spur_fe(
     let fillets = fem::stress::cycle::CycleStress::new(&bodies.pinion, &bodies.gear)
         .with_context(|| format!("root-stress operators of {cfg_name}"))?;
     let mut lte = LteStudy::new(torques.len());
+    let mut written = Vec::with_capacity(torques.len());
     for &torque in torques {
         let settings = MeshCycleSettings {
             positions,
@@ -303,21 +293,10 @@ pub fn spur_fe(
             .with_context(|| format!("root stresses of {cfg_name} at {torque} N·m"))?;
         let stress_s = ts.elapsed().as_secs_f64();
         let wall = t0.elapsed().as_secs_f64();
-        let mut meta_t = set_torque(meta, torque);
-        meta_t.extend([
-            ("method".to_string(), "fe: hex8 incompatible-modes (C3D8I) compliance at flank facet patches, Love half-space near-field correction, exact active-set contact (Conry-Seireg)".to_string()),
-            ("element".to_string(), "C3D8I (8-node hexahedron, Wilson-Taylor incompatible modes)".to_string()),
-            ("model".to_string(), format!("{:?}", mesh.model).to_lowercase()),
-            ("sector_teeth".to_string(), format!("{}", mesh.sector_teeth)),
-            ("mesh_pinion".to_string(), format!("{} nodes, {} elements, {} free dofs", stats.pinion.n_nodes, stats.pinion.n_elements, stats.pinion.n_free_dofs)),
-            ("mesh_gear".to_string(), format!("{} nodes, {} elements, {} free dofs", stats.gear.n_nodes, stats.gear.n_elements, stats.gear.n_free_dofs)),
-            ("flank_patches".to_string(), format!("{} pinion, {} gear", stats.patches[0], stats.patches[1])),
-            ("contact_grid".to_string(), format!("{} profile x {} axial points per pair", settings.profile_points, settings.axial_points)),
-            ("float_offset_m".to_string(), "0".to_string()),
-            ("units".to_string(), format!("mesh_phase 1, k_mesh_n_per_m N/m, static_te_m m (unloaded TE), loaded_te_m m, unloaded_te_m m, load_share_* 1, pairs_in_contact 1, max_contact_pressure_pa Pa, contact_residual 1, {}", fem::stress::cycle::STRESS_COLUMN_UNITS)),
-            ("k_mesh_definition".to_string(), "T_p / (r_b1^2 * (theta - theta_0)), gear held".to_string()),
-            ("wall_time_s".to_string(), format!("{wall:.2}")),
-        ]);
+        let meta_t = TableMeta {
+            wall_time_s: Some((wall * 100.0).round() / 100.0),
+            ..fem::table_meta::fe_spur(meta, &mesh, &stats, &settings)
+        };
         let mut table = cycle_table(&res, meta_t)?;
         fem::stress::cycle::append_stress_columns(&mut table, &stresses)?;
         let out = case_path(&args.out, 1, 0.0, torques.len(), torque);
@@ -377,6 +356,11 @@ pub fn spur_fe(
         );
         println!("table: {}", out.display());
         lte.push(torque, &res)?;
+        written.push(WrittenTable {
+            float_mm: 0.0,
+            torque_n_m: torque,
+            path: out,
+        });
     }
     lte.write(&args.out, cfg_name)?;
     println!(
@@ -384,7 +368,7 @@ pub fn spur_fe(
         t0.elapsed().as_secs_f64(),
         stats.compliance_s
     );
-    Ok(())
+    Ok(written)
 }
 
 #[cfg(test)]

@@ -13,7 +13,6 @@ use std::path::{Path, PathBuf};
 use crate::config::ConfigFile;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
-use dynamics::StiffnessTable;
 use fem::analytic::{face_gear_mesh_stiffness, spur_mesh_stiffness, FaceGearOptions, SpurOptions};
 use fem::iso6336::Iso6336Pair;
 use fem::mesh::settings::MeshSettings;
@@ -25,6 +24,7 @@ use fem::validate::{
 };
 use geometry::Design;
 use serde::Serialize;
+use table::{DesignSummary, StiffnessTable, TableMeta, TableMethod};
 
 use crate::plot::Figure;
 
@@ -155,13 +155,12 @@ fn compute(args: &ValidateArgs, design: &Design, extras: &ConfigExtras) -> Resul
             };
             let m = spur_mesh_stiffness(pair, &opts)
                 .with_context(|| format!("analytic stiffness of {}", args.config.display()))?;
-            let meta = vec![
-                ("source".to_string(), format!("facegear {} validate --method analytic", env!("CARGO_PKG_VERSION"))),
-                ("units".to_string(), "mesh_phase 1, k_mesh_n_per_m N/m, max_contact_pressure_pa Pa".to_string()),
-                ("config".to_string(), args.config.display().to_string()),
-                ("pinion_torque_n_m".to_string(), format!("{}", extras.pinion_torque_n_m)),
-                ("bore_radius_ratio".to_string(), format!("{}", extras.bore_radius_ratio)),
-            ];
+            let meta = TableMeta {
+                pinion_torque_n_m: Some(extras.pinion_torque_n_m),
+                bore_radius_ratio: Some(extras.bore_radius_ratio),
+                float_offset_m: Some(0.0),
+                ..validate_meta(&args.config, design)
+            };
             let table = m.to_table(meta)?;
             Ok(Computed {
                 table,
@@ -192,19 +191,11 @@ fn compute(args: &ValidateArgs, design: &Design, extras: &ConfigExtras) -> Resul
             }
             let m = face_gear_mesh_stiffness(&drive, &opts)
                 .with_context(|| format!("analytic face-gear stiffness of {}", args.config.display()))?;
-            let meta = vec![
-                (
-                    "source".to_string(),
-                    format!("facegear {} validate --method analytic", env!("CARGO_PKG_VERSION")),
-                ),
-                (
-                    "units".to_string(),
-                    "mesh_phase 1, k_mesh_n_per_m N/m, approach_m m, load_centre_radius_m m, loaded_width_m m, max_contact_pressure_pa Pa".to_string(),
-                ),
-                ("config".to_string(), args.config.display().to_string()),
-                ("pinion_torque_n_m".to_string(), format!("{}", opts.pinion_torque_n_m)),
-                ("slices".to_string(), format!("{}", opts.slices)),
-            ];
+            let meta = TableMeta {
+                pinion_torque_n_m: Some(opts.pinion_torque_n_m),
+                bore_radius_ratio: Some(opts.pinion_bore_ratio),
+                ..validate_meta(&args.config, design)
+            };
             let table = m.to_table(meta)?;
             let (single, def) = single_pair_from_table(&table)?;
             Ok(Computed {
@@ -245,14 +236,17 @@ fn compute(args: &ValidateArgs, design: &Design, extras: &ConfigExtras) -> Resul
             )
             .with_context(|| format!("FE contact cycle of {}", args.config.display()))?;
             bar.finish_and_clear();
-            let meta = vec![
-                (
-                    "source".to_string(),
-                    format!("facegear {} validate --method fe", env!("CARGO_PKG_VERSION")),
-                ),
-                ("config".to_string(), args.config.display().to_string()),
-                ("pinion_torque_n_m".to_string(), format!("{}", settings.pinion_torque_n_m)),
-            ];
+            let meta = TableMeta {
+                method: TableMethod::Fe,
+                source: Some(format!(
+                    "facegear {} validate --method fe",
+                    env!("CARGO_PKG_VERSION")
+                )),
+                pinion_torque_n_m: Some(settings.pinion_torque_n_m),
+                positions: Some(settings.positions),
+                float_offset_m: Some(0.0),
+                ..validate_meta(&args.config, design)
+            };
             let table = cycle_table(&res, meta)?;
             let (single, def) = single_pair_from_table(&table)?;
             Ok(Computed {
@@ -266,6 +260,19 @@ fn compute(args: &ValidateArgs, design: &Design, extras: &ConfigExtras) -> Resul
             "{}: --method fe (the default) computes spur pairs; the FE face-gear stiffness is computed by `facegear stiffness`: pass its table with --computed, or use --method analytic",
             args.config.display()
         ),
+    }
+}
+
+/// The metadata every table `validate` computes starts from: the source, the tool version,
+/// the config and its design summary (the method's own fields are set by the method).
+fn validate_meta(config: &Path, design: &Design) -> TableMeta {
+    let version = env!("CARGO_PKG_VERSION");
+    TableMeta {
+        source: Some(format!("facegear {version} validate --method analytic")),
+        tool_version: Some(version.to_string()),
+        design_file: Some(config.display().to_string()),
+        design: Some(DesignSummary::of_design(design)),
+        ..TableMeta::new(TableMethod::Analytic)
     }
 }
 
@@ -351,7 +358,7 @@ fn check_inputs(args: &ValidateArgs, design: &Design) -> Result<Option<Reference
             Design::Spur(_) => "spur pair",
             Design::FaceGear(_) => "face-gear design",
         };
-        if let Some(d) = table.metadata_value("design") {
+        if let Some(d) = table.meta.design_file.as_deref() {
             if let Ok(of_table) = ConfigFile::read(Path::new(d)).map(|c| c.design().clone()) {
                 if kind(&of_table) != kind(design) {
                     bail!(
@@ -530,7 +537,7 @@ mod tests {
     #[test]
     fn single_pair_stiffness_from_a_table() {
         let t = StiffnessTable::new(
-            vec![],
+            TableMeta::default(),
             vec![0.0, 0.5],
             vec![4e8, 4.2e8],
             None,
@@ -541,8 +548,14 @@ mod tests {
             .expect_err("no single pair")
             .to_string();
         assert!(e.contains("--positions"), "{e}");
-        let t = StiffnessTable::new(vec![], vec![0.0, 0.5], vec![4e8, 2.5e8], None, vec![])
-            .expect("table");
+        let t = StiffnessTable::new(
+            TableMeta::default(),
+            vec![0.0, 0.5],
+            vec![4e8, 2.5e8],
+            None,
+            vec![],
+        )
+        .expect("table");
         assert_eq!(single_pair_from_table(&t).expect("single").0, 2.5e8);
     }
 

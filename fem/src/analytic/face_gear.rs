@@ -336,34 +336,42 @@ pub fn face_gear_mesh_stiffness(
 }
 
 impl FaceMeshStiffness {
-    /// The stiffness table (spec format) with `metadata` plus the method's keys and the extra
+    /// The stiffness table (spec format) with `meta` completed by the method's fields (method,
+    /// float when `meta` has none, slice width, contact ratio, mean, the columns' units) and the extra
     /// columns `approach_m`, `pairs_in_contact`, `load_centre_radius_m`, `loaded_width_m`,
     /// `max_contact_pressure_pa`, `face_top_edge_share` and `load_share_pinion_tooth_<k>` ("m"
     /// for minus) for every pair that bears somewhere in the cycle.
     ///
     /// # Errors
     /// [`FemError::Table`] if the table does not validate.
-    pub fn to_table(
-        &self,
-        mut metadata: Vec<(String, String)>,
-    ) -> Result<dynamics::StiffnessTable, FemError> {
-        metadata.push((
-            "method".into(),
-            "analytic slices: pinion-rack pairs (potential energy, Yang & Lin Hertz, Sainsot pinion fillet) on the geometry's gap field".into(),
-        ));
-        // The caller's metadata may already state the float (the stiffness command does).
-        if !metadata.iter().any(|(k, _)| k == "float_offset_m") {
-            metadata.push((
-                "float_offset_m".into(),
-                format!("{:e}", self.float_offset_m),
-            ));
+    pub fn to_table(&self, mut meta: table::TableMeta) -> Result<table::StiffnessTable, FemError> {
+        use table::{columns, ColumnUnit};
+        meta.method = table::TableMethod::Analytic;
+        meta.method_detail = Some(
+            "slices: pinion-rack pairs (potential energy, Yang & Lin Hertz, Sainsot pinion fillet) on the geometry's gap field".into(),
+        );
+        // The float of the model is the table's float (the caller's drive carries it).
+        meta.float_offset_m = Some(self.float_offset_m);
+        meta.slice_width_m = Some(self.slice_width_m);
+        meta.contact_ratio = Some(self.contact_ratio);
+        meta.mean_k_mesh_n_per_m = Some(self.mean_n_per_m);
+        if meta.units.is_empty() {
+            meta.units = vec![
+                ColumnUnit::of(columns::MESH_PHASE),
+                ColumnUnit::of(columns::K_MESH),
+                ColumnUnit::of(columns::APPROACH),
+                ColumnUnit::of(columns::PAIRS_IN_CONTACT),
+                ColumnUnit::of(columns::LOAD_CENTRE_RADIUS),
+                ColumnUnit::of(columns::LOADED_WIDTH),
+                ColumnUnit::of(columns::MAX_CONTACT_PRESSURE),
+                ColumnUnit::of(columns::FACE_TOP_EDGE_SHARE),
+                ColumnUnit {
+                    column: format!("{}_pinion_tooth_*", columns::LOAD_SHARE_PREFIX),
+                    unit: "1".into(),
+                    note: None,
+                },
+            ];
         }
-        metadata.push(("slice_width_m".into(), format!("{:e}", self.slice_width_m)));
-        metadata.push(("contact_ratio".into(), format!("{:.6}", self.contact_ratio)));
-        metadata.push((
-            "mean_k_mesh_n_per_m".into(),
-            format!("{:.6e}", self.mean_n_per_m),
-        ));
         let mut extra = vec![
             ("approach_m".to_string(), self.approach_m.clone()),
             (
@@ -404,8 +412,8 @@ impl FaceMeshStiffness {
                 .collect();
             extra.push((name, column));
         }
-        Ok(dynamics::StiffnessTable::new(
-            metadata,
+        Ok(table::StiffnessTable::new(
+            meta,
             self.mesh_phase.clone(),
             self.k_mesh_n_per_m.clone(),
             None,

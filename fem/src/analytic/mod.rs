@@ -11,7 +11,7 @@
 //!
 //! SI units. k_m is the normal contact force over the normal approach of the flanks (along the
 //! line of action), as in `docs/dynamics-model.md`; a table is written with
-//! [`dynamics::StiffnessTable`].
+//! [`table::StiffnessTable`].
 //!
 //! # References
 //!
@@ -30,37 +30,40 @@ pub use face_gear::{face_gear_mesh_stiffness, FaceGearOptions, FaceMeshStiffness
 pub use spur::{spur_mesh_stiffness, SpurMeshModel, SpurMeshStiffness, SpurOptions};
 
 use crate::error::FemError;
-use dynamics::StiffnessTable;
+use table::{columns, ColumnUnit, StiffnessTable, TableMeta, TableMethod};
 
 impl SpurMeshStiffness {
-    /// The stiffness table of this cycle (spec format) with `metadata` plus the method's own
-    /// keys, and the extra columns `pairs_in_contact`, `load_share_pair_1..3`,
+    /// The stiffness table of this cycle (spec format) with `meta` completed by the method's
+    /// own fields (method, contact ratio, mean and pitch-point pair stiffness, phase origin, the
+    /// columns' units), and the extra columns `pairs_in_contact`, `load_share_pair_1..3`,
     /// `max_contact_pressure_pa`.
     ///
     /// # Errors
     /// [`FemError::Table`] if the table does not validate (it does for any model built
     /// by [`spur_mesh_stiffness`]).
-    pub fn to_table(
-        &self,
-        mut metadata: Vec<(String, String)>,
-    ) -> Result<StiffnessTable, FemError> {
-        metadata.push((
-            "method".into(),
-            "analytic potential energy (Yang & Lin 1987, Tian 2004, Sainsot et al. 2004)".into(),
-        ));
-        metadata.push(("contact_ratio".into(), format!("{:.6}", self.contact_ratio)));
-        metadata.push((
-            "mean_k_mesh_n_per_m".into(),
-            format!("{:.6e}", self.mean_n_per_m),
-        ));
-        metadata.push((
-            "pitch_point_pair_stiffness_n_per_m".into(),
-            format!("{:.6e}", self.pitch_point_pair_stiffness_n_per_m),
-        ));
-        metadata.push((
-            "phase_origin".into(),
+    pub fn to_table(&self, mut meta: TableMeta) -> Result<StiffnessTable, FemError> {
+        meta.method = TableMethod::Analytic;
+        meta.method_detail =
+            Some("potential energy (Yang & Lin 1987, Tian 2004, Sainsot et al. 2004)".into());
+        meta.contact_ratio = Some(self.contact_ratio);
+        meta.mean_k_mesh_n_per_m = Some(self.mean_n_per_m);
+        meta.pitch_point_pair_stiffness_n_per_m = Some(self.pitch_point_pair_stiffness_n_per_m);
+        meta.phase_origin = Some(
             "a new pair enters contact at the gear tip (start of the double-contact zone)".into(),
-        ));
+        );
+        if meta.units.is_empty() {
+            meta.units = vec![
+                ColumnUnit::of(columns::MESH_PHASE),
+                ColumnUnit::of(columns::K_MESH),
+                ColumnUnit::of(columns::PAIRS_IN_CONTACT),
+                ColumnUnit {
+                    column: format!("{}_pair_*", columns::LOAD_SHARE_PREFIX),
+                    unit: "1".into(),
+                    note: None,
+                },
+                ColumnUnit::of(columns::MAX_CONTACT_PRESSURE),
+            ];
+        }
         let share = |j: usize| self.load_share.iter().map(|s| s[j]).collect::<Vec<f64>>();
         let extra = vec![
             (
@@ -79,7 +82,7 @@ impl SpurMeshStiffness {
             ),
         ];
         Ok(StiffnessTable::new(
-            metadata,
+            meta,
             self.mesh_phase.clone(),
             self.k_mesh_n_per_m.clone(),
             None,

@@ -177,7 +177,11 @@ pub fn append_stress_columns(
         ("normal_force_n".to_string(), col(&|s| s.normal_force_n)),
     ]);
     table
-        .validate(dynamics::stiffness_table::IN_MEMORY)
+        .meta
+        .units
+        .extend(table::meta_lines::parse_units(STRESS_COLUMN_UNITS));
+    table
+        .validate(table::IN_MEMORY)
         .map_err(|e| FemError::InvalidContactProblem {
             position: 0,
             reason: format!("stiffness table with stresses: {e}"),
