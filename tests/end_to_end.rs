@@ -219,17 +219,15 @@ fn spur_fe_chain_on_a_coarse_mesh() {
 
     // The table, through its CSV text: the same numbers (shortest round-trip decimals) and the
     // same metadata.
-    let meta = vec![
-        ("source".to_string(), "facegear end_to_end test".to_string()),
-        ("design".to_string(), path.display().to_string()),
-        ("pinion_torque_n_m".to_string(), format!("{torque_n_m}")),
-        ("positions".to_string(), "8".to_string()),
-        ("float_offset_m".to_string(), "0".to_string()),
-        (
-            "units".to_string(),
-            "mesh_phase 1, k_mesh_n_per_m N/m, static_te_m m".to_string(),
-        ),
-    ];
+    let meta = table::TableMeta {
+        source: Some("facegear end_to_end test".to_string()),
+        design_file: Some(path.display().to_string()),
+        design: Some(table::DesignSummary::of_pinion(&pair.pinion)),
+        pinion_torque_n_m: Some(torque_n_m),
+        positions: Some(8),
+        float_offset_m: Some(0.0),
+        ..table::TableMeta::new(table::TableMethod::Fe)
+    };
     let table = match cycle_table(&res, meta.clone()) {
         Ok(t) => t,
         Err(e) => panic!("{e}"),
@@ -239,12 +237,21 @@ fn spur_fe_chain_on_a_coarse_mesh() {
         Ok(t) => t,
         Err(e) => panic!("{e}"),
     };
-    assert_eq!(back.metadata, meta, "metadata intact");
+    // cycle_table adds the units of the columns it writes; everything else is as given.
+    assert_eq!(back.meta.units, table.meta.units);
+    assert_eq!(
+        back.meta,
+        table::TableMeta {
+            units: table.meta.units.clone(),
+            ..meta
+        },
+        "metadata intact"
+    );
     assert_eq!(back.mesh_phase, table.mesh_phase);
     assert_eq!(back.k_mesh_n_per_m, table.k_mesh_n_per_m);
     assert_eq!(back.static_te_m, table.static_te_m);
     assert_eq!(back.extra_columns, table.extra_columns);
-    assert_eq!(back.metadata_value("pinion_torque_n_m"), Some("500"));
+    assert_eq!(back.meta.pinion_torque_n_m, Some(500.0));
 
     // Against ISO 6336-1 Method B c_γα·b of this pair.
     let iso = match Iso6336Pair::from_spur_pair(&pair).and_then(|p| p.stiffness()) {
@@ -539,14 +546,12 @@ fn face_gear_chain_standard_and_floated() {
     }
 
     // The floated table through its CSV text into the dynamics at the configured speed.
-    let meta = vec![
-        ("source".to_string(), "facegear end_to_end test".to_string()),
-        (
-            "design".to_string(),
-            "examples/seed-helicopter.toml".to_string(),
-        ),
-        ("pinion_torque_n_m".to_string(), format!("{torque}")),
-    ];
+    let meta = table::TableMeta {
+        source: Some("facegear end_to_end test".to_string()),
+        design_file: Some("examples/seed-helicopter.toml".to_string()),
+        pinion_torque_n_m: Some(torque),
+        ..table::TableMeta::default()
+    };
     let table = match floated.to_table(meta) {
         Ok(t) => t,
         Err(e) => panic!("{e}"),
@@ -555,9 +560,10 @@ fn face_gear_chain_standard_and_floated() {
         Ok(t) => t,
         Err(e) => panic!("{e}"),
     };
-    assert_eq!(back.metadata, table.metadata);
+    assert_eq!(back.meta, table.meta);
+    assert_eq!(back.meta.method, table::TableMethod::Analytic);
     assert_eq!(back.k_mesh_n_per_m, table.k_mesh_n_per_m);
-    assert_eq!(back.metadata_value("float_offset_m"), Some("1e-4"));
+    assert_eq!(back.meta.float_offset_m, Some(1e-4));
     // N_p, R_p and γ from the design, R_g from the floated table's load centre (issue 10).
     let rg = match gear_radius(&back, "floated table", &sections.dynamics, "seed") {
         Ok((r, _)) => r,

@@ -164,7 +164,7 @@ impl Figure {
     /// A drawing or file error, naming the file.
     pub fn save(&self, stem: &Path) -> Result<[PathBuf; 2]> {
         register_font();
-        // Append the extension (a stem such as `k_float0.10mm` has a dot that is not one).
+        // Append the extension (a stem such as `k_float0.1mm` has a dot that is not one).
         let png = PathBuf::from(format!("{}.png", stem.display()));
         let svg = PathBuf::from(format!("{}.svg", stem.display()));
         if let Some(dir) = png.parent().filter(|d| !d.as_os_str().is_empty()) {

@@ -1,7 +1,7 @@
 //! Captions in words for the plots and data files of a `facegear run` folder, from their file
 //! names (which each command fixes) and what the run knows: the method of its tables.
 
-/// The float of a stiffness file stem such as `k_mesh_float0.10mm_k_mesh` ("0.10").
+/// The float of a stiffness file stem such as `k_mesh_float0.1mm_k_mesh` ("0.1").
 fn float_of(stem: &str) -> Option<&str> {
     stem.split("float").nth(1)?.split("mm").next()
 }
@@ -92,22 +92,18 @@ mod tests {
 
     #[test]
     fn captions_say_what_which_float_and_which_method() {
-        let c = plot_caption("stiffness", "k_mesh_float0.10mm_k_mesh", "FE contact");
+        let c = plot_caption("stiffness", "k_mesh_float0.1mm_k_mesh", "FE contact");
         assert!(
-            c.contains("float 0.10 mm") && c.contains("FE contact"),
+            c.contains("float 0.1 mm") && c.contains("FE contact"),
             "{c}"
         );
-        let c = plot_caption(
-            "stiffness",
-            "k_mesh_float0.00mm_load_share",
-            "analytic slices",
-        );
+        let c = plot_caption("stiffness", "k_mesh_float0mm_load_share", "analytic slices");
         assert!(
-            c.contains("float 0.00 mm") && c.contains("analytic slices"),
+            c.contains("float 0 mm") && c.contains("analytic slices"),
             "{c}"
         );
         assert!(!plot_caption("dynamics", "spectrum", "FE").contains('_'));
         assert_eq!(file_description("bifurcation.png"), None);
-        assert!(file_description("k_mesh_float0.10mm.csv").is_some_and(|d| d.contains("k_m")));
+        assert!(file_description("k_mesh_float0.1mm.csv").is_some_and(|d| d.contains("k_m")));
     }
 }

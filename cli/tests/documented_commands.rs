@@ -8,7 +8,7 @@
 //! that links `examples/` and `data/` from the repository, so the paths are the README's own
 //! (`examples/…`, `data/…`, `out/…`) and the outputs never land in the source tree; the
 //! commands of one document run in order, so a later command reads what an earlier one wrote
-//! (`dynamics --table out/float/k_mesh_float0.10mm.csv`).
+//! (`dynamics --table out/float/k_mesh_float0.1mm.csv`).
 //!
 //! The reduction keeps each command's method and files and shrinks only its counts, to keep the
 //! test's CI cost small (see [`reduce`]): sweeps to 3 values, maps to 3 × 2 cells, `run` to 4

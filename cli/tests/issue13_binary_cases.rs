@@ -179,7 +179,7 @@ fn an_interrupted_float_study_keeps_the_floats_that_finished() {
         .stderr(std::process::Stdio::null())
         .spawn()
         .expect("spawn facegear");
-    let first = out.join("k_mesh_float0.00mm.csv");
+    let first = out.join("k_mesh_float0mm.csv");
     let t0 = Instant::now();
     while !first.exists() {
         assert!(
@@ -205,5 +205,5 @@ fn an_interrupted_float_study_keeps_the_floats_that_finished() {
     assert_eq!(rows, 8, "{text}");
     assert!(text.contains("# float_offset_m: 0e0"), "{text}");
     assert!(!out.join("float_summary.csv").exists());
-    assert!(!out.join("k_mesh_float0.10mm.csv").exists());
+    assert!(!out.join("k_mesh_float0.1mm.csv").exists());
 }

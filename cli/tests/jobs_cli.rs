@@ -128,8 +128,8 @@ fn run_writes_every_stage_and_an_index_that_shows_them() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for f in [
         "geometry/report.json",
-        "stiffness/k_mesh_float0.00mm.csv",
-        "stiffness/k_mesh_float0.10mm.csv",
+        "stiffness/k_mesh_float0mm.csv",
+        "stiffness/k_mesh_float0.1mm.csv",
         "dynamics/summary.json",
         "bifurcation-speed-floated/regime_intervals.csv",
         "bifurcation-speed-standard/bifurcation.png",

@@ -205,7 +205,7 @@ fn stiffness_vtk_writes_one_folder_per_float_for_the_face_gear() {
         "{}\n{stdout}",
         String::from_utf8_lossy(&o.stderr)
     );
-    for sub in ["float0.00mm", "float0.10mm"] {
+    for sub in ["float0mm", "float0.1mm"] {
         let d = vtk.join(sub);
         for body in ["pinion", "face_gear"] {
             assert!(

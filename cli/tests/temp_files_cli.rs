@@ -103,8 +103,8 @@ fn a_killed_stiffness_run_s_temporaries_are_removed_by_the_next_run_into_the_fol
     // first table's plot leaves (the name the atomic writers give), plus a live process's
     // temporary, which must stay.
     let pid = dead_pid();
-    let dead = format!(".k_mesh_float0.00mm_k_mesh.svg.tmp-{pid}.svg");
-    let live = format!(".k_mesh_float0.00mm.csv.tmp-{}.csv", std::process::id());
+    let dead = format!(".k_mesh_float0mm_k_mesh.svg.tmp-{pid}.svg");
+    let live = format!(".k_mesh_float0mm.csv.tmp-{}.csv", std::process::id());
     std::fs::write(out.join(&dead), "partial").expect("write");
     std::fs::write(out.join(&live), "being written").expect("write");
     let o = Command::new(env!("CARGO_BIN_EXE_facegear"))

@@ -168,7 +168,7 @@ fn fe_spur_cycle_against_iso() {
         );
         assert!(r.unloaded_te_m.abs() < 1e-9);
     }
-    let table = match cycle_table(&res, vec![("units".into(), "SI".into())]) {
+    let table = match cycle_table(&res, table::TableMeta::default()) {
         Ok(t) => t,
         Err(e) => panic!("{e}"),
     };

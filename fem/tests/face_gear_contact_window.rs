@@ -80,7 +80,7 @@ fn the_entering_pair_bears_early_under_load_and_not_at_light_load() {
     let heavy = cycle(0.0, 400.0, 8, 60e-6);
     let light = cycle(0.0, 10.0, 8, 60e-6);
     for (torque, res) in [(400.0, &heavy), (10.0, &light)] {
-        let table = match face_cycle_table(res, vec![]) {
+        let table = match face_cycle_table(res, table::TableMeta::default()) {
             Ok(t) => t,
             Err(e) => panic!("{e}"),
         };

@@ -85,8 +85,8 @@ fn a_single_pitch_deviation_steps_the_unloaded_te_during_its_teeths_engagement()
     )));
     let fe = cycle(&pair);
     assert_eq!(fe.len(), 25 * PER_CYCLE, "one pinion revolution");
-    let table = cycle_table(&fe, vec![]).unwrap();
-    assert_eq!(table.metadata_value("cycles"), Some("25"));
+    let table = cycle_table(&fe, table::TableMeta::default()).unwrap();
+    assert_eq!(table.meta.cycles, 25);
     assert_eq!(table.cycles().unwrap(), 25);
     let geo = pair.unloaded_te(PER_CYCLE, 25).unwrap();
     let mut stepped = Vec::new();
@@ -250,11 +250,11 @@ fn zero_errors_keep_the_one_cycle_table_bit_for_bit() {
     )));
     assert_eq!(nominal.len(), PER_CYCLE);
     let (a, b) = (
-        cycle_table(&nominal, vec![]).unwrap(),
-        cycle_table(&zero, vec![]).unwrap(),
+        cycle_table(&nominal, table::TableMeta::default()).unwrap(),
+        cycle_table(&zero, table::TableMeta::default()).unwrap(),
     );
     assert_eq!(a.to_csv_string(), b.to_csv_string());
-    assert_eq!(b.metadata_value("cycles"), None);
+    assert_eq!(b.meta.cycles, 1);
     for r in &zero {
         assert!(r.unloaded_te_m.abs() <= 1e-12, "{}", r.unloaded_te_m);
     }

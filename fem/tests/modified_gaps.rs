@@ -122,7 +122,7 @@ fn a_zero_modification_gives_the_nominal_table_bit_for_bit() {
         ),
         &settings,
     );
-    let meta = || vec![("units".to_string(), "SI".to_string())];
+    let meta = table::TableMeta::default;
     let (a, b) = (
         cycle_table(&nominal, meta()).unwrap(),
         cycle_table(&zero, meta()).unwrap(),

@@ -28,7 +28,7 @@ def test_face_gear_analytic_tables_equal_the_clis_files(tmp_path):
     design = facegear.Design.from_toml(SEED)
     tables = facegear.stiffness(design, floats_m=[0.0, 1e-4], method="analytic", positions=16)
     assert len(tables) == 2
-    for t, tag in zip(tables, ["0.00", "0.10"]):
+    for t, tag in zip(tables, ["0", "0.1"]):
         compare(t, facegear.Table.from_csv(tmp_path / f"k_mesh_float{tag}mm.csv"))
     # The float moves the load: the two tables differ (the comparison is not vacuous).
     assert abs(tables[0].mean_k_mesh_n_per_m() / tables[1].mean_k_mesh_n_per_m() - 1) > 1e-3
