@@ -154,7 +154,7 @@ mod tests {
     #[test]
     fn the_summary_weights_rows_by_their_phase_interval() {
         let t = StiffnessTable::new(
-            vec![],
+            table::TableMeta::default(),
             vec![0.0, 0.25, 0.5],
             vec![2e8, 4e8, 3e8],
             None,

@@ -128,7 +128,7 @@ mod tests {
     fn table(stress: [Vec<f64>; 2], w: Vec<f64>) -> StiffnessTable {
         let n = w.len();
         StiffnessTable::new(
-            vec![],
+            table::TableMeta::default(),
             (0..n).map(|i| i as f64 / n as f64).collect(),
             vec![5e8; n],
             None,
@@ -186,7 +186,10 @@ mod tests {
     fn a_multi_cycle_table_is_read_over_its_cycles() {
         let phases = vec![0.0, 0.5, 1.0, 1.5];
         let t = StiffnessTable::new(
-            vec![("cycles".into(), "2".into())],
+            table::TableMeta {
+                cycles: 2,
+                ..Default::default()
+            },
             phases,
             vec![5e8; 4],
             None,
@@ -213,8 +216,14 @@ mod tests {
 
     #[test]
     fn tables_without_stress_have_none_and_partial_ones_are_refused() {
-        let t = StiffnessTable::new(vec![], vec![0.0, 0.5], vec![1e8, 2e8], None, vec![])
-            .expect("table");
+        let t = StiffnessTable::new(
+            table::TableMeta::default(),
+            vec![0.0, 0.5],
+            vec![1e8, 2e8],
+            None,
+            vec![],
+        )
+        .expect("table");
         assert!(StressPerForce::from_table(&t, "t").expect("ok").is_none());
         let mut t2 = table([vec![1.0; 2], vec![1.0; 2]], vec![1.0; 2]);
         t2.extra_columns.pop();

@@ -95,8 +95,10 @@ mod tests {
     }
 
     fn table_with(load_centre_m: Option<f64>, load_centre: Option<Vec<f64>>) -> StiffnessTable {
-        let mut meta = table::TableMeta::default();
-        meta.load_centre_radius_m = load_centre_m;
+        let meta = table::TableMeta {
+            load_centre_radius_m: load_centre_m,
+            ..Default::default()
+        };
         let extra = load_centre
             .map(|c| vec![("load_centre_radius_m".to_string(), c)])
             .unwrap_or_default();

@@ -23,8 +23,10 @@ fn revolution_table() -> StiffnessTable {
         .iter()
         .map(|&p| 2e-6 * (1.0 + 0.5 * (TAU * p / CYCLES as f64).cos()) * (TAU * p).sin())
         .collect();
-    let mut meta = dynamics::TableMeta::default();
-    meta.cycles = CYCLES;
+    let meta = dynamics::TableMeta {
+        cycles: CYCLES,
+        ..Default::default()
+    };
     StiffnessTable::new(meta, phase, vec![8.1e8; n], Some(te), vec![]).unwrap()
 }
 

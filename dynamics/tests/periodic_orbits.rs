@@ -84,7 +84,7 @@ fn reduced(map: &PoincareMap, phi: &M12) -> RelMatrix {
 /// A two-level k_m table: k_1 on [0, a), k_2 on [a, 1), each jump a ramp of width w.
 fn square_wave_table(k1: f64, k2: f64, a: f64, w: f64) -> StiffnessTable {
     StiffnessTable::new(
-        vec![],
+        dynamics::TableMeta::default(),
         vec![0.0, a - w, a, 1.0 - w],
         vec![k1, k1, k2, k2],
         None,

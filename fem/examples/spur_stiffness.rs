@@ -60,7 +60,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             r.tooth_force_n.iter().map(|t| (t.0, t.1.round())).collect::<Vec<_>>(), r.candidates, r.iterations, r.residuals.max()
         );
     }
-    let table = cycle_table(&res, vec![])?;
+    let table = cycle_table(&res, table::TableMeta::default())?;
     let single = res
         .iter()
         .filter(|r| r.pairs_in_contact == 1)

@@ -11,7 +11,7 @@ pub fn seed_params() -> DynamicsParams {
 /// A table of constant stiffness k (two rows).
 pub fn constant_table(k_n_per_m: f64) -> StiffnessTable {
     StiffnessTable::new(
-        vec![],
+        dynamics::TableMeta::default(),
         vec![0.0, 0.5],
         vec![k_n_per_m, k_n_per_m],
         None,
