@@ -203,7 +203,7 @@ fn an_interrupted_float_study_keeps_the_floats_that_finished() {
         .filter(|l| !l.is_empty())
         .count();
     assert_eq!(rows, 8, "{text}");
-    assert!(text.contains("# float_offset_m: 0e0"), "{text}");
+    assert!(text.contains("# float_offset_m: 0\n"), "{text}");
     assert!(!out.join("float_summary.csv").exists());
     assert!(!out.join("k_mesh_float0.1mm.csv").exists());
 }

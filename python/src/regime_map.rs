@@ -5,7 +5,8 @@
 use std::collections::BTreeSet;
 use std::sync::Mutex;
 
-use ::dynamics::{run_map_cancellable, MapAxis, MapCell, MapSpec, MapTable, MapY, StiffnessTable};
+use ::dynamics::{run_map_cancellable, MapAxis, MapCell, MapSpec, MapTable, MapY};
+use ::table::StiffnessTable;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};

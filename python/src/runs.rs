@@ -7,16 +7,17 @@ use std::sync::Mutex;
 
 use ::dynamics::{
     amplitude_spectrum, run_regime, run_sweep_cancellable, DynamicsParams, Integrator,
-    IntegratorSettings, Model, ModelParam, RegimeSettings, RunLabel, StiffnessTable, SweepPoint,
-    SweepSpec, NSTATE, STATE_NAMES,
+    IntegratorSettings, Model, ModelParam, RegimeSettings, RunLabel, SweepPoint, SweepSpec, NSTATE,
+    STATE_NAMES,
 };
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::design::Design;
-use crate::error::{design_error, from_dynamics, FacegearError};
+use crate::error::{design_error, from_dynamics, from_table, FacegearError};
 use crate::table::Table;
+use ::table::StiffnessTable;
 
 /// RK4 steps per mesh period when `steps_per_period` is left out (the CLI's default).
 const DEFAULT_STEPS_PER_PERIOD: usize = 128;
@@ -95,7 +96,7 @@ pub(crate) fn table_of(table: &Bound<'_, PyAny>) -> PyResult<(StiffnessTable, St
             Some("table".into()),
         )
     })?;
-    let t = StiffnessTable::from_csv_path(&path).map_err(from_dynamics)?;
+    let t = StiffnessTable::from_csv_path(&path).map_err(from_table)?;
     Ok((t, path.display().to_string()))
 }
 

@@ -93,7 +93,10 @@ fn compute(
                     "analytic face-gear stiffness of {}, float {:e} m",
                     d.name, c.float_m
                 )))?;
-                out.push(m.to_table(meta(d, method, c, positions)).map_err(from_fem)?);
+                out.push(
+                    m.to_table(meta(d, method, c, positions))
+                        .map_err(from_fem)?,
+                );
             }
         }
         (GDesign::Spur(pair), _) => {
@@ -124,8 +127,12 @@ fn compute(
                     &|| {},
                 )
                 .map_err(fem_err(format!("contact cycle of {}", d.name)))?;
-                let md =
-                    fem::table_meta::fe_spur(&meta(d, method, c, positions), &mesh, &stats, &settings);
+                let md = fem::table_meta::fe_spur(
+                    &meta(d, method, c, positions),
+                    &mesh,
+                    &stats,
+                    &settings,
+                );
                 let stresses = fillets
                     .positions(&bodies.pinion, &bodies.gear, &res)
                     .map_err(fem_err(format!("root stresses of {}", d.name)))?;

@@ -17,8 +17,9 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use dynamics::{
     run_map, IntegratorSettings, MapAxis, MapCell, MapSpec, MapTable, MapY, ModelParam,
-    RegimeSettings, Shard, StiffnessTable,
+    RegimeSettings, Shard,
 };
+use table::StiffnessTable;
 use serde::{Deserialize, Serialize};
 
 use super::dynamics::IntegrationArgs;
