@@ -19,8 +19,8 @@ use dynamics::{
     run_map, IntegratorSettings, MapAxis, MapCell, MapSpec, MapTable, MapY, ModelParam,
     RegimeSettings, Shard,
 };
-use table::StiffnessTable;
 use serde::{Deserialize, Serialize};
+use table::StiffnessTable;
 
 use super::dynamics::IntegrationArgs;
 use crate::param_arg::ParamArg;
