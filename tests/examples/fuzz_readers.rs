@@ -1,5 +1,5 @@
 //! A mutation fuzzer of facegear's library readers, for runs longer than the property tests
-//! of CI (issue 13): the stiffness table (`dynamics::StiffnessTable::from_csv_str`), the
+//! of CI (issue 13): the stiffness table (`table::StiffnessTable::from_csv_str`), the
 //! dynamics parameters (`DynamicsSections::from_toml_str`), the design
 //! (`geometry::Design::from_toml_str`) and the reference curve
 //! (`fem::validate::ReferenceCurve::from_csv_str`).
@@ -110,7 +110,7 @@ fn read_all(text: &str) -> Result<usize, String> {
             Err(format!("an error that does not name the file: {e}"))
         }
     };
-    if let Err(e) = dynamics::StiffnessTable::from_csv_str(text, name) {
+    if let Err(e) = table::StiffnessTable::from_csv_str(text, name) {
         named(e.to_string())?;
     }
     if let Err(e) = fem::validate::ReferenceCurve::from_csv_str(text, name, 25) {
