@@ -31,7 +31,7 @@ use crate::continuation_events::BifurcationKind;
 use crate::error::{DynamicsError, Result};
 use crate::model_param::ModelParam;
 use crate::params::DynamicsParams;
-use crate::stiffness_table::StiffnessTable;
+use table::StiffnessTable;
 
 /// One row of the plane: the y value, the model's parameters there and the table it runs on.
 #[derive(Debug, Clone, Copy)]

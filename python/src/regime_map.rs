@@ -5,7 +5,8 @@
 use std::collections::BTreeSet;
 use std::sync::Mutex;
 
-use ::dynamics::{run_map_cancellable, MapAxis, MapCell, MapSpec, MapTable, MapY, StiffnessTable};
+use ::dynamics::{run_map_cancellable, MapAxis, MapCell, MapSpec, MapTable, MapY};
+use ::table::StiffnessTable;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -80,9 +81,8 @@ pub fn regime_map<'py>(
             for item in list.iter() {
                 let (t, src) = table_of(&item)?;
                 let f = t
-                        .metadata_value("float_offset_m")
-                        .and_then(|s| s.trim().parse::<f64>().ok())
-                        .filter(|f| f.is_finite())
+                        .meta
+                        .float_offset_m
                         .ok_or_else(|| {
                             design_error(
                                 format!("tables: {src} has no finite `# float_offset_m:` line (the y axis of a table map is the tables' float offsets)"),
