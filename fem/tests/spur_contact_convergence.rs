@@ -52,7 +52,7 @@ fn mean_k_mesh(text: &str, path: &str, refine: usize) -> f64 {
         &settings,
     )
     .expect("mesh cycle");
-    cycle_table(&res, vec![])
+    cycle_table(&res, table::TableMeta::default())
         .expect("table")
         .mean_k_mesh_n_per_m()
 }
