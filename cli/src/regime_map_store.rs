@@ -274,7 +274,7 @@ pub fn write_cells(
     Ok(())
 }
 
-/// The curves of [`dynamics::bifurcation_curves`] as polylines over the map.
+/// The curves of [`dynamics::bifurcation_curves()`] as polylines over the map.
 fn overlay_of(curves: &dynamics::BifurcationCurves) -> Vec<CurveOverlay> {
     (0..curves.curve_count())
         .filter_map(|id| {
