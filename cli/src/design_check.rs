@@ -158,8 +158,9 @@ pub fn check_float_range(drive: &FaceGearDrive, max_float_m: f64, file: &str) ->
 /// `face_sector_teeth` (face gear).
 const FE_CENTRE_TOOTH: i64 = 1;
 
-/// Checks `[fem] fine_teeth` and `[fem] face_sector_teeth` of a face-gear FE cycle against the
-/// tooth pairs it solves, for each float in `floats_m`.
+/// Checks `[fem] fine_teeth` and, for the sector body (`face_sector_teeth` is `Some`), `[fem]
+/// face_sector_teeth` of a face-gear FE cycle against the tooth pairs it solves, for each float
+/// in `floats_m` (the whole face gear's grid is its `fine_teeth`).
 ///
 /// Position φ₁ = φ_a + s·p (s ∈ [0, 1), p = 2π/N1, [φ_a, φ_b] the loaded flank's engagement
 /// interval) holds the pairs k with φ₁ + k·p ∈ [φ_a, φ_b], i.e. k = 0 … ⌊ε⌋ over the cycle with
@@ -177,7 +178,7 @@ const FE_CENTRE_TOOTH: i64 = 1;
 pub fn check_fe_teeth(
     drive: &FaceGearDrive,
     fine_teeth: usize,
-    face_sector_teeth: usize,
+    face_sector_teeth: Option<usize>,
     floats_m: &[f64],
     file: &str,
 ) -> Result<()> {
@@ -191,10 +192,9 @@ pub fn check_fe_teeth(
         let last = (ratio.floor() as i64).max(0);
         let half_needed = 1.max(last - FE_CENTRE_TOOTH);
         let n_min = 2 * half_needed + 1;
-        for (key, n) in [
-            ("fine_teeth", fine_teeth),
-            ("face_sector_teeth", face_sector_teeth),
-        ] {
+        let counts = std::iter::once(("fine_teeth", fine_teeth))
+            .chain(face_sector_teeth.map(|n| ("face_sector_teeth", n)));
+        for (key, n) in counts {
             if (n as i64) < n_min {
                 let half = (n as i64 - 1).max(0) / 2;
                 bail!(

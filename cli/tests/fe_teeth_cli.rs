@@ -10,11 +10,17 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-/// The seed config with `key = value` added under `[fem]`.
+/// The seed config with `key = value` added under `[fem]` (and the sector body for the
+/// sector's own key: the whole face gear has no `face_sector_teeth` to check).
 fn seed_with_fem(dir: &Path, key: &str, value: usize) -> PathBuf {
     let text = std::fs::read_to_string(root().join("examples/seed-helicopter.toml")).expect("seed");
     assert!(!text.contains(&format!("\n{key} ")), "the seed sets {key}");
-    let text = text.replacen("[fem]\n", &format!("[fem]\n{key} = {value}\n"), 1);
+    let model = if key == "face_sector_teeth" {
+        "face_gear_model = \"sector\"\n"
+    } else {
+        ""
+    };
+    let text = text.replacen("[fem]\n", &format!("[fem]\n{model}{key} = {value}\n"), 1);
     let p = dir.join(format!("{key}-{value}.toml"));
     std::fs::write(&p, text).expect("write config");
     p

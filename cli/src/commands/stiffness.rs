@@ -326,7 +326,8 @@ pub fn run(args: StiffnessArgs) -> Result<Vec<WrittenTable>> {
                 crate::design_check::check_fe_teeth(
                     drive,
                     mesh.fine_teeth,
-                    mesh.face_sector_teeth,
+                    (mesh.face_gear_model == fem::mesh::settings::BodyModel::Sector)
+                        .then_some(mesh.face_sector_teeth),
                     &floats,
                     &cfg_name,
                 )?;
