@@ -31,6 +31,8 @@ use fem::element::Formulation;
 use fem::export::{inp_string, vtk_string, InpModel, VtkFields};
 use fem::material::Material;
 use fem::mesh::face_gear::{face_gear_sector, mid_flank_load};
+use fem::mesh::face_gear_whole::face_gear_whole;
+use fem::mesh::settings::BodyModel;
 use fem::mesh::spur::{pitch_line_load, spur_body, SpurBodyMesh};
 use fem::solve::{nodal_forces, FactorizedBody, Par};
 use geometry::{Design, Flank, SpurGearDesign, ToothSide};
@@ -248,14 +250,29 @@ pub fn run(args: MeshArgs) -> Result<()> {
             drive.material.poisson_ratio,
         )
         .context("the design's [material]")?;
-        let sector = face_gear_sector(drive, &settings, 0).context("meshing the face gear")?;
+        // The body `stiffness` uses: the whole face gear on its blank (held at its bore) or the
+        // sector (its base held), tooth 0 fine and loaded.
+        let (sector, held, what) = match settings.face_gear_model {
+            BodyModel::Whole => (
+                face_gear_whole(drive, &settings, &settings.face_gear_blank, 0)
+                    .context("meshing the whole face gear")?
+                    .body,
+                fem::mesh::face_gear_whole::HELD_SET,
+                "whole face gear on its [face_gear_blank], bore held",
+            ),
+            BodyModel::Sector => (
+                face_gear_sector(drive, &settings, 0).context("meshing the face gear")?,
+                "base",
+                "face-gear sector, base held",
+            ),
+        };
         // The normal force of one tooth pair: F_n = T_p / r_bp (pinion torque over base radius).
         let force_n = torque_p_n_m / drive.pinion.base_radius_m();
         let side = Flank::Drive.face_gear_side();
         let loads = mid_flank_load(&sector, drive, 0, side, force_n)?;
         let fine = vec![1.0; sector.mesh.n_elements()];
         eprintln!(
-            "face-gear sector: {} nodes, {} C3D8I elements, teeth {:?}, base at z = {:.3} mm held; load F_n = {:.1} N at mid-flank of tooth 0",
+            "{what}: {} nodes, {} C3D8I elements, toothed teeth {:?}, back face at z = {:.3} mm; load F_n = {:.1} N at mid-flank of tooth 0",
             sector.mesh.n_nodes(),
             sector.mesh.n_elements(),
             sector.teeth,
@@ -265,7 +282,7 @@ pub fn run(args: MeshArgs) -> Result<()> {
         Built {
             mesh: sector.mesh,
             material,
-            held: "base",
+            held,
             loads,
             fine,
             force_n,
