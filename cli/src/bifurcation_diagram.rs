@@ -4,7 +4,6 @@
 use std::path::Path;
 
 use anyhow::Result;
-use dynamics::output::RegimeRow;
 use dynamics::{ModelParam, Motion};
 
 use crate::commands::bifurcation::SweepData;
@@ -24,22 +23,6 @@ fn motion_color(m: &str) -> usize {
         Ok(Motion::Unresolved) => 7,
         _ => 5,
     }
-}
-
-/// Each value's regime: its attractors' motions joined by `+` in attractor order (`P1` for one
-/// attractor, `P1+chaotic` for two), in parameter order.
-pub fn value_regimes(regimes: &[RegimeRow]) -> Vec<(f64, String)> {
-    let mut out: Vec<(f64, String)> = Vec::new();
-    for r in regimes {
-        match out.last_mut() {
-            Some((p, m)) if *p == r.param => {
-                m.push('+');
-                m.push_str(&r.motion);
-            }
-            _ => out.push((r.param, r.motion.clone())),
-        }
-    }
-    out
 }
 
 /// The swept parameter in words for a title: its axis label without the unit.
@@ -88,7 +71,7 @@ pub fn plot_diagram(
     param: ModelParam,
     table: Option<&str>,
 ) -> Result<()> {
-    let regimes = value_regimes(&data.regimes);
+    let regimes = dynamics::value_regimes(&data.regimes);
     if regimes.is_empty() {
         return Ok(());
     }

@@ -77,7 +77,7 @@ fn main() {
         Command::FloatEquilibrium(args) => commands::float_equilibrium::run(args),
         Command::Geometry(args) => commands::geometry::run(args),
         Command::Dynamics(args) => commands::dynamics::run(args),
-        Command::Bifurcation(args) => commands::bifurcation::run(args),
+        Command::Bifurcation(args) => commands::bifurcation::run(args).map(|_| ()),
         Command::Merge(args) => commands::merge::run(args),
         Command::RegimeMap(args) => commands::regime_map::run(args),
         Command::Mesh(args) => commands::mesh::run(args),

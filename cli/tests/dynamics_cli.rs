@@ -167,7 +167,12 @@ fn shards_merged_equal_the_unsharded_sweep() {
     args.extend(dirs.iter().map(|d| p(d)));
     args.extend(["--out", p(&merged)]);
     ok(&args);
-    for f in ["bifurcation.csv", "regimes.csv", "final_states.csv"] {
+    for f in [
+        "bifurcation.csv",
+        "regimes.csv",
+        "final_states.csv",
+        "regime_intervals.csv",
+    ] {
         let (a, b) = (read(&whole, f), read(&merged, f));
         assert_eq!(a.lines().count(), b.lines().count(), "{f}");
         assert_eq!(a, b, "{f}: merged shards differ from the unsharded sweep");
@@ -175,6 +180,22 @@ fn shards_merged_equal_the_unsharded_sweep() {
     assert_eq!(read(&whole, "regimes.csv").lines().count(), 1 + 25);
     assert_eq!(read(&whole, "bifurcation.csv").lines().count(), 1 + 25 * 50);
     assert!(merged.join("bifurcation.png").exists() && merged.join("bifurcation.svg").exists());
+    // The intervals cover the 25 values; a shard, whose values interleave with the others',
+    // writes none.
+    let covered: usize = read(&whole, "regime_intervals.csv")
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("speed_rpm_from"))
+        .map(|l| {
+            l.rsplit(',')
+                .next()
+                .and_then(|v| v.parse::<usize>().ok())
+                .expect("values")
+        })
+        .sum();
+    assert_eq!(covered, 25);
+    assert!(dirs
+        .iter()
+        .all(|d| !d.join("regime_intervals.csv").exists()));
 }
 
 fn rows(dir: &Path) -> usize {

@@ -167,7 +167,7 @@ fn run_writes_every_stage_and_an_index_that_shows_them() {
         .expect("intervals");
     let total: usize = iv
         .lines()
-        .filter(|l| !l.starts_with('#') && !l.starts_with("speed_from"))
+        .filter(|l| !l.starts_with('#') && !l.starts_with("speed_rpm_from"))
         .map(|l| {
             l.rsplit(',')
                 .next()

@@ -105,6 +105,7 @@ pub mod output;
 pub mod params;
 pub mod poincare;
 pub mod regime;
+pub mod regime_intervals;
 pub mod regime_map;
 pub mod relative_coordinates;
 pub mod samples;
@@ -140,6 +141,7 @@ pub use params::{
 };
 pub use poincare::PoincareSection;
 pub use regime::{run_regime, AccuracyCheck, Regime, RegimeRun, RegimeSettings};
+pub use regime_intervals::{intervals_csv, regime_intervals, value_regimes, RegimeInterval};
 pub use regime_map::{run_map, run_map_cancellable, MapAxis, MapCell, MapSpec, MapTable, MapY};
 pub use relative_coordinates::{RelativeCoordinates, NREL};
 pub use shooting::{find_periodic_orbit, shoot, PeriodicOrbit, ShootingSettings};

@@ -25,7 +25,6 @@ use serde::{Deserialize, Serialize};
 
 use super::dynamics::{load_inputs, IntegrationArgs};
 pub use crate::bifurcation_diagram::plot_diagram;
-use crate::bifurcation_diagram::value_regimes;
 pub use crate::param_arg::ParamArg;
 
 /// Arguments of `facegear bifurcation`.
@@ -349,8 +348,11 @@ fn regime_row(p: &SweepPoint) -> RegimeRow {
     }
 }
 
-/// Runs `facegear bifurcation`.
-pub fn run(args: BifurcationArgs) -> Result<()> {
+/// The intervals of equal regime of a whole sweep (`dynamics::regime_intervals`).
+pub const REGIME_INTERVALS: &str = "regime_intervals.csv";
+
+/// Runs `facegear bifurcation`; returns the sweep's intervals of equal regime.
+pub fn run(args: BifurcationArgs) -> Result<Vec<dynamics::RegimeInterval>> {
     let (mut params, table) = load_inputs(&args.config, &args.table)?;
     if let Some(n) = args.speed_rpm {
         if args.param == ParamArg::SpeedRpm {
@@ -480,9 +482,22 @@ pub fn run(args: BifurcationArgs) -> Result<()> {
     drop(files);
     let mut data = read_sweep(dir)?;
     write_sorted(dir, &mut data, param, record.table.as_deref())?;
+    // The intervals of equal regime, from the rows in memory; a shard's values interleave with
+    // the other shards', so only a whole sweep (or `merge`) writes them.
+    let intervals = dynamics::regime_intervals(&data.regimes);
+    if record.shard.is_none() {
+        crate::io::write_atomic(
+            &dir.join(REGIME_INTERVALS),
+            dynamics::intervals_csv(
+                &crate::commands::regime_map::column(param.name()),
+                &intervals,
+            )
+            .as_bytes(),
+        )?;
+    }
     let fails = failures.into_inner().unwrap_or(0);
     let mut counts: BTreeMap<String, usize> = BTreeMap::new();
-    let per_value = value_regimes(&data.regimes);
+    let per_value = dynamics::value_regimes(&data.regimes);
     for (_, m) in &per_value {
         *counts.entry(m.clone()).or_default() += 1;
     }
@@ -498,5 +513,5 @@ pub fn run(args: BifurcationArgs) -> Result<()> {
             .join(", "),
         dir.display()
     );
-    Ok(())
+    Ok(intervals)
 }

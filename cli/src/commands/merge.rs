@@ -148,6 +148,14 @@ pub fn run(args: MergeArgs) -> Result<()> {
     crate::sweep_folder::claim(&args.out, &rec, &values, &[], false, args.force)?;
     crate::io::write_json_atomic(&args.out.join("sweep.json"), &rec)?;
     write_sorted(&args.out, &mut all, param, rec.table.as_deref())?;
+    crate::io::write_atomic(
+        &args.out.join(super::bifurcation::REGIME_INTERVALS),
+        dynamics::intervals_csv(
+            &crate::commands::regime_map::column(param.name()),
+            &dynamics::regime_intervals(&all.regimes),
+        )
+        .as_bytes(),
+    )?;
     if !missing.is_empty() {
         eprintln!(
             "warning: --allow-partial: {} of {} values are in none of the shards",

@@ -116,87 +116,11 @@ pub fn stiffness_stage(
     Ok((of(0.0)?, of(float_mm)?))
 }
 
-/// One interval of equal motion in a sweep: from, to (parameter units), motion.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RegimeInterval {
-    /// First parameter value of the interval.
-    pub from: f64,
-    /// Last parameter value of the interval.
-    pub to: f64,
-    /// The motion class (`P1`, `chaotic`, ...).
-    pub motion: String,
-    /// Number of sweep values in it.
-    pub values: usize,
-}
-
-/// Groups the rows of a `regimes.csv` (`param,motion,...`, any order) into intervals of equal
-/// motion in parameter order.
-///
-/// # Errors
-/// The file is missing, or a row has no parameter or motion.
-pub fn regime_intervals(regimes_csv: &Path) -> Result<Vec<RegimeInterval>> {
-    let mut rdr = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .from_path(regimes_csv)
-        .with_context(|| format!("reading {}", regimes_csv.display()))?;
-    // One (param, motion) per row; the rows of one value (its attractors, in attractor order)
-    // join into one regime `m0+m1+…`.
-    let motion_col = rdr
-        .headers()
-        .with_context(|| format!("reading {}", regimes_csv.display()))?
-        .iter()
-        .position(|h| h == "motion")
-        .with_context(|| format!("{}: no `motion` column", regimes_csv.display()))?;
-    let mut rows: Vec<(f64, String)> = Vec::new();
-    for (i, rec) in rdr.records().enumerate() {
-        let rec = rec.with_context(|| format!("{} row {}", regimes_csv.display(), i + 2))?;
-        let param: f64 = rec.get(0).and_then(|s| s.parse().ok()).with_context(|| {
-            format!(
-                "{} row {}: no parameter value",
-                regimes_csv.display(),
-                i + 2
-            )
-        })?;
-        let motion = rec
-            .get(motion_col)
-            .filter(|s| !s.is_empty())
-            .with_context(|| format!("{} row {}: no motion", regimes_csv.display(), i + 2))?;
-        match rows.last_mut() {
-            Some((p, m)) if *p == param => {
-                m.push('+');
-                m.push_str(motion);
-            }
-            _ => rows.push((param, motion.to_string())),
-        }
-    }
-    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut out: Vec<RegimeInterval> = Vec::new();
-    for (p, m) in rows {
-        match out.last_mut() {
-            Some(last) if last.motion == m => {
-                last.to = p;
-                last.values += 1;
-            }
-            _ => out.push(RegimeInterval {
-                from: p,
-                to: p,
-                motion: m,
-                values: 1,
-            }),
-        }
-    }
-    Ok(out)
-}
-
-fn write_intervals(path: &Path, param: &str, intervals: &[RegimeInterval]) -> Result<()> {
-    let mut s = format!("# regime intervals of a sweep ({param}); from/to are the first and last value of each run of equal motion\n{param}_from,{param}_to,motion,values\n");
-    for r in intervals {
-        s.push_str(&format!("{},{},{},{}\n", r.from, r.to, r.motion, r.values));
-    }
-    crate::io::write_atomic(path, s.as_bytes())
-}
-
-fn interval_rows(intervals: &[RegimeInterval], scale: f64, digits: usize) -> Vec<Vec<String>> {
+fn interval_rows(
+    intervals: &[dynamics::RegimeInterval],
+    scale: f64,
+    digits: usize,
+) -> Vec<Vec<String>> {
     intervals
         .iter()
         .map(|r| {
@@ -373,7 +297,7 @@ pub fn run(mut args: RunArgs) -> Result<()> {
         cases.push(("standard", &standard, &args.config));
         for (label, table, config_path) in cases {
             let dir = out.join(format!("bifurcation-{name}-{label}"));
-            crate::commands::bifurcation::run(BifurcationArgs {
+            let intervals = crate::commands::bifurcation::run(BifurcationArgs {
                 config: config_path.clone(),
                 table: table.clone(),
                 param,
@@ -391,8 +315,6 @@ pub fn run(mut args: RunArgs) -> Result<()> {
                 out: dir.clone(),
             })
             .with_context(|| format!("stage bifurcation ({name}, {label} table)"))?;
-            let intervals = regime_intervals(&dir.join("regimes.csv"))?;
-            write_intervals(&dir.join("regime_intervals.csv"), name, &intervals)?;
             let title = match label {
                 "floated-unmodified" => "floated mesh without the tooth modification".to_string(),
                 l => format!("{l} mesh"),
@@ -623,29 +545,5 @@ mod tests {
                 .float_offset_m,
             Some(0.0)
         );
-    }
-
-    #[test]
-    fn intervals_group_equal_motion_in_parameter_order() {
-        let dir = std::env::temp_dir().join(format!("facegear-run-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("dir");
-        let path = dir.join("regimes.csv");
-        std::fs::write(
-            &path,
-            "param,motion,lyapunov_per_s\n3,P2,-1\n1,P1,-1\n2,P1,-1\n4,P2,-1\n5,chaotic,9\n",
-        )
-        .expect("write");
-        let v = regime_intervals(&path).expect("intervals");
-        assert_eq!(v.len(), 3);
-        assert_eq!(
-            (v[0].from, v[0].to, v[0].motion.as_str(), v[0].values),
-            (1.0, 2.0, "P1", 2)
-        );
-        assert_eq!((v[1].from, v[1].to, v[1].motion.as_str()), (3.0, 4.0, "P2"));
-        assert_eq!(
-            (v[2].from, v[2].to, v[2].motion.as_str()),
-            (5.0, 5.0, "chaotic")
-        );
-        std::fs::remove_dir_all(&dir).expect("clean");
     }
 }
