@@ -188,6 +188,93 @@ pub(super) fn section(
     })
 }
 
+/// The brick of node grid `g` (sections × rows × columns) between sections l and l + 1 over
+/// cell (j, i), its corners ordered for the half tooth on `side` (the left half is the mirror).
+pub(super) fn section_brick(
+    g: &[Vec<Vec<usize>>],
+    side: ToothSide,
+    l: usize,
+    j: usize,
+    i: usize,
+) -> [usize; 8] {
+    let q = if side == ToothSide::Right {
+        [(j, i), (j, i + 1), (j + 1, i + 1), (j + 1, i)]
+    } else {
+        [(j, i + 1), (j, i), (j + 1, i), (j + 1, i + 1)]
+    };
+    let lo = q.map(|(jj, ii)| g[l][jj][ii]);
+    let hi = q.map(|(jj, ii)| g[l + 1][jj][ii]);
+    [lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]]
+}
+
+/// The bricks of one half tooth between sections l and l + 1, for the sector and the whole
+/// face gear alike: the tooth block (node grid `tid`) with its flank, upper-fillet and top-land
+/// facets, and the rim block (`rid`) with its lower-fillet facets, in the sets of tooth `k`.
+pub(super) fn half_tooth_bricks(
+    mb: &mut MeshBuilder,
+    [tid, rid]: [&[Vec<Vec<usize>>]; 2],
+    sec0: &Section,
+    side: ToothSide,
+    sname: &str,
+    k: usize,
+    l: usize,
+) {
+    let quad =
+        |g: &[Vec<Vec<usize>>], l: usize, j: usize, i: usize| section_brick(g, side, l, j, i);
+    let nh = sec0.tooth.len() - 1;
+    let nw = sec0.nw;
+    let nrim = sec0.rim.len() - 1;
+    let nc = sec0.rim[0].len() - 1;
+    for j in 0..nh {
+        for i in 0..nw {
+            let conn = quad(&tid, l, j, i);
+            let e = mb.element(conn);
+            if i + 1 == nw {
+                let f = face_with(&conn, tid[l][j][nw], tid[l][j + 1][nw], tid[l + 1][j][nw]);
+                let region = if j < sec0.n_fillet { "fillet" } else { "flank" };
+                mb.add_facet_to_set(
+                    &format!("tooth{k}_{sname}_{region}"),
+                    Facet {
+                        element: e,
+                        face: f,
+                    },
+                );
+            }
+            if j + 1 == nh {
+                let f = face_with(&conn, tid[l][nh][i], tid[l][nh][i + 1], tid[l + 1][nh][i]);
+                mb.add_facet_to_set(
+                    &format!("tooth{k}_top_land"),
+                    Facet {
+                        element: e,
+                        face: f,
+                    },
+                );
+            }
+        }
+    }
+    for kk in 0..nrim {
+        for i in 0..nc {
+            let conn = quad(&rid, l, kk, i);
+            let e = mb.element(conn);
+            if kk + 1 == nrim && i >= nw && i < nw + sec0.n_lower_fillet {
+                let f = face_with(
+                    &conn,
+                    rid[l][nrim][i],
+                    rid[l][nrim][i + 1],
+                    rid[l + 1][nrim][i],
+                );
+                mb.add_facet_to_set(
+                    &format!("tooth{k}_{sname}_fillet"),
+                    Facet {
+                        element: e,
+                        face: f,
+                    },
+                );
+            }
+        }
+    }
+}
+
 pub(super) fn face_with(conn: &[usize; 8], a: usize, b: usize, c: usize) -> usize {
     (0..6)
         .find(|&f| {
@@ -269,80 +356,9 @@ pub fn face_gear_sector(
             };
             let tid = ids(&|sec: &Section| &sec.tooth, &mut mb);
             let rid = ids(&|sec: &Section| &sec.rim, &mut mb);
-            let quad = |g: &Vec<Vec<Vec<usize>>>, l: usize, j: usize, i: usize| -> [usize; 8] {
-                let q = if side == ToothSide::Right {
-                    [(j, i), (j, i + 1), (j + 1, i + 1), (j + 1, i)]
-                } else {
-                    [(j, i + 1), (j, i), (j + 1, i), (j + 1, i + 1)]
-                };
-                let lo = q.map(|(jj, ii)| g[l][jj][ii]);
-                let hi = q.map(|(jj, ii)| g[l + 1][jj][ii]);
-                [lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]]
-            };
             let sec0 = &sections[0];
-            let nh = sec0.tooth.len() - 1;
-            let nw = sec0.nw;
-            let nrim = sec0.rim.len() - 1;
-            let nc = sec0.rim[0].len() - 1;
             for l in 0..nrad {
-                for j in 0..nh {
-                    for i in 0..nw {
-                        let conn = quad(&tid, l, j, i);
-                        let e = mb.element(conn);
-                        if i + 1 == nw {
-                            let f = face_with(
-                                &conn,
-                                tid[l][j][nw],
-                                tid[l][j + 1][nw],
-                                tid[l + 1][j][nw],
-                            );
-                            let region = if j < sec0.n_fillet { "fillet" } else { "flank" };
-                            mb.add_facet_to_set(
-                                &format!("tooth{k}_{sname}_{region}"),
-                                Facet {
-                                    element: e,
-                                    face: f,
-                                },
-                            );
-                        }
-                        if j + 1 == nh {
-                            let f = face_with(
-                                &conn,
-                                tid[l][nh][i],
-                                tid[l][nh][i + 1],
-                                tid[l + 1][nh][i],
-                            );
-                            mb.add_facet_to_set(
-                                &format!("tooth{k}_top_land"),
-                                Facet {
-                                    element: e,
-                                    face: f,
-                                },
-                            );
-                        }
-                    }
-                }
-                for kk in 0..nrim {
-                    for i in 0..nc {
-                        let conn = quad(&rid, l, kk, i);
-                        let e = mb.element(conn);
-                        if kk + 1 == nrim && i >= nw && i < nw + sec0.n_lower_fillet {
-                            let f = face_with(
-                                &conn,
-                                rid[l][nrim][i],
-                                rid[l][nrim][i + 1],
-                                rid[l + 1][nrim][i],
-                            );
-                            mb.add_facet_to_set(
-                                &format!("tooth{k}_{sname}_fillet"),
-                                Facet {
-                                    element: e,
-                                    face: f,
-                                },
-                            );
-                        }
-                    }
-                }
+                half_tooth_bricks(&mut mb, [&tid, &rid], sec0, side, sname, k, l);
             }
             for sec in &rid {
                 mb.add_nodes_to_set("base", sec[0].iter().copied());
