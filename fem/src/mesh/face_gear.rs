@@ -227,7 +227,7 @@ pub(super) fn half_tooth_bricks(
     let nc = sec0.rim[0].len() - 1;
     for j in 0..nh {
         for i in 0..nw {
-            let conn = quad(&tid, l, j, i);
+            let conn = quad(tid, l, j, i);
             let e = mb.element(conn);
             if i + 1 == nw {
                 let f = face_with(&conn, tid[l][j][nw], tid[l][j + 1][nw], tid[l + 1][j][nw]);
@@ -254,7 +254,7 @@ pub(super) fn half_tooth_bricks(
     }
     for kk in 0..nrim {
         for i in 0..nc {
-            let conn = quad(&rid, l, kk, i);
+            let conn = quad(rid, l, kk, i);
             let e = mb.element(conn);
             if kk + 1 == nrim && i >= nw && i < nw + sec0.n_lower_fillet {
                 let f = face_with(
