@@ -6,7 +6,7 @@
 //! examples/seed-helicopter.toml --table examples/seed-helicopter-stiffness-synthetic.csv
 //! --param speed-rpm --from 6500 --to 8000 --steps 31 --starts 4` (regimes.csv).
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeMap;
 use std::sync::Mutex;

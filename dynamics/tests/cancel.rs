@@ -2,7 +2,7 @@
 //! are those of the uncancelled sweep bit for bit, and the count it returns is what it handed
 //! over (what the Python binding relies on for Ctrl-C).
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeMap;
 use std::sync::Mutex;

@@ -1,7 +1,7 @@
 //! Classification of synthetic Poincaré sets with known answers, and of gear runs whose class
 //! is checked independently from their time series.
 
-mod common;
+use crate::common;
 
 use common::*;
 use dynamics::lyapunov::largest_exponent_map;

@@ -1,7 +1,7 @@
 //! Invariants and closed forms of the gear model: energy conservation, linear modes, the
 //! steady state of the linear forced response.
 
-mod common;
+use crate::common;
 
 use approx::assert_relative_eq;
 use common::*;

@@ -1,7 +1,7 @@
 //! Convergence orders of the integrators, the Lyapunov exponent against published values and
 //! closed forms, and the failure of a diverging run.
 
-mod common;
+use crate::common;
 
 use approx::assert_relative_eq;
 use common::*;

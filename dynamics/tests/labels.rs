@@ -4,7 +4,7 @@
 //! examples/seed-helicopter.toml --table examples/seed-helicopter-stiffness-synthetic.csv
 //! --speed-rpm V`, summary.json).
 
-mod common;
+use crate::common;
 
 use common::*;
 use dynamics::step_choice::rk4_min_steps_per_period;

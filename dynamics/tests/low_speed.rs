@@ -4,7 +4,7 @@
 //! only at period ends, underflowed within the period (its vibration decays by e^{−576} in
 //! one period). These tests run where it failed.
 
-mod common;
+use crate::common;
 
 use common::*;
 use dynamics::step_choice::{highest_natural_frequency_rad_per_s, rk4_min_steps_per_period};

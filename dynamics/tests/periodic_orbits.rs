@@ -2,7 +2,7 @@
 //! not share their code: matrix exponentials of a piecewise-constant linear system (Meissner),
 //! central finite differences of the Poincaré map, and a long simulation by the run integrator.
 
-mod common;
+use crate::common;
 
 use approx::assert_relative_eq;
 use dynamics::floquet::multipliers;

@@ -1,7 +1,7 @@
 //! Sweeps: shards joined equal the whole sweep, resume equals an uninterrupted run (also with
 //! continuation), a failing value is recorded and the sweep goes on.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeMap;
 use std::sync::Mutex;

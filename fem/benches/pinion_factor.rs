@@ -1,7 +1,7 @@
 //! Assembly and sparse Cholesky factorization of the spur validation case's pinion body (whole
 //! gear, default `[fem]` density), and a block of 64 compliance right-hand sides.
 //!
-//! `cargo bench -p facegear-fem --bench pinion_factor`
+//! `cargo bench -p facegear-fem --features bench --bench pinion_factor`
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fem::boundary::Constraints;

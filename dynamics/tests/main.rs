@@ -1,0 +1,21 @@
+//! The integration tests of `dynamics`, built as one test binary with each file a module: one
+//! compile and link step instead of one per file, so that the README's test command builds
+//! quickly after its first command. Run one file's tests with
+//! `cargo test --release -p facegear-dynamics --test dynamics_tests <file>::`.
+
+mod attractors;
+mod bifurcation_curves;
+mod branch_switching;
+mod cancel;
+mod classification;
+mod common;
+mod continuation;
+mod continuation_params;
+mod energy_and_modes;
+mod integrators_and_lyapunov;
+mod labels;
+mod low_speed;
+mod multi_cycle;
+mod periodic_orbits;
+mod sweeps;
+mod table_reader_fuzz;
