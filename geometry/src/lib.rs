@@ -12,7 +12,7 @@
 //! | [`FaceGearDrive::pinion_pose`], [`FaceGearDrive::face_gear_pose`] | S_1 → S_f and S_2 → S_f at each mesh position |
 //! | [`Flank`] | drive or coast: the loaded flank's tooth side on each member, one name for every crate |
 //! | [`FaceGearDrive::tca`], [`ContactPoint`], [`TcaResult`] | unloaded TCA, transmission error, contact path, contact ratio |
-//! | [`FaceGearDrive::gap_m`], [`FaceGearDrive::gap_root`], [`FaceGearDrive::gap_field`] | separation between the flanks around a contact point (with its rate dg/dφ₁) |
+//! | [`FaceGearDrive::gap_m`], [`FaceGearDrive::gap_root`], [`FaceGearDrive::gap_field`] | separation between the flanks around a contact point (with its rate dg/dφ₁; [`flank_gap`]) |
 //! | [`FaceGearDrive::face_top_edge_gap`] | the face gear's top edge against the pinion flank, closed form |
 //! | [`FlankModification`] | tip/root relief, crowning, lead slope: the normal removal δ(t, z) ([`modification`]) |
 //! | [`FaceGearDrive::unloaded_te`], [`SpurPair::unloaded_te`], [`UnloadedTe`] | the unloaded TE of the modified flanks, from the point of least separation ([`modified_contact`]) |
@@ -73,7 +73,9 @@ pub mod error;
 pub mod errors;
 pub mod export;
 pub mod face_gear;
+pub mod face_section;
 pub mod flank;
+pub mod flank_gap;
 pub mod involute;
 pub mod limits;
 pub mod misalignment;
@@ -82,14 +84,17 @@ pub mod modified_contact;
 pub mod params;
 pub mod shaper;
 pub mod spur;
+pub mod spur_pair;
 pub mod surface;
 pub mod tca;
 
 pub use atomic_write::{temp_sibling, write_atomic};
 pub use error::{GeometryError, Result};
 pub use errors::{ErrorsConfig, ManufacturingErrors};
-pub use face_gear::{FaceFilletPoint, FaceFlankPoint, FaceGearDesign, FaceGearDrive, SectionPoint};
+pub use face_gear::{FaceFilletPoint, FaceFlankPoint, FaceGearDesign, FaceGearDrive};
+pub use face_section::SectionPoint;
 pub use flank::Flank;
+pub use flank_gap::{GapRoot, GapSample, TopEdgeGap};
 pub use limits::DesignLimits;
 pub use modification::{FlankModification, ModificationConfig, ProfileRelief, ReliefShape};
 pub use modified_contact::{UnloadedContact, UnloadedTe};
@@ -97,6 +102,4 @@ pub use params::{Design, DesignFile, Material, Misalignment, PairKind};
 pub use shaper::ShaperDesign;
 pub use spur::{ProfilePoint, ProfileRegion, SpurGearDesign, SpurPair, ToothSide};
 pub use surface::{SurfaceRegion, ToothSurface};
-pub use tca::{
-    ContactPathSummary, ContactPoint, GapRoot, GapSample, TcaResult, TcaUnknowns, TopEdgeGap,
-};
+pub use tca::{ContactPathSummary, ContactPoint, TcaResult, TcaUnknowns};
