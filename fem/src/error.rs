@@ -164,15 +164,8 @@ pub enum FemError {
     /// A stiffness table could not be built.
     #[error("stiffness table: {0}")]
     Table(#[from] table::TableError),
-    /// A 1-D minimisation was asked on an interval that brackets nothing
-    /// ([`crate::minimum`]): lo ≥ hi, a bound that is not finite, or a start outside it.
-    #[error("minimum: the bracket [{lo}, {hi}] with start {start} is not an interval lo < hi of finite numbers holding the start")]
-    InvalidBracket {
-        /// The lower bound.
-        lo: f64,
-        /// The upper bound.
-        hi: f64,
-        /// The starting point.
-        start: f64,
-    },
+    /// A 1-D minimisation was asked on a bracket that brackets nothing or with a setting out of
+    /// range ([`geometry::minimum`]).
+    #[error("{0}")]
+    Minimum(#[from] geometry::minimum::MinimumError),
 }

@@ -41,7 +41,7 @@
 //!    peak-to-peak loaded TE over a grid of tip reliefs (the sizing map) on it.
 //! 6. **Jobs** ([`job`]): [`job::stiffness::run_stiffness`] is the stiffness job of `facegear
 //!    stiffness` (floats × torques on one compliance, FE or analytic), reporting its stages to a
-//!    [`progress::Observer`]; one 1-D minimiser serves every module ([`minimum`], Brent).
+//!    [`progress::Observer`]; one 1-D minimiser serves every module ([`minimum`], Brent, shared with the geometry crate).
 //! 7. **Stresses** ([`stress`]): the tooth-root stress of both members at every position (one
 //!    displacement solve per body for all positions, Gauss-point stress extrapolated and
 //!    averaged at the fillet nodes) and the stress fields of `--vtk`.
@@ -106,7 +106,9 @@ pub mod loaded_te;
 pub mod lte_extrema;
 pub mod material;
 pub mod mesh;
-pub mod minimum;
+/// The workspace's one 1-D minimiser (Brent), from the geometry crate, where the unloaded contact of
+/// modified flanks uses it too.
+pub use geometry::minimum;
 pub mod params;
 pub mod position_fields;
 pub mod progress;

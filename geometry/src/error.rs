@@ -118,6 +118,9 @@ pub enum GeometryError {
         /// The value.
         value: f64,
     },
+    /// A 1-D minimisation was asked on a bracket that brackets nothing ([`crate::minimum`]).
+    #[error("{0}")]
+    Minimum(#[from] crate::minimum::MinimumError),
 }
 
 /// The crate's result type.

@@ -78,6 +78,7 @@ pub mod flank;
 pub mod flank_gap;
 pub mod involute;
 pub mod limits;
+pub mod minimum;
 pub mod misalignment;
 pub mod modification;
 pub mod modified_contact;

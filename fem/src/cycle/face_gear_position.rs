@@ -191,7 +191,9 @@ impl Frame<'_> {
         let j_hi = ((0.5 * face_b - z_star) / self.dz).floor() as i64;
         for jz in j_lo..=j_hi {
             let z = z_star + jz as f64 * self.dz;
-            let mut f = |t: f64| Ok(self.root_at(k, z, t).map_or(f64::INFINITY, |r| r.gap_m));
+            let mut f = |t: f64| {
+                Ok::<f64, FemError>(self.root_at(k, z, t).map_or(f64::INFINITY, |r| r.gap_m))
+            };
             // 16 intervals, then Brent to 1e-8 of the roll range (crate::minimum).
             let Some(min) = scan_minimum(&mut f, self.tf, self.ta, 16, 1e-8)? else {
                 continue;

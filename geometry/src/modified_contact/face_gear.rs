@@ -5,10 +5,7 @@
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 
-use super::{
-    apply_to_involute_surface, golden, scan_then_golden, UnloadedContact, UnloadedTe,
-    GOLDEN_ITERATIONS, ROLL_SCAN,
-};
+use super::{apply_to_involute_surface, least_gap_over_flank, UnloadedContact, UnloadedTe};
 use crate::error::{GeometryError, Result};
 use crate::face_gear::FaceGearDrive;
 use crate::flank_gap::GapRoot;
@@ -254,13 +251,10 @@ impl FaceGearDrive {
                     None => f64::INFINITY,
                 }
             };
-            let min_over_t =
-                |z: f64| scan_then_golden(|t| gap(z, t), tf, ta, ROLL_SCAN, GOLDEN_ITERATIONS);
-            let (z, g) = golden(|z| min_over_t(z).1, -half_b, half_b, GOLDEN_ITERATIONS);
+            let (z, t, g) = least_gap_over_flank(gap, (tf, ta), half_b)?;
             if !g.is_finite() || best.as_ref().is_some_and(|bc| bc.unloaded_te_m <= g) {
                 continue;
             }
-            let (t, _) = min_over_t(z);
             let Some((root, radius)) = self.active_modified_gap(side, k, phi1, phi2, z, t, None)
             else {
                 continue;

@@ -40,7 +40,7 @@
 //! the face-gear flank between its radii and below its top land):
 //!
 //! ```text
-//! g_min(φ1) = min_k min_(z_1, t_1) g_k(z_1, t_1)          (nested golden-section search)
+//! g_min(φ1) = min_k min_(z_1, t_1) g_k(z_1, t_1)          (nested 1-D minima, Brent)
 //! ```
 //!
 //! The face gear turns back until the smallest gap closes. Rotating it by Δ moves its flank
@@ -69,6 +69,8 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use crate::error::{GeometryError, Result};
+use crate::minimum::{brent_minimum, scan_minimum};
 use crate::modification::FlankModification;
 use crate::spur::ToothSide;
 use crate::surface::{SurfaceRegion, ToothSurface};
@@ -140,81 +142,58 @@ impl UnloadedTe {
     }
 }
 
-/// Golden-section search for the minimum of `f` on [lo, hi] (`iterations` reductions by
-/// 0.618); returns (x, f(x)). Non-finite values count as +∞.
-fn golden(mut f: impl FnMut(f64) -> f64, lo: f64, hi: f64, iterations: usize) -> (f64, f64) {
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let clean = |v: f64| if v.is_finite() { v } else { f64::INFINITY };
-    let (mut a, mut b) = (lo, hi);
-    let mut c = b - g * (b - a);
-    let mut d = a + g * (b - a);
-    let mut fc = clean(f(c));
-    let mut fd = clean(f(d));
-    for _ in 0..iterations {
-        if fc <= fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - g * (b - a);
-            fc = clean(f(c));
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + g * (b - a);
-            fd = clean(f(d));
-        }
+/// The least separation g over the pinion's active flank, z ∈ [−b/2, b/2] and t ∈ [t_lo, t_hi]:
+///
+/// ```text
+/// g_t(z) = min_t g(z, t)      (ROLL_SCAN samples, then Brent; crate::minimum::scan_minimum)
+/// min_z g_t(z)                (Brent on [−b/2, b/2] from the middle of the face)
+/// ```
+///
+/// both to 1e-8 of their interval. Returns (z, t, g); g = +∞ (and z = t = 0) where no sample
+/// meets the mate's flank. `gap` is +∞ where the normal misses the mate.
+///
+/// # Errors
+/// [`crate::GeometryError::Minimum`] for an empty roll range (t_lo ≥ t_hi) or face width.
+fn least_gap_over_flank(
+    gap: impl Fn(f64, f64) -> f64,
+    roll_rad: (f64, f64),
+    half_face_width_m: f64,
+) -> Result<(f64, f64, f64)> {
+    let (t_lo, t_hi) = roll_rad;
+    let over_roll = |z: f64| -> Result<(f64, f64)> {
+        let mut g = |t: f64| Ok::<f64, GeometryError>(clean(gap(z, t)));
+        Ok(
+            scan_minimum(&mut g, t_lo, t_hi, ROLL_SCAN, MINIMUM_TOLERANCE)?
+                .map_or((0.0, f64::INFINITY), |m| (m.x, m.value)),
+        )
+    };
+    let mut over_z = |z: f64| Ok::<f64, GeometryError>(over_roll(z)?.1);
+    let start = (0.0, over_z(0.0)?);
+    let h = half_face_width_m;
+    let z = brent_minimum(&mut over_z, -h, h, start, MINIMUM_TOLERANCE * 2.0 * h)?;
+    if !z.value.is_finite() {
+        return Ok((0.0, 0.0, f64::INFINITY));
     }
-    if fc <= fd {
-        (c, fc)
+    let (t, g) = over_roll(z.x)?;
+    Ok((z.x, t, g))
+}
+
+/// NaN (an undefined gap) as +∞: a sample that never wins.
+fn clean(v: f64) -> f64 {
+    if v.is_nan() {
+        f64::INFINITY
     } else {
-        (d, fd)
+        v
     }
 }
 
-/// The minimum of `f` on [lo, hi]: the best of `scan` equally spaced samples, then golden
-/// section on the interval between its neighbours (for a function that is unimodal there, with
-/// +∞ where it is undefined).
-fn scan_then_golden(
-    mut f: impl FnMut(f64) -> f64,
-    lo: f64,
-    hi: f64,
-    scan: usize,
-    iterations: usize,
-) -> (f64, f64) {
-    let n = scan.max(3);
-    let h = (hi - lo) / (n - 1) as f64;
-    let mut best = (lo, f64::INFINITY);
-    for i in 0..n {
-        let x = lo + h * i as f64;
-        let v = f(x);
-        if v.is_finite() && v < best.1 {
-            best = (x, v);
-        }
-    }
-    if !best.1.is_finite() {
-        return best;
-    }
-    let (x, v) = golden(
-        &mut f,
-        (best.0 - h).max(lo),
-        (best.0 + h).min(hi),
-        iterations,
-    );
-    if v <= best.1 {
-        (x, v)
-    } else {
-        best
-    }
-}
-
-/// Iterations of the golden-section searches: 0.618^40 ≈ 4e-9 of the interval (1.5e-10 m of a
-/// 36 mm face width, 2e-10 rad within a roll scan step): a relief slope of 1e-4 m/rad then
-/// errs by 2e-14 m, a quadratic minimum by far less.
-const GOLDEN_ITERATIONS: usize = 40;
-/// Samples of the pre-scan along the profile (the gap is not unimodal where the normal misses
-/// the mate's flank: the scan finds the finite valley first).
-const ROLL_SCAN: usize = 13;
+/// Relative tolerance of both searches: 1e-8 of the interval (4e-10 m of a 36 mm face width);
+/// at a smooth minimum the gap errs by far less, at a relief's kink by its slope (≈ 1e-4 m/rad)
+/// times the roll error, ≈ 1e-13 m.
+const MINIMUM_TOLERANCE: f64 = 1e-8;
+/// Intervals of the scan along the profile before Brent (the gap is not unimodal where the
+/// normal misses the mate's flank: the scan finds the finite valley first).
+const ROLL_SCAN: usize = 12;
 
 /// Moves the `Flank` points of a surface whose parameters are (z, roll t) by −δ(t, z)·n and
 /// tilts their normals by the slopes of δ (module doc of [`crate::modification`]); `base_radius_m`

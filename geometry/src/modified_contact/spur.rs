@@ -4,10 +4,7 @@
 use nalgebra::{Point3, Vector2};
 use std::f64::consts::PI;
 
-use super::{
-    apply_to_involute_surface, golden, scan_then_golden, UnloadedContact, UnloadedTe,
-    GOLDEN_ITERATIONS, ROLL_SCAN,
-};
+use super::{apply_to_involute_surface, least_gap_over_flank, UnloadedContact, UnloadedTe};
 use crate::error::{GeometryError, Result};
 use crate::spur::{SpurPair, ToothSide};
 use crate::surface::ToothSurface;
@@ -113,13 +110,10 @@ impl SpurPair {
                         _ => f64::INFINITY,
                     }
                 };
-                let min_over_t =
-                    |z: f64| scan_then_golden(|t| gap(z, t), tf, ta, ROLL_SCAN, GOLDEN_ITERATIONS);
-                let (z, g) = golden(|z| min_over_t(z).1, -0.5 * b, 0.5 * b, GOLDEN_ITERATIONS);
+                let (z, t, g) = least_gap_over_flank(gap, (tf, ta), 0.5 * b)?;
                 if !g.is_finite() {
                     continue;
                 }
-                let (t, g) = min_over_t(z);
                 if best.as_ref().is_some_and(|c| c.unloaded_te_m <= g) {
                     continue;
                 }

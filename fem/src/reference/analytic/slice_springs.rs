@@ -98,7 +98,7 @@ impl SliceModel<'_> {
     /// (the pair's own angles): one per slice where a gap is defined.
     ///
     /// # Errors
-    /// [`FemError::InvalidBracket`] for an empty roll range (from [`crate::minimum`]).
+    /// [`FemError::Minimum`] for an empty roll range (from [`crate::minimum`]).
     pub(super) fn pair_springs(
         &self,
         pair: i32,
@@ -178,13 +178,13 @@ impl SliceModel<'_> {
 /// undefined. `Ok(None)` when it is undefined at every sample.
 ///
 /// # Errors
-/// [`FemError::InvalidBracket`] when t_lo < t_hi are not finite.
+/// [`FemError::Minimum`] when t_lo < t_hi are not finite.
 pub(super) fn minimise(
     f: impl Fn(f64) -> Option<f64>,
     t_lo: f64,
     t_hi: f64,
 ) -> Result<Option<(f64, f64)>, FemError> {
-    let mut gap = |t: f64| Ok(f(t).unwrap_or(f64::INFINITY));
+    let mut gap = |t: f64| Ok::<f64, FemError>(f(t).unwrap_or(f64::INFINITY));
     Ok(crate::minimum::scan_minimum(&mut gap, t_lo, t_hi, 16, 1e-8)?.map(|m| (m.x, m.value)))
 }
 

@@ -1,9 +1,11 @@
 //! The minimum of a function of one variable on an interval: Brent's method (golden section
 //! with parabolic interpolation; R. P. Brent, *Algorithms for Minimization without
 //! Derivatives*, Prentice-Hall 1973, ch. 5), alone on a bracket ([`brent_minimum`]) or after a
-//! scan that brackets the smallest sample ([`scan_minimum`]). The one 1-D minimiser of `fem`:
-//! the spur cycle's closest point of a flank, the face-gear cycle's smallest gap of a strip,
-//! the analytic face gear's smallest gap of a slice and `validate`'s phase alignment.
+//! scan that brackets the smallest sample ([`scan_minimum`]). The one 1-D minimiser of the
+//! workspace: the unloaded contact of modified flanks (here, [`crate::modified_contact`]), and in
+//! `fem` the spur cycle's closest point of a flank, the face-gear cycle's smallest gap of a strip,
+//! the analytic face gear's smallest gap of a slice and `validate`'s phase alignment. The
+//! functions take the caller's error type, which must hold a [`MinimumError`].
 //!
 //! ```text
 //! stop when |x − m| ≤ 2·tol − (b − a)/2,   m = (a + b)/2     (the minimum within ±2·tol)
@@ -14,7 +16,30 @@
 //! valid sample that never wins; a parabola through one fails its tests and falls back to a
 //! golden step.
 
-use crate::error::FemError;
+/// A minimisation asked on a bracket or with settings that cannot be honoured.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum MinimumError {
+    /// The interval brackets nothing: lo ≥ hi, a bound that is not finite, or a start outside.
+    #[error("minimum: the bracket [{lo}, {hi}] with start {start} is not an interval lo < hi of finite numbers holding the start")]
+    InvalidBracket {
+        /// The lower bound.
+        lo: f64,
+        /// The upper bound.
+        hi: f64,
+        /// The starting point.
+        start: f64,
+    },
+    /// A setting out of range (the tolerance, the scan's sample count).
+    #[error("minimum: {key} = {value} is not valid ({valid})")]
+    InvalidSetting {
+        /// The setting.
+        key: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is valid.
+        valid: &'static str,
+    },
+}
 
 /// A minimum found: where, the value there, and how many evaluations it took.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,25 +60,26 @@ const MAX_ITERATIONS: usize = 100;
 /// f(x₀)) inside it, to the absolute tolerance `tol`. Returns a point with f(x) ≤ f(x₀).
 ///
 /// # Errors
-/// [`FemError::InvalidBracket`] when lo < hi are not finite numbers holding x₀,
-/// [`FemError::InvalidSetting`] for a tolerance that is not finite and > 0, and f's errors.
-pub fn brent_minimum(
-    f: &mut dyn FnMut(f64) -> Result<f64, FemError>,
+/// [`MinimumError::InvalidBracket`] when lo < hi are not finite numbers holding x₀,
+/// [`MinimumError::InvalidSetting`] for a tolerance that is not finite and > 0, and f's errors.
+pub fn brent_minimum<E: From<MinimumError>>(
+    f: &mut dyn FnMut(f64) -> Result<f64, E>,
     lo: f64,
     hi: f64,
     start: (f64, f64),
     tol: f64,
-) -> Result<Minimum, FemError> {
+) -> Result<Minimum, E> {
     let (x0, f0) = start;
     if !(lo.is_finite() && hi.is_finite() && lo < hi && (lo..=hi).contains(&x0)) {
-        return Err(FemError::InvalidBracket { lo, hi, start: x0 });
+        return Err(MinimumError::InvalidBracket { lo, hi, start: x0 }.into());
     }
     if !(tol.is_finite() && tol > 0.0) {
-        return Err(FemError::InvalidSetting {
+        return Err(MinimumError::InvalidSetting {
             key: "minimum tolerance",
             value: tol,
             valid: "finite and > 0",
-        });
+        }
+        .into());
     }
     let (mut a, mut b) = (lo, hi);
     let c_gold = 0.5 * (3.0 - 5f64.sqrt());
@@ -134,24 +160,25 @@ pub fn brent_minimum(
 /// it was sampled).
 ///
 /// # Errors
-/// [`FemError::InvalidBracket`] when lo < hi are not finite, [`FemError::InvalidSetting`] for
-/// fewer than 2 samples or a tolerance that is not finite and > 0, and f's errors.
-pub fn scan_minimum(
-    f: &mut dyn FnMut(f64) -> Result<f64, FemError>,
+/// [`MinimumError::InvalidBracket`] when lo < hi are not finite, [`MinimumError::InvalidSetting`]
+/// for fewer than 2 samples or a tolerance that is not finite and > 0, and f's errors.
+pub fn scan_minimum<E: From<MinimumError>>(
+    f: &mut dyn FnMut(f64) -> Result<f64, E>,
     lo: f64,
     hi: f64,
     samples: usize,
     relative_tol: f64,
-) -> Result<Option<Minimum>, FemError> {
+) -> Result<Option<Minimum>, E> {
     if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-        return Err(FemError::InvalidBracket { lo, hi, start: lo });
+        return Err(MinimumError::InvalidBracket { lo, hi, start: lo }.into());
     }
     if samples < 2 {
-        return Err(FemError::InvalidSetting {
+        return Err(MinimumError::InvalidSetting {
             key: "minimum scan samples",
             value: samples as f64,
             valid: ">= 2",
-        });
+        }
+        .into());
     }
     let n = samples;
     let step = (hi - lo) / n as f64;
@@ -181,6 +208,19 @@ pub fn scan_minimum(
 mod tests {
     use super::*;
 
+    /// A caller's error type: the minimiser's errors, or the function's own.
+    #[derive(Debug)]
+    enum TestError {
+        Minimum(MinimumError),
+        Function,
+    }
+
+    impl From<MinimumError> for TestError {
+        fn from(e: MinimumError) -> Self {
+            TestError::Minimum(e)
+        }
+    }
+
     type Case = (&'static dyn Fn(f64) -> f64, f64);
 
     #[test]
@@ -208,7 +248,7 @@ mod tests {
             let mut calls = 0;
             let mut counted = |x: f64| {
                 calls += 1;
-                Ok(f(x))
+                Ok::<f64, TestError>(f(x))
             };
             let m = scan_minimum(&mut counted, 0.0, 1.0, 16, 1e-8)
                 .expect("valid bracket")
@@ -228,7 +268,14 @@ mod tests {
             assert!(calls <= 17 + 20, "{calls} evaluations");
         }
         // All infinite: nothing found.
-        let none = scan_minimum(&mut |_| Ok(f64::INFINITY), 0.0, 1.0, 16, 1e-8).expect("valid");
+        let none = scan_minimum(
+            &mut |_| Ok::<f64, TestError>(f64::INFINITY),
+            0.0,
+            1.0,
+            16,
+            1e-8,
+        )
+        .expect("valid");
         assert!(none.is_none());
     }
 
@@ -241,7 +288,14 @@ mod tests {
         let x_star = 0.4 + (1.0f64 / 3.0).asinh();
         let f = |x: f64| (x - 0.4).cosh() - x / 3.0;
         let tol = 1e-7;
-        let m = brent_minimum(&mut |x| Ok(f(x)), 0.0, 2.0, (0.0, f(0.0)), tol).expect("bracket");
+        let m = brent_minimum(
+            &mut |x| Ok::<f64, TestError>(f(x)),
+            0.0,
+            2.0,
+            (0.0, f(0.0)),
+            tol,
+        )
+        .expect("bracket");
         assert!(
             (m.x - x_star).abs() <= 2.0 * tol,
             "x = {}, x* = {x_star}, error {:e}",
@@ -254,7 +308,7 @@ mod tests {
 
     #[test]
     fn a_bracket_that_brackets_nothing_is_a_typed_error() {
-        let mut f = |x: f64| Ok(x * x);
+        let mut f = |x: f64| Ok::<f64, TestError>(x * x);
         for (lo, hi, x0) in [
             (1.0, 0.0, 0.5),
             (0.0, 0.0, 0.0),
@@ -262,33 +316,27 @@ mod tests {
             (0.0, 1.0, 2.0),
         ] {
             match brent_minimum(&mut f, lo, hi, (x0, x0 * x0), 1e-8) {
-                Err(FemError::InvalidBracket { .. }) => {}
+                Err(TestError::Minimum(MinimumError::InvalidBracket { .. })) => {}
                 other => panic!("[{lo}, {hi}] from {x0}: {other:?}"),
             }
         }
         assert!(matches!(
             scan_minimum(&mut f, 0.0, f64::INFINITY, 16, 1e-8),
-            Err(FemError::InvalidBracket { .. })
+            Err(TestError::Minimum(MinimumError::InvalidBracket { .. }))
         ));
         assert!(matches!(
             scan_minimum(&mut f, 0.0, 1.0, 1, 1e-8),
-            Err(FemError::InvalidSetting { .. })
+            Err(TestError::Minimum(MinimumError::InvalidSetting { .. }))
         ));
         assert!(matches!(
             brent_minimum(&mut f, 0.0, 1.0, (0.5, 0.25), 0.0),
-            Err(FemError::InvalidSetting { .. })
+            Err(TestError::Minimum(MinimumError::InvalidSetting { .. }))
         ));
         // The function's own error comes through.
-        let mut failing = |_: f64| {
-            Err(FemError::InvalidInput {
-                key: "x",
-                value: 0.0,
-                valid: "never",
-            })
-        };
+        let mut failing = |_: f64| Err::<f64, TestError>(TestError::Function);
         assert!(matches!(
             scan_minimum(&mut failing, 0.0, 1.0, 16, 1e-8),
-            Err(FemError::InvalidInput { .. })
+            Err(TestError::Function)
         ));
     }
 }
