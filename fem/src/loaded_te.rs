@@ -15,6 +15,10 @@
 //!                                                          h-th mesh harmonic, needs N > 2h)
 //! ```
 //!
+//! The peak-to-peak over the positions alone misses an extreme between them (a relieved tip's
+//! kink); `lte_summary.csv` reports it refined between the positions ([`LteSummaryRow`],
+//! [`crate::lte_extrema`], computed by [`crate::job::lte_summary`]) with the sampled one beside it.
+//!
 //! For perfect flanks e_m = T_p/(r_b1·k_m(m)), so the peak-to-peak follows from k_m and the load
 //! (the consistency of the two outputs); a profile relief sized for a load flattens e(t) there,
 //! which is why gear engineers read it from the minimum of Δe against the torque (Harris 1958;
@@ -27,6 +31,7 @@ use std::f64::consts::PI;
 
 use crate::cycle::PositionResult;
 use crate::error::FemError;
+use crate::lte_extrema::{ConvergedPeakToPeak, ExtremaSettings};
 
 /// The mesh harmonics of the loaded TE that a row reports.
 pub const HARMONICS: usize = 3;
@@ -137,20 +142,54 @@ impl LteRow {
     }
 }
 
-/// The `lte_summary.csv` text of a study: a `#` header with the units, then one row per torque.
-pub fn lte_summary_csv(rows: &[LteRow], design: &str) -> String {
+/// One torque of `lte_summary.csv`: the cycle's row over its positions and the peak-to-peak
+/// refined between them ([`crate::lte_extrema`]), the study's value.
+///
+/// The sampled Δe over N positions misses an extreme that lies between them (the kink where a
+/// relieved tip stops touching, or a pair's entry): it is below the true peak-to-peak by up to
+/// |e′|·Δφ, and it jumps as the load moves the kink across a position. The refined value is the
+/// one the summary reports, plots and takes its least over the torques on; the sampled one stays
+/// beside it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LteSummaryRow {
+    /// The cycle's loaded TE over its positions.
+    pub row: LteRow,
+    /// The peak-to-peak refined between the positions.
+    pub peak_to_peak: ConvergedPeakToPeak,
+}
+
+impl LteSummaryRow {
+    /// The summary's value: the refined peak-to-peak loaded TE \[m\].
+    pub fn value_m(&self) -> f64 {
+        self.peak_to_peak.peak_to_peak_m
+    }
+}
+
+/// The `lte_summary.csv` text of a study: a `#` header with the units and the refinement's
+/// settings, then one row per torque.
+pub fn lte_summary_csv(rows: &[LteSummaryRow], settings: &ExtremaSettings, design: &str) -> String {
     let mut s = format!(
         "# loaded transmission error over load: one row per pinion torque, compliance computed once ({design})\n\
-         # units: torque N m, k N/m, TE m (along the line of action), two_pair_share 1 (share of the mesh cycle's positions), pressure Pa\n\
-         # loaded_te_h<k>_m: amplitude of the k-th mesh harmonic of the loaded TE\n\
-         pinion_torque_n_m,mean_k_mesh_n_per_m,mean_loaded_te_m,peak_to_peak_loaded_te_m,loaded_te_h1_m,loaded_te_h2_m,loaded_te_h3_m,peak_to_peak_unloaded_te_m,two_pair_share,max_contact_pressure_pa\n"
+         # units: torque N m, k N/m, TE m (along the line of action), two_pair_share 1 (share of the mesh cycle's positions), pressure Pa, pp_extra_solves count\n\
+         # loaded_te_h<k>_m: amplitude of the k-th mesh harmonic of the loaded TE over the positions\n\
+         # peak_to_peak_loaded_te_m: the extremes refined between the positions (fem::lte_extrema; tolerance {:e} m within {} halvings of the position step), pp_error_bound_m the bound on its remaining error, pp_converged 1 when the bound is within the tolerance; sampled_peak_to_peak_loaded_te_m: over the positions alone\n\
+         pinion_torque_n_m,mean_k_mesh_n_per_m,mean_loaded_te_m,peak_to_peak_loaded_te_m,pp_error_bound_m,pp_converged,pp_extra_solves,sampled_peak_to_peak_loaded_te_m,loaded_te_h1_m,loaded_te_h2_m,loaded_te_h3_m,peak_to_peak_unloaded_te_m,two_pair_share,max_contact_pressure_pa\n",
+        settings.tolerance_m, settings.max_levels
     );
-    for r in rows {
+    for LteSummaryRow {
+        row: r,
+        peak_to_peak: pp,
+    } in rows
+    {
         s.push_str(&format!(
-            "{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}\n",
+            "{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}\n",
             r.torque_n_m,
             r.mean_k_mesh_n_per_m,
             r.mean_loaded_te_m,
+            pp.peak_to_peak_m,
+            pp.error_bound_m,
+            u8::from(pp.converged),
+            pp.extra_solves,
             r.loaded_te_peak_to_peak_m,
             r.loaded_te_harmonics_m[0],
             r.loaded_te_harmonics_m[1],
@@ -163,14 +202,29 @@ pub fn lte_summary_csv(rows: &[LteRow], design: &str) -> String {
     s
 }
 
-/// The torque at which the peak-to-peak loaded TE is least, and whether that minimum is interior
-/// (both neighbours larger): `None` for fewer than one row.
+/// The torque at which the peak-to-peak loaded TE over the positions is least, and whether
+/// that minimum is interior (both neighbours larger): `None` for no rows.
 pub fn least_peak_to_peak(rows: &[LteRow]) -> Option<(f64, bool)> {
-    let (i, _) = rows.iter().enumerate().min_by(|a, b| {
-        a.1.loaded_te_peak_to_peak_m
-            .total_cmp(&b.1.loaded_te_peak_to_peak_m)
-    })?;
-    Some((rows[i].torque_n_m, i > 0 && i + 1 < rows.len()))
+    least_of(
+        rows.iter()
+            .map(|r| (r.torque_n_m, r.loaded_te_peak_to_peak_m)),
+    )
+}
+
+/// [`least_peak_to_peak`] on the refined peak-to-peak of a summary.
+pub fn least_refined_peak_to_peak(rows: &[LteSummaryRow]) -> Option<(f64, bool)> {
+    least_of(rows.iter().map(|r| (r.row.torque_n_m, r.value_m())))
+}
+
+/// The torque of the least value of (torque, value) pairs in torque order, and whether it is
+/// interior.
+fn least_of(values: impl Iterator<Item = (f64, f64)>) -> Option<(f64, bool)> {
+    let v: Vec<(f64, f64)> = values.collect();
+    let (i, _) = v
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))?;
+    Some((v[i].0, i > 0 && i + 1 < v.len()))
 }
 
 #[cfg(test)]

@@ -98,7 +98,7 @@ pub(super) fn report_face_gear_fe(
             path: out,
         });
     }
-    write_lte(&run.lte, &args.out, cfg_name)?;
+    write_lte(&run.lte, &run.lte_peak_to_peak, &args.out, cfg_name)?;
     println!(
         "pinion {} dofs, face gear {} dofs; compliance {:.1} s; total {:.1} s",
         stats.pinion.n_free_dofs, stats.gear.n_free_dofs, stats.compliance_s, run.total_s

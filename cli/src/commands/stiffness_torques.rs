@@ -1,14 +1,16 @@
 //! `facegear stiffness --torque-n-m T1,T2,…`: the FE cycle at several pinion torques from the
 //! compliance computed once (linear-elastic bodies: the compliance does not depend on the load),
 //! one table per torque (`T.csv` → `T_torque50Nm.csv`) and `lte_summary.csv` with the loaded
-//! transmission error over load (`fem::loaded_te`) and its plot; and the report of a spur pair's
+//! transmission error over load (`fem::loaded_te`, its peak-to-peak refined between the positions
+//! by `fem::job::lte_summary`) and its plot; and the report of a spur pair's
 //! FE run (`fem::job::stiffness`).
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use fem::job::stiffness::{FeBodies, StiffnessRun};
-use fem::loaded_te::{least_peak_to_peak, lte_summary_csv, LteRow};
+use fem::loaded_te::{least_refined_peak_to_peak, lte_summary_csv, LteSummaryRow};
+use fem::lte_extrema::ExtremaSettings;
 use fem::mesh::settings::BodyModel;
 use geometry::spur::SpurPair;
 
@@ -82,11 +84,16 @@ pub fn case_path(
 }
 
 /// Writes `lte_summary.csv` and its plot `lte_summary.png/.svg` beside the tables (nothing
-/// for fewer than two torques) and prints where the peak-to-peak loaded TE is least.
+/// for fewer than two torques) and prints where the refined peak-to-peak loaded TE is least.
 ///
 /// # Errors
 /// Unwritable outputs.
-pub fn write_lte(rows: &[LteRow], out: &Path, design: &str) -> Result<()> {
+pub fn write_lte(
+    rows: &[LteSummaryRow],
+    settings: &ExtremaSettings,
+    out: &Path,
+    design: &str,
+) -> Result<()> {
     if rows.len() < 2 {
         return Ok(());
     }
@@ -96,27 +103,43 @@ pub fn write_lte(rows: &[LteRow], out: &Path, design: &str) -> Result<()> {
         .unwrap_or(Path::new("."));
     crate::io::ensure_dir(dir)?;
     let csv = dir.join("lte_summary.csv");
-    crate::io::write_atomic(&csv, lte_summary_csv(rows, design).as_bytes())?;
-    let um = |f: fn(&LteRow) -> f64| -> Vec<(f64, f64)> {
-        rows.iter().map(|r| (r.torque_n_m, f(r) * 1e6)).collect()
+    crate::io::write_atomic(&csv, lte_summary_csv(rows, settings, design).as_bytes())?;
+    let um = |f: fn(&LteSummaryRow) -> f64| -> Vec<(f64, f64)> {
+        rows.iter()
+            .map(|r| (r.row.torque_n_m, f(r) * 1e6))
+            .collect()
     };
     Figure::new(
         &format!("Loaded transmission error over load: {design}"),
         "pinion torque (N·m)",
         "TE along the line of action (µm)",
     )
-    .line("peak-to-peak loaded TE", um(|r| r.loaded_te_peak_to_peak_m))
-    .line("1st mesh harmonic", um(|r| r.loaded_te_harmonics_m[0]))
-    .line("2nd mesh harmonic", um(|r| r.loaded_te_harmonics_m[1]))
+    .line(
+        "peak-to-peak loaded TE (refined)",
+        um(LteSummaryRow::value_m),
+    )
+    .line(
+        "peak-to-peak over the positions alone",
+        um(|r| r.row.loaded_te_peak_to_peak_m),
+    )
+    .line("1st mesh harmonic", um(|r| r.row.loaded_te_harmonics_m[0]))
+    .line("2nd mesh harmonic", um(|r| r.row.loaded_te_harmonics_m[1]))
     .line(
         "peak-to-peak unloaded TE",
-        um(|r| r.unloaded_te_peak_to_peak_m),
+        um(|r| r.row.unloaded_te_peak_to_peak_m),
     )
     .save(&dir.join("lte_summary"))?;
-    for r in rows {
+    for LteSummaryRow {
+        row: r,
+        peak_to_peak: pp,
+    } in rows
+    {
         println!(
-            "{:>9.1} N·m: p-p loaded TE {:.3} µm (h1 {:.3}, h2 {:.3}, h3 {:.3} µm), mean k_m {:.4e} N/m, two-pair share {:.2}, max pressure {:.0} MPa",
+            "{:>9.1} N·m: p-p loaded TE {:.4} µm (bound {:.1} nm{}; {:.4} µm over the positions), h1 {:.3}, h2 {:.3}, h3 {:.3} µm, mean k_m {:.4e} N/m, two-pair share {:.2}, max pressure {:.0} MPa",
             r.torque_n_m,
+            pp.peak_to_peak_m * 1e6,
+            pp.error_bound_m * 1e9,
+            if pp.converged { "" } else { ", unconverged" },
             r.loaded_te_peak_to_peak_m * 1e6,
             r.loaded_te_harmonics_m[0] * 1e6,
             r.loaded_te_harmonics_m[1] * 1e6,
@@ -126,7 +149,17 @@ pub fn write_lte(rows: &[LteRow], out: &Path, design: &str) -> Result<()> {
             r.max_contact_pressure_pa * 1e-6
         );
     }
-    if let Some((t, interior)) = least_peak_to_peak(rows) {
+    let unconverged = rows.iter().filter(|r| !r.peak_to_peak.converged).count();
+    if unconverged > 0 {
+        eprintln!(
+            "warning: {unconverged} of {} torques' p-p loaded TE did not converge within {:.1} nm in {} halvings (pp_converged 0 in {})",
+            rows.len(),
+            settings.tolerance_m * 1e9,
+            settings.max_levels,
+            csv.display()
+        );
+    }
+    if let Some((t, interior)) = least_refined_peak_to_peak(rows) {
         println!(
             "least p-p loaded TE at {t} N·m ({}); LTE over load: {}",
             if interior {
@@ -228,7 +261,7 @@ pub fn report_spur_fe(
             path: out,
         });
     }
-    write_lte(&run.lte, &args.out, cfg_name)?;
+    write_lte(&run.lte, &run.lte_peak_to_peak, &args.out, cfg_name)?;
     println!(
         "total {:.1} s (compliance {:.1} s, computed once)",
         run.total_s, stats.compliance_s

@@ -5,5 +5,7 @@
 //! | job | what it is |
 //! |---|---|
 //! | [`stiffness::run_stiffness`] | the stiffness tables of a design over floats × torques, FE or analytic |
+//! | [`lte_summary::lte_summary_row`] | a torque's loaded TE with its peak-to-peak refined between the positions |
 
+pub mod lte_summary;
 pub mod stiffness;

@@ -7,7 +7,8 @@
 //! depend on the float or the load, so every (float, torque) case is a contact cycle
 //! ([`crate::cycle`]) on that one compliance, then the root stresses ([`crate::stress::cycle`])
 //! and the table ([`crate::cycle::table`], metadata by [`crate::table_meta`]). Several torques
-//! give the loaded TE over load ([`crate::loaded_te`]). `analytic`: the potential-energy model
+//! give the loaded TE over load ([`crate::loaded_te`]), its peak-to-peak refined between the
+//! positions on the same compliance ([`crate::job::lte_summary`]). `analytic`: the potential-energy model
 //! of [`crate::reference::analytic`] per float.
 //!
 //! ```text
@@ -29,7 +30,9 @@ use crate::fe_bodies::{
     face_gear_fe_bodies_observed, spur_fe_bodies_observed, FaceGearFeBodies, FeBody, FeRunStats,
     SpurFeBodies,
 };
-use crate::loaded_te::LteRow;
+use crate::job::lte_summary::lte_summary_row;
+use crate::loaded_te::LteSummaryRow;
+use crate::lte_extrema::ExtremaSettings;
 use crate::mesh::settings::MeshSettings;
 use crate::progress::{Observer, Stage, StageCounter};
 use crate::reference::analytic::{
@@ -110,8 +113,11 @@ pub struct StiffnessRun {
     pub stats: Option<FeRunStats>,
     /// The bodies, when asked for ([`StiffnessRequest::keep_bodies`]).
     pub bodies: Option<FeBodies>,
-    /// The loaded TE over load, one row per torque, when more than one torque was run.
-    pub lte: Vec<LteRow>,
+    /// The loaded TE over load, one row per torque, when more than one torque was run, each
+    /// with its peak-to-peak refined between the positions ([`crate::job::lte_summary`]).
+    pub lte: Vec<LteSummaryRow>,
+    /// The refinement's settings of `lte` (the defaults of [`ExtremaSettings`]).
+    pub lte_peak_to_peak: ExtremaSettings,
     /// ISO 6336-1 Method B of a spur pair.
     pub iso: Option<Iso6336Stiffness>,
     /// Wall time of the whole job \[s\].
@@ -309,7 +315,15 @@ fn run_fe(
             };
             append_stress_columns(&mut table, &stresses)?;
             if several {
-                lte.push(LteRow::from_cycle(torque, &positions)?);
+                lte.push(lte_summary_row(
+                    &bodies,
+                    &request.design,
+                    float_m,
+                    torque,
+                    request.positions,
+                    &positions,
+                    &ExtremaSettings::default(),
+                )?);
             }
             cases.push(StiffnessCase {
                 float_offset_m: float_m,
@@ -328,6 +342,7 @@ fn run_fe(
         stats: Some(stats),
         bodies: request.keep_bodies.then_some(bodies),
         lte,
+        lte_peak_to_peak: ExtremaSettings::default(),
         iso,
         total_s: 0.0,
     })
@@ -422,6 +437,7 @@ fn spur_analytic(
         stats: None,
         bodies: None,
         lte: Vec::new(),
+        lte_peak_to_peak: ExtremaSettings::default(),
         iso: Some(iso),
         total_s: 0.0,
     })
@@ -459,6 +475,7 @@ fn face_gear_analytic(
         stats: None,
         bodies: None,
         lte: Vec::new(),
+        lte_peak_to_peak: ExtremaSettings::default(),
         iso: None,
         total_s: 0.0,
     })
