@@ -63,8 +63,8 @@ pub fn file_description(name: &str) -> Option<String> {
         ("report.json", _) => "design limits, contact ratio, TCA and contact path (SI)",
         ("tca.csv", _) => "unloaded tooth contact analysis over the cycles",
         ("summary.json", _) => "the run's numbers: motion, exponent, amplitudes, dynamic factor",
-        ("dynamic_root_stress.json", _) => {
-            "the largest dynamic root stress of the record and its dynamic factor (Pa)"
+        ("dynamic_stress.json", _) => {
+            "the largest dynamic root stresses and contact pressure of the record, static maxima and ratios (Pa)"
         }
         ("timeseries.csv", _) => "the recorded state over time (SI)",
         ("poincare.csv", _) => "the Poincaré points",

@@ -38,6 +38,7 @@ pub const NORMAL_FORCE_COLUMN: &str = "normal_force_n";
 #[derive(Debug, Clone)]
 pub struct PressurePerRootForce {
     per_root_force: PeriodicLinear,
+    static_max_pa: f64,
 }
 
 impl PressurePerRootForce {
@@ -75,6 +76,7 @@ impl PressurePerRootForce {
         let period = table.cycles()? as f64;
         Ok(Some(Self {
             per_root_force: PeriodicLinear::with_period(&table.mesh_phase, &q, period),
+            static_max_pa: p.iter().copied().fold(0.0, f64::max),
         }))
     }
 
@@ -109,6 +111,33 @@ pub struct DynamicStressMax {
     pub contact_pressure_pa: Option<f64>,
 }
 
+/// The largest dynamic stresses of one run beside the table's static maxima (Pa) and their
+/// ratios (dimensionless); `None` where the table has no column for it. The three dynamic values
+/// are [`DynamicStressMax`]'s, the same numbers `bifurcation` and `regime-map` report as
+/// `dynamic_root_stress_pinion_pa`, `dynamic_root_stress_gear_pa` and
+/// `dynamic_contact_pressure_pa`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DynamicStressRecord {
+    /// max σ_dyn of the pinion's root over the record, Pa.
+    pub dynamic_root_stress_pinion_pa: Option<f64>,
+    /// max σ_dyn of the gear's root over the record, Pa.
+    pub dynamic_root_stress_gear_pa: Option<f64>,
+    /// max p_dyn over the record, Pa (q(φ)·√F, module doc).
+    pub dynamic_contact_pressure_pa: Option<f64>,
+    /// The table's largest static root stress of the pinion, Pa.
+    pub static_root_stress_pinion_pa: Option<f64>,
+    /// The table's largest static root stress of the gear, Pa.
+    pub static_root_stress_gear_pa: Option<f64>,
+    /// The table's largest static contact pressure, Pa.
+    pub static_contact_pressure_pa: Option<f64>,
+    /// dynamic / static root stress of the pinion (1).
+    pub root_stress_factor_pinion: Option<f64>,
+    /// dynamic / static root stress of the gear (1).
+    pub root_stress_factor_gear: Option<f64>,
+    /// dynamic / static contact pressure (1; about √ of the force's dynamic factor).
+    pub contact_pressure_factor: Option<f64>,
+}
+
 impl CycleStresses {
     /// From a table; `Ok(None)` if it has neither the root-stress nor the pressure columns
     /// (a synthetic table, or one written before the stresses).
@@ -137,6 +166,32 @@ impl CycleStresses {
     /// Whether the table has the contact-pressure column.
     pub fn has_contact_pressure(&self) -> bool {
         self.pressure.is_some()
+    }
+
+    /// The largest dynamic stresses of a record ([`Self::dynamic_max`], the values a sweep and a
+    /// map report) with the table's static maxima and their ratios: what `facegear dynamics`
+    /// writes.
+    pub fn record(
+        &self,
+        t_s: &[f64],
+        force_n: &[f64],
+        mesh_frequency_hz: f64,
+    ) -> DynamicStressRecord {
+        let d = self.dynamic_max(t_s, force_n, mesh_frequency_hz);
+        let root = self.root.as_ref().map(StressPerForce::static_max_pa);
+        let pressure = self.pressure.as_ref().map(|p| p.static_max_pa);
+        let ratio = |a: Option<f64>, b: Option<f64>| Some(a? / b?);
+        DynamicStressRecord {
+            dynamic_root_stress_pinion_pa: d.root_stress_pinion_pa,
+            dynamic_root_stress_gear_pa: d.root_stress_gear_pa,
+            dynamic_contact_pressure_pa: d.contact_pressure_pa,
+            static_root_stress_pinion_pa: root.map(|r| r[0]),
+            static_root_stress_gear_pa: root.map(|r| r[1]),
+            static_contact_pressure_pa: pressure,
+            root_stress_factor_pinion: ratio(d.root_stress_pinion_pa, root.map(|r| r[0])),
+            root_stress_factor_gear: ratio(d.root_stress_gear_pa, root.map(|r| r[1])),
+            contact_pressure_factor: ratio(d.contact_pressure_pa, pressure),
+        }
     }
 
     /// The largest dynamic stresses over a record of normal mesh forces `force_n` at times

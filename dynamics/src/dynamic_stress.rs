@@ -89,6 +89,11 @@ impl StressPerForce {
         }))
     }
 
+    /// The table's largest static root stress of the pinion and the gear (Pa).
+    pub fn static_max_pa(&self) -> [f64; 2] {
+        self.static_max_pa
+    }
+
     /// s(φ) of the pinion and the gear (Pa/N).
     pub fn at_phase(&self, phase: f64) -> [f64; 2] {
         [self.pinion.value(phase), self.gear.value(phase)]

@@ -130,7 +130,7 @@ pub use continuation::{
     continue_branches, Branch, BranchPoint, ContinuationSettings, ContinuationSpec,
 };
 pub use continuation_events::{BifurcationKind, BifurcationPoint};
-pub use cycle_stresses::{CycleStresses, DynamicStressMax};
+pub use cycle_stresses::{CycleStresses, DynamicStressMax, DynamicStressRecord};
 pub use error::{DynamicsError, Result};
 pub use floquet::Multiplier;
 pub use floquet_check::{check_periodic_label, checked_regime, FloquetCheck, FloquetStatus};

@@ -75,6 +75,10 @@ impl IntegrationArgs {
     }
 }
 
+/// The file of a run's largest dynamic stresses ([`dynamics::DynamicStressRecord`]), written when
+/// the table has the FE stress columns.
+pub const DYNAMIC_STRESS_JSON: &str = "dynamic_stress.json";
+
 /// RK4 steps per mesh period when `--steps-per-period` is left out.
 pub const DEFAULT_STEPS_PER_PERIOD: usize = 128;
 
@@ -255,11 +259,12 @@ pub fn run_job(args: DynamicsArgs) -> Result<dynamics::output::RunSummary> {
         wall,
     );
     crate::io::write_json_atomic(&dir.join("summary.json"), &summary)?;
-    // The dynamic root stress, when the table carries the FE stress columns (fem::stress).
-    let root_stress = dynamics::dynamic_stress::StressPerForce::from_table(&table, &source)?
-        .map(|s| s.dynamic_max(&ts.t_s, &ts.mesh_force_n, model.mesh_frequency_hz));
-    if let Some(d) = &root_stress {
-        crate::io::write_json_atomic(&dir.join("dynamic_root_stress.json"), d)?;
+    // The dynamic root stress and contact pressure, when the table carries the FE stress
+    // columns (fem::stress): the same three numbers a sweep or a map reports at this run.
+    let stresses = dynamics::CycleStresses::from_table(&table, &source)?
+        .map(|s| s.record(&ts.t_s, &ts.mesh_force_n, model.mesh_frequency_hz));
+    if let Some(d) = &stresses {
+        crate::io::write_json_atomic(&dir.join(DYNAMIC_STRESS_JSON), d)?;
     }
 
     // Pictures.
@@ -369,15 +374,21 @@ pub fn run_job(args: DynamicsArgs) -> Result<dynamics::output::RunSummary> {
             .map_or("n/a".to_string(), |v| format!("{v:.2}")),
         dir.display()
     );
-    if let Some(d) = root_stress {
+    if let Some(d) = stresses {
+        let mpa = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.1} MPa", v * 1e-6));
+        let ratio = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{v:.3}"));
         println!(
-            "dynamic root stress (max over the record): pinion {:.1} MPa, gear {:.1} MPa; the table's static max {:.1}, {:.1} MPa (dynamic factor {:.3}, {:.3})",
-            d.max_pa[0] * 1e-6,
-            d.max_pa[1] * 1e-6,
-            d.static_max_pa[0] * 1e-6,
-            d.static_max_pa[1] * 1e-6,
-            d.dynamic_factor[0],
-            d.dynamic_factor[1]
+            "dynamic stresses (max over the record): root pinion {}, gear {}, contact pressure {}; the table's static max {}, {}, {} (ratios {}, {}, {}); wrote {}",
+            mpa(d.dynamic_root_stress_pinion_pa),
+            mpa(d.dynamic_root_stress_gear_pa),
+            mpa(d.dynamic_contact_pressure_pa),
+            mpa(d.static_root_stress_pinion_pa),
+            mpa(d.static_root_stress_gear_pa),
+            mpa(d.static_contact_pressure_pa),
+            ratio(d.root_stress_factor_pinion),
+            ratio(d.root_stress_factor_gear),
+            ratio(d.contact_pressure_factor),
+            dir.join(DYNAMIC_STRESS_JSON).display()
         );
     }
     Ok(summary)
