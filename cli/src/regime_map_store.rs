@@ -23,7 +23,6 @@ pub const MAP: &str = "map.json";
 /// The rows of a map folder.
 pub const MAP_CSV: &str = "regime_map.csv";
 /// The files a map folder holds (what `--force` removes).
-const MAP_FILES: [&str; 4] = [MAP, MAP_CSV, "regime_map.png", "regime_map.svg"];
 /// The columns after the cell and its x and y.
 const TAIL: &str = "motion,period,lyapunov_per_s,contact_loss_fraction,dynamic_factor,lambda_rms_m,accuracy_passed,max_abs_multiplier,error,dynamic_root_stress_pinion_pa,dynamic_root_stress_gear_pa,dynamic_contact_pressure_pa";
 /// The fields of a row.
@@ -381,13 +380,7 @@ fn integrator_words(record: &MapRecord) -> String {
 }
 
 fn remove_map(dir: &Path) -> Result<()> {
-    for f in MAP_FILES {
-        let p = dir.join(f);
-        if p.exists() {
-            std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
-        }
-    }
-    Ok(())
+    crate::out_dir::REGIME_MAP_OUTPUTS.remove(dir).map(|_| ())
 }
 
 fn read_record(dir: &Path) -> Result<MapRecord> {

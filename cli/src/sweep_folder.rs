@@ -6,24 +6,8 @@ use std::path::Path;
 
 use anyhow::{bail, Context, Result};
 
-use crate::commands::bifurcation::{
-    read_record, SweepRecord, BIFURCATION, FINAL_STATES, REGIMES, SWEEP,
-};
+use crate::commands::bifurcation::{read_record, SweepRecord, SWEEP};
 use crate::sweep_check::{check_folder, Checked};
-
-/// The files of a sweep folder that `--force` removes before the new sweep starts (the data,
-/// the record and the pictures and interval table drawn from them).
-const SWEEP_FILES: [&str; 9] = [
-    SWEEP,
-    BIFURCATION,
-    REGIMES,
-    FINAL_STATES,
-    "bifurcation.png",
-    "bifurcation.svg",
-    "dynamic_stress.png",
-    "dynamic_stress.svg",
-    "regime_intervals.csv",
-];
 
 /// How many lines of a list a message shows before "… and N more".
 const SHOWN: usize = 12;
@@ -35,24 +19,16 @@ pub fn describe(r: &SweepRecord) -> String {
 
 /// Whether `dir` holds any file of a sweep.
 pub fn holds_sweep(dir: &Path) -> bool {
-    [SWEEP, BIFURCATION, REGIMES, FINAL_STATES]
-        .iter()
-        .any(|f| dir.join(f).exists())
+    crate::out_dir::SWEEP_OUTPUTS.holds_run(dir)
 }
 
-/// Removes the sweep files of `dir` (for `--force`).
+/// Removes the sweep files of `dir` (for `--force`): the data, the record and the pictures and
+/// interval table drawn from them ([`crate::out_dir::SWEEP_OUTPUTS`]).
 ///
 /// # Errors
 /// A file exists and cannot be removed.
 pub fn remove_sweep(dir: &Path) -> Result<()> {
-    for f in SWEEP_FILES {
-        let p = dir.join(f);
-        if p.exists() {
-            std::fs::remove_file(&p)
-                .with_context(|| format!("removing {} (--force)", p.display()))?;
-        }
-    }
-    Ok(())
+    crate::out_dir::SWEEP_OUTPUTS.remove(dir).map(|_| ())
 }
 
 /// Claims the (locked) folder `dir` for the sweep `record` with the grid `values` and the
@@ -70,6 +46,18 @@ pub fn claim(
     resume: bool,
     force: bool,
 ) -> Result<Checked> {
+    // A regime map's folder, like a sweep's for the map, is taken only with --force, which
+    // removes every file of the map.
+    let map = crate::out_dir::REGIME_MAP_OUTPUTS;
+    if map.holds_run(dir) {
+        if !force {
+            bail!(
+                "{} holds a regime map; write the sweep into another folder, or pass --force to replace it",
+                dir.display()
+            );
+        }
+        map.remove(dir)?;
+    }
     if !holds_sweep(dir) {
         return Ok(Checked::default());
     }
