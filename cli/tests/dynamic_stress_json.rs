@@ -155,7 +155,10 @@ fn the_dynamics_json_holds_the_sweeps_three_stresses_at_the_same_speed() {
             // form; serde_json's default parser may land one ulp off it (measured: 1 ulp at
             // 7000 rpm), so 4e-16 relative, far below any difference of runs or formulas.
             let (j, w) = (key(k), sweep_value(k));
-            assert!((j / w - 1.0).abs() <= 4e-16, "{speed} rpm {k}: json {j:?}, sweep {w:?}");
+            assert!(
+                (j / w - 1.0).abs() <= 4e-16,
+                "{speed} rpm {k}: json {j:?}, sweep {w:?}"
+            );
         }
         // The static pressure is the table's largest, and the factor their ratio.
         let p_static = key("static_contact_pressure_pa");

@@ -7,7 +7,15 @@
 //! Reduced case, for CI time: the FE bodies on the coarse mesh of the end-to-end spur chain
 //! (about half the example's counts, five fine teeth), 16 positions per mesh cycle; the dense
 //! cycle has 256 positions (16·2⁴), the grid of a refinement of 4 halvings, so every position
-//! such a refinement solves is one of the dense cycle's.
+//! such a refinement solves is one of the dense cycle's; it is run at the design load only
+//! (the 512 solves of two dense cycles took 130 s of the test's 163 s at load average 12–16;
+//! with one, the test took 28.4 s at load average 15–17).
+//!
+//! Measured (this version): at 250 N·m the 16 positions give 7.2710 µm, refined 8.1818 µm
+//! (bound 12.1 nm, 4 levels, 31 extra solves); at 500 N·m 10.1159 µm, refined 11.6675 µm
+//! (bound 8.0 nm, 7 levels, 56 extra solves), the 4-level refinement 11.5899 µm (bound 165 nm)
+//! and the dense cycle 11.5899 µm: the dense p-p is the 4-level one (it holds its positions),
+//! and the job's refined p-p lies 78 nm above it, within the 4-level bound.
 
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
@@ -89,6 +97,27 @@ fn the_summary_reports_the_refined_peak_to_peak_within_its_bound_of_a_dense_cycl
         // The refined extremes include the sampled ones: never below.
         assert!(pp.peak_to_peak_m >= sampled, "{pp:?}");
         assert!(pp.converged && pp.error_bound_m <= 20e-9, "{pp:?}");
+        // The 16 positions miss the kink by 0.9 µm at 250 N·m and 1.55 µm at 500 N·m.
+        assert!(pp.peak_to_peak_m - sampled > 0.5e-6, "{pp:?}");
+        let f: Vec<&str> = line.split(',').collect();
+        let num = |name: &str| f[col(name)].parse::<f64>().unwrap();
+        // The csv row holds the refined value, its bound and flag, and the sampled one.
+        assert_eq!(num("pinion_torque_n_m"), torque);
+        assert!((num("peak_to_peak_loaded_te_m") / pp.peak_to_peak_m - 1.0).abs() < 1e-6);
+        assert!((num("sampled_peak_to_peak_loaded_te_m") / sampled - 1.0).abs() < 1e-6);
+        assert!((num("pp_error_bound_m") - pp.error_bound_m).abs() <= 1e-6 * pp.error_bound_m);
+        assert_eq!(f[col("pp_converged")], "1");
+        if torque != 500.0 {
+            eprintln!(
+                "{torque} N·m: sampled {:.4} µm, refined {:.4} µm (bound {:.2} nm, {} levels, {} extra solves)",
+                sampled * 1e6,
+                pp.peak_to_peak_m * 1e6,
+                pp.error_bound_m * 1e9,
+                pp.levels,
+                pp.extra_solves
+            );
+            continue;
+        }
 
         // A refinement of 4 halvings solves positions of the 256-position cycle only.
         let four = ExtremaSettings {
@@ -144,14 +173,6 @@ fn the_summary_reports_the_refined_peak_to_peak_within_its_bound_of_a_dense_cycl
         // true ≤ r4 + bound₄ ≤ dense + bound₄).
         assert!(dense - pp.peak_to_peak_m <= pp.error_bound_m + round);
         assert!(pp.peak_to_peak_m - dense <= r4.error_bound_m + round);
-        // The csv row holds the refined value, its bound and flag, and the sampled one.
-        let f: Vec<&str> = line.split(',').collect();
-        let num = |name: &str| f[col(name)].parse::<f64>().unwrap();
-        assert_eq!(num("pinion_torque_n_m"), torque);
-        assert!((num("peak_to_peak_loaded_te_m") / pp.peak_to_peak_m - 1.0).abs() < 1e-6);
-        assert!((num("sampled_peak_to_peak_loaded_te_m") / sampled - 1.0).abs() < 1e-6);
-        assert!((num("pp_error_bound_m") - pp.error_bound_m).abs() <= 1e-6 * pp.error_bound_m);
-        assert_eq!(f[col("pp_converged")], "1");
     }
     eprintln!("total {:.1} s", t0.elapsed().as_secs_f64());
 }
