@@ -8,6 +8,7 @@ mod continue_cli;
 mod crosscheck_cli;
 mod documented_commands;
 mod dynamic_stress_cli;
+mod dynamic_stress_json;
 mod dynamics_cli;
 mod fe_teeth_cli;
 mod issue13_binary_cases;

@@ -14,6 +14,7 @@ mod face_gear_modified;
 mod face_gear_whole_body;
 mod loaded_flank_misaligned;
 mod loaded_te_over_load;
+mod lte_summary_refined;
 mod manufacturing_errors;
 mod modified_gaps;
 mod position_fields;
