@@ -1,23 +1,29 @@
 //! The regime stage of `facegear run`: the P1 branch continued over the speed range on the
 //! floated and the standard table (with branch switching at period doublings, drawn over that
 //! table's speed sweep), and the regime maps speed × support stiffness (floated table) and
-//! speed × float (the run's tables), each as a report section with its numbers.
+//! speed × float (the run's tables), each as a report section with its numbers. The stages get
+//! the config and the tables in memory and hand back their results
+//! ([`dynamics::run_report`]), from which the sections are drawn: nothing is read back.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Context, Result};
+use dynamics::{
+    class_counts, ContinuationOutcome, ContinuationSummary, MapClasses, TableContinuation,
+};
 
 use crate::commands::continue_branch::{self, ContinueArgs};
-use crate::commands::dynamics::IntegrationArgs;
-use crate::commands::regime_map::{self, RegimeMapArgs};
-use crate::config::RunSection;
+use crate::commands::dynamics::{inputs_from, IntegrationArgs};
+use crate::commands::regime_map::{self, MapInputs, RegimeMapArgs};
+use crate::commands::stiffness::WrittenTable;
+use crate::config::{ConfigFile, RunSection};
 use crate::html_report::{significant, Section};
 use crate::param_arg::ParamArg;
 
 /// What the stage needs from the run.
 pub struct RegimeStage<'a> {
     /// The run's config (its copy, when `run` changed the torque).
-    pub config: &'a Path,
+    pub config: &'a ConfigFile,
     /// The run's output folder.
     pub out: &'a Path,
     /// `[run]`.
@@ -25,28 +31,48 @@ pub struct RegimeStage<'a> {
     /// The run's integration flags (for the maps).
     pub integration: &'a IntegrationArgs,
     /// The (label, table, float in mm) of each table of the run: floated first.
-    pub tables: Vec<(&'static str, PathBuf, f64)>,
+    pub tables: Vec<(&'static str, WrittenTable, f64)>,
+    /// The Poincaré points (speed in rpm, λ in m) of the speed sweep on each table, by label:
+    /// drawn under that table's continued branches.
+    pub speed_points: &'a [(&'static str, Vec<(f64, f64)>)],
 }
 
-/// Runs the continuation and the maps and returns their report sections. A continuation that
-/// fails (the branch is lost) does not stop the run: its section says why and it writes no files.
+/// What the stage found, with its report sections.
+pub struct RegimeResults {
+    /// The report sections, continuations first.
+    pub sections: Vec<Section>,
+    /// The continuation of each table (empty when `[run] continuation` is off).
+    pub continuations: Vec<TableContinuation>,
+    /// The classes of each map (empty without maps).
+    pub maps: Vec<MapClasses>,
+}
+
+/// Runs the continuation and the maps and returns what they found with their report sections.
+/// A continuation that fails (the branch is lost) does not stop the run: its section says why
+/// and it writes no files.
 ///
 /// # Errors
 /// A failing map or a file error.
-pub fn run_regime_stage(stage: &RegimeStage<'_>) -> Result<Vec<Section>> {
+pub fn run_regime_stage(stage: &RegimeStage<'_>) -> Result<RegimeResults> {
     let mut sections = Vec::new();
+    let mut continuations = Vec::new();
+    let mut maps = Vec::new();
     let r = stage.run;
     if r.continuation {
         for (label, table, float_mm) in &stage.tables {
-            sections.push(continuation_section(stage, label, table, *float_mm)?);
+            let (section, found) = continuation_section(stage, label, table, *float_mm)?;
+            sections.push(section);
+            continuations.push(found);
         }
     }
     if r.map_speed_steps >= 2 {
         let (floated_label, floated, float_mm) = &stage.tables[0];
         let dir = stage.out.join("regime-map-speed-support");
-        regime_map::run(RegimeMapArgs {
-            config: stage.config.to_path_buf(),
-            table: Some(floated.clone()),
+        let inputs =
+            MapInputs::one_table(stage.config, floated.path.clone(), floated.table.clone())?;
+        let args = RegimeMapArgs {
+            config: stage.config.path.clone(),
+            table: Some(floated.path.clone()),
             tables: None,
             x: ParamArg::SpeedRpm,
             x_from: r.speed_from_rpm,
@@ -63,24 +89,35 @@ pub fn run_regime_stage(stage: &RegimeStage<'_>) -> Result<Vec<Section>> {
             colour_by: regime_map::ColourBy::Class,
             integration: stage.integration.clone(),
             out: dir.clone(),
-        })
-        .context("stage regime map (speed × support stiffness)")?;
-        sections.push(map_section(
-            stage.out,
-            &dir,
-            &format!(
-                "Regime map: speed × support stiffness, {floated_label} mesh ({float_mm:.3} mm)"
-            ),
-        )?);
+        };
+        let cells = regime_map::run_with(args, inputs)
+            .context("stage regime map (speed × support stiffness)")?;
+        let heading = format!(
+            "Regime map: speed × support stiffness, {floated_label} mesh ({float_mm:.3} mm)"
+        );
+        let classes = MapClasses {
+            map: heading.clone(),
+            classes: class_counts(&cells),
+        };
+        sections.push(map_section(stage.out, &dir, &classes));
+        maps.push(classes);
         if stage.tables.len() > 1 {
             let dir = stage.out.join("regime-map-speed-float");
             let list: Vec<String> = stage
                 .tables
                 .iter()
-                .map(|t| t.1.display().to_string())
+                .map(|t| t.1.path.display().to_string())
                 .collect();
-            regime_map::run(RegimeMapArgs {
-                config: stage.config.to_path_buf(),
+            let given = stage
+                .tables
+                .iter()
+                .map(|t| (t.1.path.clone(), t.1.table.clone()))
+                .collect();
+            // A stage that fails here reads as the map command's `--tables` check would.
+            let inputs = MapInputs::float_axis(stage.config, given)
+                .context("stage regime map (speed × float)")?;
+            let args = RegimeMapArgs {
+                config: stage.config.path.clone(),
                 table: None,
                 tables: Some(list.join(",")),
                 x: ParamArg::SpeedRpm,
@@ -98,16 +135,22 @@ pub fn run_regime_stage(stage: &RegimeStage<'_>) -> Result<Vec<Section>> {
                 colour_by: regime_map::ColourBy::Class,
                 integration: stage.integration.clone(),
                 out: dir.clone(),
-            })
-            .context("stage regime map (speed × float)")?;
-            sections.push(map_section(
-                stage.out,
-                &dir,
-                "Regime map: speed × float (the run's tables)",
-            )?);
+            };
+            let cells =
+                regime_map::run_with(args, inputs).context("stage regime map (speed × float)")?;
+            let classes = MapClasses {
+                map: "Regime map: speed × float (the run's tables)".to_string(),
+                classes: class_counts(&cells),
+            };
+            sections.push(map_section(stage.out, &dir, &classes));
+            maps.push(classes);
         }
     }
-    Ok(sections)
+    Ok(RegimeResults {
+        sections,
+        continuations,
+        maps,
+    })
 }
 
 fn rel(out: &Path, p: &Path) -> String {
@@ -119,12 +162,11 @@ fn rel(out: &Path, p: &Path) -> String {
 fn continuation_section(
     stage: &RegimeStage<'_>,
     label: &str,
-    table: &Path,
+    table: &WrittenTable,
     float_mm: f64,
-) -> Result<Section> {
+) -> Result<(Section, TableContinuation)> {
     let r = stage.run;
     let dir = stage.out.join(format!("continue-speed-{label}"));
-    let sweep = stage.out.join(format!("bifurcation-speed-{label}"));
     let heading = format!("Continued branches: speed, {label} mesh ({float_mm:.3} mm)");
     let guide = "The P1 orbit shot at the first speed and continued by pseudo-arclength over the \
                  speed range, each point's stability from its Floquet multipliers; folds, \
@@ -132,9 +174,20 @@ fn continuation_section(
                  points and grazings located to 1e-7 of the speed. A speed range without any \
                  located point is one stable or unstable orbit throughout."
         .to_string();
-    let result = continue_branch::run(ContinueArgs {
-        config: stage.config.to_path_buf(),
-        table: table.to_path_buf(),
+    let over_sweep = stage
+        .speed_points
+        .iter()
+        .find(|(l, _)| *l == label)
+        .map(|(_, points)| points.clone());
+    let has_sweep = over_sweep.is_some();
+    let (params, table_in) = inputs_from(
+        stage.config,
+        table.table.clone(),
+        &table.path.display().to_string(),
+    )?;
+    let args = ContinueArgs {
+        config: stage.config.path.clone(),
+        table: table.path.clone(),
         param: ParamArg::SpeedRpm,
         from: r.speed_from_rpm,
         to: r.speed_to_rpm,
@@ -147,51 +200,49 @@ fn continuation_section(
         max_branches: 3,
         max_period: 8,
         speed_rpm: None,
-        over_sweep: sweep.join("sweep.json").is_file().then_some(sweep),
+        // Names the sweep in the picture; its points are handed over in memory (`run_with`),
+        // not read back from its folder.
+        over_sweep: has_sweep.then(|| stage.out.join(format!("bifurcation-speed-{label}"))),
         out: dir.clone(),
-    });
-    if let Err(e) = result {
-        eprintln!("continuation on the {label} table failed: {e:#}");
-        return Ok(Section {
-            heading,
-            guide,
-            paragraphs: vec![format!(
-                "The continuation failed and wrote nothing: {e:#}. The sweeps above stand on \
-                 their own."
-            )],
-            ..Section::default()
-        });
-    }
-    let points = read_rows(&dir.join("bifurcation_points.csv"))?;
-    let branches = read_rows(&dir.join("branch_summary.csv"))?;
-    let stable_share = {
-        let rows = read_rows(&dir.join("branches.csv"))?;
-        let n = rows.len().max(1);
-        rows.iter()
-            .filter(|r| r.get(3).is_some_and(|s| s == "true"))
-            .count() as f64
-            / n as f64
     };
+    let result = continue_branch::run_with(&args, params, &table_in, over_sweep);
+    let branches = match result {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("continuation on the {label} table failed: {e:#}");
+            let section = Section {
+                heading,
+                guide,
+                paragraphs: vec![format!(
+                    "The continuation failed and wrote nothing: {e:#}. The sweeps above stand on \
+                     their own."
+                )],
+                ..Section::default()
+            };
+            let found = TableContinuation {
+                table: label.to_string(),
+                outcome: ContinuationOutcome::Failed(format!("{e:#}")),
+            };
+            return Ok((section, found));
+        }
+    };
+    let summary = ContinuationSummary::of(&branches);
     let paragraph = format!(
         "{} branch(es); {} located point(s); {:.0} % of the points of all branches are stable.",
-        branches.len(),
-        points.len(),
-        100.0 * stable_share
+        summary.branches,
+        summary.points.len(),
+        100.0 * summary.stable_share
     );
-    let point_rows: Vec<Vec<String>> = points
+    let point_rows: Vec<Vec<String>> = summary
+        .points
         .iter()
         .map(|p| {
-            let num = |i: usize| {
-                p.get(i)
-                    .and_then(|v| v.parse::<f64>().ok())
-                    .map_or(String::new(), |v| significant(v, 9))
-            };
             vec![
-                p.first().cloned().unwrap_or_default(),
-                num(1),
-                p.get(2).cloned().unwrap_or_default(),
-                p.get(3).map(|n| format!("P{n}")).unwrap_or_default(),
-                num(6),
+                p.kind.clone(),
+                significant(p.param_value, 9),
+                p.branch.to_string(),
+                format!("P{}", p.period_mesh_cycles),
+                significant(p.max_abs_multiplier, 9),
             ]
         })
         .collect();
@@ -202,7 +253,8 @@ fn continuation_section(
              mm): stable solid, unstable dotted, located points marked, ±b grey"
         ),
     )];
-    if dir.join("branches_poincare.png").is_file() {
+    // `continue` draws the branches over the sweep's points when it is given them.
+    if has_sweep {
         images.push((
             rel(stage.out, &dir.join("branches_poincare.png")),
             format!(
@@ -211,7 +263,7 @@ fn continuation_section(
             ),
         ));
     }
-    Ok(Section {
+    let section = Section {
         heading,
         guide,
         paragraphs: vec![paragraph],
@@ -241,21 +293,18 @@ fn continuation_section(
                 "one row per branch: period, parent and where it was switched, how it ended".into(),
             ),
         ],
-    })
+    };
+    let found = TableContinuation {
+        table: label.to_string(),
+        outcome: ContinuationOutcome::Traced(summary),
+    };
+    Ok((section, found))
 }
 
-fn map_section(out: &Path, dir: &Path, heading: &str) -> Result<Section> {
-    let rows = read_rows(&dir.join("regime_map.csv"))?;
-    let mut counts: Vec<(String, usize)> = Vec::new();
-    for r in &rows {
-        let class = r.get(3).cloned().unwrap_or_default();
-        match counts.iter_mut().find(|c| c.0 == class) {
-            Some(c) => c.1 += 1,
-            None => counts.push((class, 1)),
-        }
-    }
-    Ok(Section {
-        heading: heading.into(),
+fn map_section(out: &Path, dir: &Path, classes: &MapClasses) -> Section {
+    let heading = &classes.map;
+    Section {
+        heading: heading.clone(),
         guide: "Every cell run from rest with the checked labels of the sweeps (a P-n label \
                 backed by its Floquet-stable orbit); the dynamic-factor map shows where the \
                 resonances lie when every cell has the same class."
@@ -273,9 +322,10 @@ fn map_section(out: &Path, dir: &Path, heading: &str) -> Result<Section> {
         tables: vec![(
             "cells per class".into(),
             vec!["class".into(), "cells".into()],
-            counts
-                .into_iter()
-                .map(|(c, n)| vec![c, n.to_string()])
+            classes
+                .classes
+                .iter()
+                .map(|c| vec![c.class.clone(), c.cells.to_string()])
                 .collect(),
         )],
         files: vec![
@@ -289,20 +339,5 @@ fn map_section(out: &Path, dir: &Path, heading: &str) -> Result<Section> {
             ),
         ],
         ..Section::default()
-    })
-}
-
-/// The data rows of a CSV file this run wrote (header skipped).
-fn read_rows(path: &Path) -> Result<Vec<Vec<String>>> {
-    let mut reader = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .from_path(path)
-        .with_context(|| format!("reading {}", path.display()))?;
-    reader
-        .records()
-        .map(|r| {
-            r.map(|rec| rec.iter().map(str::to_string).collect())
-                .with_context(|| format!("reading {}", path.display()))
-        })
-        .collect()
+    }
 }

@@ -27,6 +27,7 @@
 //! | [`continue_branches`], [`Branch`], [`BifurcationPoint`] | pseudo-arclength continuation of a periodic orbit, folds, period doublings, Neimark–Sacker points, grazings located; branch switching onto the 2n-orbit at a period doubling |
 //! | [`PoincareMap`], [`RelativeCoordinates`] | the stroboscopic map and its monodromy (variational equation + saltation) |
 //! | [`samples`] | reference problems with exact answers (Lorenz, linear oscillators, Hénon) |
+//! | [`RunReport`], [`class_counts`], [`ContinuationSummary`] | what `facegear run` reports of its dynamics stages, from their results in memory |
 //!
 //! ## The model
 //!
@@ -109,6 +110,7 @@ pub mod regime;
 pub mod regime_intervals;
 pub mod regime_map;
 pub mod relative_coordinates;
+pub mod run_report;
 pub mod samples;
 pub mod shooting;
 pub mod simulation;
@@ -147,6 +149,10 @@ pub use regime::{run_regime, AccuracyCheck, Regime, RegimeRun, RegimeSettings};
 pub use regime_intervals::{intervals_csv, regime_intervals, value_regimes, RegimeInterval};
 pub use regime_map::{run_map, run_map_cancellable, MapAxis, MapCell, MapSpec, MapTable, MapY};
 pub use relative_coordinates::{RelativeCoordinates, NREL};
+pub use run_report::{
+    class_counts, ClassCount, ContinuationOutcome, ContinuationSummary, LocatedPoint, MapClasses,
+    RunReport, SweepRegimes, TableContinuation,
+};
 pub use shooting::{find_periodic_orbit, shoot, PeriodicOrbit, ShootingSettings};
 pub use simulation::{simulate, IntegratorSettings, RunLabel, RunOutput, RunStatistics};
 pub use spectrum::{amplitude_spectrum, Spectrum};

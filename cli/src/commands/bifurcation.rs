@@ -141,7 +141,31 @@ pub fn record_param(r: &SweepRecord) -> Result<ModelParam> {
 
 /// Runs `facegear bifurcation`; returns the sweep's intervals of equal regime.
 pub fn run(args: BifurcationArgs) -> Result<Vec<dynamics::RegimeInterval>> {
-    let (mut params, table) = load_inputs(&args.config, &args.table)?;
+    let (params, table) = load_inputs(&args.config, &args.table)?;
+    run_with(args, params, &table).map(|s| s.intervals)
+}
+
+/// What a sweep found: its intervals of equal regime and its rows (sorted by the parameter), as
+/// written to the folder.
+#[derive(Debug)]
+pub struct SweepResult {
+    /// The intervals of equal regime ([`dynamics::regime_intervals`]).
+    pub intervals: Vec<dynamics::RegimeInterval>,
+    /// The sweep's rows.
+    pub data: SweepData,
+}
+
+/// As [`run`], on the model parameters and the table in memory
+/// ([`super::dynamics::inputs_from`]; `args.table` names the table): `run` hands over the table
+/// it computed, and takes the rows for the continuation's picture, without reading files back.
+///
+/// # Errors
+/// Invalid flags, a folder holding another sweep, a failed write.
+pub fn run_with(
+    args: BifurcationArgs,
+    mut params: dynamics::DynamicsParams,
+    table: &dynamics::StiffnessTable,
+) -> Result<SweepResult> {
     if let Some(n) = args.speed_rpm {
         if args.param == ParamArg::SpeedRpm {
             bail!("--speed-rpm sets the speed when another parameter is swept; a speed sweep takes its speeds from --from/--to");
@@ -180,7 +204,7 @@ pub fn run(args: BifurcationArgs) -> Result<Vec<dynamics::RegimeInterval>> {
         starts: Some(args.starts),
         table: Some(crate::bifurcation_diagram::table_subject(
             &args.table,
-            &table,
+            table,
         )),
     };
     let dir = &args.out;
@@ -217,7 +241,7 @@ pub fn run(args: BifurcationArgs) -> Result<Vec<dynamics::RegimeInterval>> {
     let source = args.table.display().to_string();
     run_sweep(
         &params,
-        &table,
+        table,
         &source,
         &spec,
         &settings,
@@ -298,5 +322,5 @@ pub fn run(args: BifurcationArgs) -> Result<Vec<dynamics::RegimeInterval>> {
             .join(", "),
         dir.display()
     );
-    Ok(intervals)
+    Ok(SweepResult { intervals, data })
 }

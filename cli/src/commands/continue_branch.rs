@@ -74,7 +74,25 @@ pub struct ContinueArgs {
 
 /// Runs `facegear continue`.
 pub fn run(args: ContinueArgs) -> Result<()> {
-    let (mut params, table) = load_inputs(&args.config, &args.table)?;
+    let (params, table) = load_inputs(&args.config, &args.table)?;
+    run_with(&args, params, &table, None).map(|_| ())
+}
+
+/// As [`run`], on the model parameters and the table in memory
+/// ([`super::dynamics::inputs_from`]; `args.table` names the table), and with the brute-force
+/// diagram's Poincaré points (parameter, λ in m) in memory when `over_sweep` is given
+/// (`args.over_sweep` then only names that sweep in the picture; else the points are read from
+/// it): `run` hands over what its stages computed without reading it back.
+/// Returns the branches.
+///
+/// # Errors
+/// Invalid flags, a failed continuation, unwritable outputs.
+pub fn run_with(
+    args: &ContinueArgs,
+    mut params: dynamics::DynamicsParams,
+    table: &dynamics::StiffnessTable,
+    over_sweep: Option<Vec<(f64, f64)>>,
+) -> Result<Vec<Branch>> {
     let param = args.param.param();
     if let Some(n) = args.speed_rpm {
         if param == dynamics::ModelParam::SpeedRpm {
@@ -120,16 +138,19 @@ pub fn run(args: ContinueArgs) -> Result<()> {
         max_period: args.max_period,
         ..defaults
     };
-    let brute = args
-        .over_sweep
-        .as_deref()
-        .map(|dir| brute_force_points(dir, param, args.speed_rpm))
-        .transpose()?;
+    let brute = match over_sweep {
+        Some(points) => Some(points),
+        None => args
+            .over_sweep
+            .as_deref()
+            .map(|dir| brute_force_points(dir, param, args.speed_rpm))
+            .transpose()?,
+    };
     let source = args.table.display().to_string();
     let started = Instant::now();
     let branches = continue_branches(
         &params,
-        &table,
+        table,
         &source,
         &ContinuationSpec {
             param,
@@ -150,9 +171,9 @@ pub fn run(args: ContinueArgs) -> Result<()> {
     let wall = started.elapsed().as_secs_f64();
     // The folder is this run's while it writes (a second run into it is refused).
     let _lock = crate::out_dir::OutDirLock::acquire(&args.out)?;
-    write_files(&args, &branches)?;
+    write_files(args, &branches)?;
     let b_um = params.half_backlash_m * 1e6;
-    plot(&args, &branches, b_um, brute.as_deref())?;
+    plot(args, &branches, b_um, brute.as_deref())?;
     println!(
         "{} branch(es) in {} ({:.1} s):",
         branches.len(),
@@ -203,7 +224,7 @@ pub fn run(args: ContinueArgs) -> Result<()> {
         }
     }
     println!("wrote {}", args.out.display());
-    Ok(())
+    Ok(branches)
 }
 
 /// The Poincaré points (parameter, λ in m) of a `bifurcation` folder, refused unless it swept

@@ -163,7 +163,20 @@ pub fn run(args: DynamicsArgs) -> Result<()> {
 /// Runs `facegear dynamics` and returns the run's summary (the record written to
 /// `summary.json`), so `run` takes it from memory rather than from its own file.
 pub fn run_job(args: DynamicsArgs) -> Result<dynamics::output::RunSummary> {
-    let (mut params, table) = load_inputs(&args.config, &args.table)?;
+    let (params, table) = load_inputs(&args.config, &args.table)?;
+    run_job_with(args, params, table)
+}
+
+/// As [`run_job`], on the model parameters and the table in memory ([`inputs_from`]; `args.table`
+/// names the table): `run` hands over the table it computed without reading its file back.
+///
+/// # Errors
+/// Invalid settings or speed, a failed run, unwritable outputs.
+pub fn run_job_with(
+    args: DynamicsArgs,
+    mut params: DynamicsParams,
+    table: StiffnessTable,
+) -> Result<dynamics::output::RunSummary> {
     if let Some(n) = args.speed_rpm {
         params = params.with_speed_rpm(n, "--speed-rpm")?;
     }

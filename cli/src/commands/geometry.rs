@@ -182,6 +182,14 @@ struct SpurGearReport {
 /// be written.
 pub fn run(args: GeometryArgs) -> Result<()> {
     let cfg = crate::config::ConfigFile::read(&args.config)?;
+    run_with(&cfg, args)
+}
+
+/// As [`run`], on a config already read (`args.config` only names it).
+///
+/// # Errors
+/// As [`run`].
+pub fn run_with(cfg: &crate::config::ConfigFile, args: GeometryArgs) -> Result<()> {
     let positions = args.positions.unwrap_or(cfg.fem.positions);
     if positions < 2 {
         anyhow::bail!("--positions {positions}: at least 2 TCA positions per mesh cycle (e.g. 32)");

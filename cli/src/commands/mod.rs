@@ -11,6 +11,7 @@ pub mod merge;
 pub mod mesh;
 pub mod orbit;
 pub mod regime_map;
+pub mod regime_map_tables;
 pub mod relief_map;
 pub mod run;
 pub mod stiffness;

@@ -23,6 +23,8 @@ use serde::{Deserialize, Serialize};
 use table::StiffnessTable;
 
 use super::dynamics::IntegrationArgs;
+use super::regime_map_tables::FloatTable;
+pub use super::regime_map_tables::MapInputs;
 use crate::param_arg::ParamArg;
 use crate::regime_map_store::{read_cells, write_cells, MAP, MAP_CSV};
 
@@ -215,51 +217,6 @@ pub fn axis_label(name: &str) -> &'static str {
     }
 }
 
-/// A table of `--tables` with the model parameters on it (R_g from its load centre).
-struct FloatTable {
-    path: PathBuf,
-    table: StiffnessTable,
-    float_offset_m: f64,
-    params: dynamics::DynamicsParams,
-}
-
-/// Reads the tables of `--tables`, their float offsets and the parameters on each (refused: a
-/// table without `float_offset_m`, or two tables with the same float).
-fn read_tables(config: &Path, list: &str) -> Result<Vec<FloatTable>> {
-    let mut out: Vec<FloatTable> = Vec::new();
-    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let path = PathBuf::from(item);
-        let (params, table) = super::dynamics::load_inputs(config, &path).context("--tables")?;
-        let float = table
-            .meta
-            .float_offset_m
-            .with_context(|| {
-                format!(
-                    "--tables: {} has no `# float_offset_m:` line; the y axis of a table map is the tables' float offsets (write tables with `facegear stiffness`)",
-                    path.display()
-                )
-            })?;
-        if let Some(other) = out.iter().find(|t| t.float_offset_m == float) {
-            bail!(
-                "--tables: {} and {} have the same float_offset_m = {float:e} m; each table must be another float",
-                other.path.display(),
-                path.display()
-            );
-        }
-        out.push(FloatTable {
-            path,
-            table,
-            float_offset_m: float,
-            params,
-        });
-    }
-    if out.is_empty() {
-        bail!("--tables: no table given (a comma-separated list of stiffness tables)");
-    }
-    out.sort_by(|a, b| a.float_offset_m.total_cmp(&b.float_offset_m));
-    Ok(out)
-}
-
 /// Refuses `--colour-by` a stress on a table without the columns it needs.
 fn check_stress_columns(colour_by: ColourBy, table: &StiffnessTable, source: &str) -> Result<()> {
     let stresses = dynamics::CycleStresses::from_table(table, source)?;
@@ -287,19 +244,18 @@ fn check_stress_columns(colour_by: ColourBy, table: &StiffnessTable, source: &st
 
 /// Runs `facegear regime-map`.
 pub fn run(args: RegimeMapArgs) -> Result<()> {
-    // The parameters on the first table (the tables of a float axis differ only in R_g, which
-    // each cell takes from its own table).
-    let tables: Vec<FloatTable> = match &args.tables {
-        Some(list) => read_tables(&args.config, list)?,
-        None => Vec::new(),
-    };
-    let single: Option<(PathBuf, StiffnessTable, dynamics::DynamicsParams)> = match &args.table {
-        Some(path) if args.tables.is_none() => {
-            let (params, table) = super::dynamics::load_inputs(&args.config, path)?;
-            Some((path.clone(), table, params))
-        }
-        _ => None,
-    };
+    let inputs = MapInputs::read(&args)?;
+    run_with(args, inputs).map(|_| ())
+}
+
+/// As [`run`], on the tables in memory with the model parameters on each ([`MapInputs`];
+/// `args.table` / `args.tables` only name them): `run` hands over the tables it computed
+/// without reading their files back. Returns the map's cells (of its shard) by index.
+///
+/// # Errors
+/// Invalid axes or flags, a folder holding another map, a failed write.
+pub fn run_with(args: RegimeMapArgs, inputs: MapInputs) -> Result<BTreeMap<usize, MapCell>> {
+    let MapInputs { tables, single } = inputs;
     let params = match (&single, tables.first()) {
         (Some(s), _) => s.2.clone(),
         (None, Some(t)) => t.params.clone(),
@@ -489,7 +445,7 @@ pub fn run(args: RegimeMapArgs) -> Result<()> {
             .join(", "),
         dir.display()
     );
-    Ok(())
+    Ok(cells)
 }
 
 /// The bifurcation curves of the map's plane: at every y row with a cell labelled P1, the P1

@@ -21,9 +21,9 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 
 use crate::commands::bifurcation::{BifurcationArgs, ParamArg};
-use crate::commands::dynamics::{DynamicsArgs, IntegrationArgs};
+use crate::commands::dynamics::{inputs_from, DynamicsArgs, IntegrationArgs};
 use crate::commands::geometry::GeometryArgs;
-use crate::commands::stiffness::{StiffnessArgs, StiffnessMethod};
+use crate::commands::stiffness::{StiffnessArgs, StiffnessMethod, WrittenTable};
 use crate::config::ConfigFile;
 use crate::html_report::{quantity_rows, render, Section};
 use crate::report_captions::{file_description, plot_caption};
@@ -77,40 +77,44 @@ pub struct RunArgs {
 }
 
 /// Stage 2 of `run`: the stiffness tables of the standard mesh (float 0) and of the floated
-/// mesh (`float_mm`) into `dir`, the compliance computed once for both; returns their paths as
-/// `stiffness` wrote them (the same path twice for an unfloated design, which has one table).
-/// The tables are taken by the paths written, never by a name rebuilt from the float, so any
-/// float, 3 µm as well as 0.1 mm, gets its own table beside the standard one.
+/// mesh (`float_mm`) into `dir`, the compliance computed once for both; returns them with their
+/// paths as `stiffness` wrote them (the same table twice for an unfloated design, which has
+/// one). The tables are handed over in memory and named by the paths written, never by a name
+/// rebuilt from the float, so any float, 3 µm as well as 0.1 mm, gets its own table beside the
+/// standard one.
 ///
 /// # Errors
 /// As `facegear stiffness`; a stage that did not write the tables it was asked for.
 pub fn stiffness_stage(
-    config: &Path,
+    config: &ConfigFile,
     float_mm: f64,
     positions: Option<usize>,
     method: StiffnessMethod,
     dir: &Path,
-) -> Result<(PathBuf, PathBuf)> {
+) -> Result<(WrittenTable, WrittenTable)> {
     let floats = if float_mm == 0.0 {
         vec![0.0]
     } else {
         vec![0.0, float_mm]
     };
-    let written = crate::commands::stiffness::run(StiffnessArgs {
-        config: config.to_path_buf(),
-        float_mm: floats.clone(),
-        torque_n_m: Vec::new(),
-        positions,
-        method,
-        vtk: None,
-        out: dir.to_path_buf(),
-    })
+    let written = crate::commands::stiffness::run_with(
+        config,
+        StiffnessArgs {
+            config: config.path.clone(),
+            float_mm: floats.clone(),
+            torque_n_m: Vec::new(),
+            positions,
+            method,
+            vtk: None,
+            out: dir.to_path_buf(),
+        },
+    )
     .context("stage stiffness")?;
     let of = |f: f64| {
         written
             .iter()
             .find(|w| w.float_mm == f)
-            .map(|w| w.path.clone())
+            .cloned()
             .with_context(|| format!("stage stiffness wrote no table for float {f} mm"))
     };
     Ok((of(0.0)?, of(float_mm)?))
@@ -144,7 +148,7 @@ type Link = (String, String);
 pub fn run(mut args: RunArgs) -> Result<()> {
     // The whole file is read and validated, and what every stage needs is checked, before any
     // work: a missing [dynamics] key fails here, not after minutes of FE.
-    let config = ConfigFile::read(&args.config)?;
+    let mut config = ConfigFile::read(&args.config)?;
     config.require_dynamics()?;
     if let Some(torque) = args.pinion_torque_n_m {
         if !(torque.is_finite() && torque > 0.0) {
@@ -152,17 +156,15 @@ pub fn run(mut args: RunArgs) -> Result<()> {
         }
         let text = config.with_number("operating", "pinion_torque_n_m", torque)?;
         let copy = args.out.join("config-run.toml");
-        crate::io::write_atomic(
-            &copy,
-            format!(
-                "# {} with [operating] pinion_torque_n_m = {torque} (facegear run --pinion-torque-n-m)\n{text}",
-                args.config.display()
-            )
-            .as_bytes(),
-        )?;
+        let text = format!(
+            "# {} with [operating] pinion_torque_n_m = {torque} (facegear run --pinion-torque-n-m)\n{text}",
+            args.config.display()
+        );
+        crate::io::write_atomic(&copy, text.as_bytes())?;
+        // The copy as written, without reading it back.
+        config = ConfigFile::from_text(&text, &copy)?;
         args.config = copy;
     }
-    let config = ConfigFile::read(&args.config)?;
     let geometry::Design::FaceGear(drive) = config.design() else {
         bail!(
             "{}: `facegear run` runs the face-gear chain; for a spur pair use `facegear stiffness` and `facegear validate`",
@@ -196,79 +198,95 @@ pub fn run(mut args: RunArgs) -> Result<()> {
     let t0 = std::time::Instant::now();
 
     eprintln!("[1/5] geometry");
-    crate::commands::geometry::run(GeometryArgs {
-        config: args.config.clone(),
-        out: out.join("geometry"),
-        rows: 21,
-        points_per_segment: 16,
-        positions: None,
-        cycles: 2,
-    })
+    crate::commands::geometry::run_with(
+        &config,
+        GeometryArgs {
+            config: args.config.clone(),
+            out: out.join("geometry"),
+            rows: 21,
+            points_per_segment: 16,
+            positions: None,
+            cycles: 2,
+        },
+    )
     .context("stage geometry")?;
 
     eprintln!("[2/5] stiffness: standard mesh and float {float_mm} mm");
     let (standard, floated) = stiffness_stage(
-        &args.config,
+        &config,
         float_mm,
         args.positions,
         args.method,
         &out.join("stiffness"),
     )?;
-    let unfloated = standard == floated;
+    let unfloated = standard.path == floated.path;
 
     // A design with a tooth modification is also run without it, on the same sweep, so the
     // report shows the regimes with and without the modification side by side.
     let unmodified = if config.has_modification() {
         let copy = out.join("config-unmodified.toml");
         let text = without_modification(config.text(), &config.file())?;
-        crate::io::write_atomic(
-            &copy,
-            format!(
-                "# {} without its [modification] (facegear run: the regimes with and without it)\n{text}",
-                args.config.display()
-            )
-            .as_bytes(),
-        )?;
+        let text = format!(
+            "# {} without its [modification] (facegear run: the regimes with and without it)\n{text}",
+            args.config.display()
+        );
+        crate::io::write_atomic(&copy, text.as_bytes())?;
+        // The copy as written, without reading it back.
+        let unmodified_config = ConfigFile::from_text(&text, &copy)?;
         eprintln!("[2/5] stiffness of the unmodified design: float {float_mm:.3} mm");
         let dir = out.join("stiffness-unmodified");
-        let written = crate::commands::stiffness::run(StiffnessArgs {
-            config: copy.clone(),
-            float_mm: vec![float_mm],
-            torque_n_m: Vec::new(),
-            positions: args.positions,
-            method: args.method,
-            vtk: None,
-            out: dir.clone(),
-        })
+        let written = crate::commands::stiffness::run_with(
+            &unmodified_config,
+            StiffnessArgs {
+                config: copy.clone(),
+                float_mm: vec![float_mm],
+                torque_n_m: Vec::new(),
+                positions: args.positions,
+                method: args.method,
+                vtk: None,
+                out: dir.clone(),
+            },
+        )
         .context("stage stiffness (unmodified design)")?;
         let table = written
             .into_iter()
             .find(|w| w.float_mm == float_mm)
-            .map(|w| w.path)
             .with_context(|| {
                 format!(
                     "stage stiffness (unmodified design) wrote no table for float {float_mm} mm"
                 )
             })?;
-        Some((copy, table))
+        Some((unmodified_config, table))
     } else {
         None
     };
 
     eprintln!("[3/5] dynamics at the configured speed on the floated table");
     // The run's summary in memory (what the stage wrote to dynamics/summary.json).
-    let run_summary = crate::commands::dynamics::run_job(DynamicsArgs {
-        config: args.config.clone(),
-        table: floated.clone(),
-        speed_rpm: None,
-        integration: args.integration.clone(),
-        out: out.join("dynamics"),
-    })
+    let (params, table) = inputs_from(
+        &config,
+        floated.table.clone(),
+        &floated.path.display().to_string(),
+    )?;
+    let run_summary = crate::commands::dynamics::run_job_with(
+        DynamicsArgs {
+            config: args.config.clone(),
+            table: floated.path.clone(),
+            speed_rpm: None,
+            integration: args.integration.clone(),
+            out: out.join("dynamics"),
+        },
+        params,
+        table,
+    )
     .context("stage dynamics")?;
 
     eprintln!("[4/5] bifurcation sweeps on the floated and the standard table");
     let mut sections = Vec::new();
     let mut sweep_tables = Vec::new();
+    let mut sweeps = Vec::new();
+    // The speed sweeps' Poincaré points by table, drawn under that table's continued branches.
+    let mut speed_points: Vec<(&'static str, Vec<(f64, f64)>)> = Vec::new();
     for (param, speed_rpm, from, to, name, unit, scale, digits) in [
         (
             ParamArg::SpeedRpm,
@@ -291,16 +309,21 @@ pub fn run(mut args: RunArgs) -> Result<()> {
             3,
         ),
     ] {
-        let mut cases = vec![("floated", &floated, &args.config)];
+        let mut cases = vec![("floated", &floated, &config)];
         if let (Some((copy, table)), "speed") = (&unmodified, name) {
             cases.push(("floated-unmodified", table, copy));
         }
-        cases.push(("standard", &standard, &args.config));
-        for (label, table, config_path) in cases {
+        cases.push(("standard", &standard, &config));
+        for (label, table, case_config) in cases {
             let dir = out.join(format!("bifurcation-{name}-{label}"));
-            let intervals = crate::commands::bifurcation::run(BifurcationArgs {
-                config: config_path.clone(),
-                table: table.clone(),
+            let (params, table_in) = inputs_from(
+                case_config,
+                table.table.clone(),
+                &table.path.display().to_string(),
+            )?;
+            let sweep_args = BifurcationArgs {
+                config: case_config.path.clone(),
+                table: table.path.clone(),
                 param,
                 from,
                 to,
@@ -314,8 +337,14 @@ pub fn run(mut args: RunArgs) -> Result<()> {
                 speed_rpm,
                 integration: args.integration.clone(),
                 out: dir.clone(),
-            })
-            .with_context(|| format!("stage bifurcation ({name}, {label} table)"))?;
+            };
+            let sweep = crate::commands::bifurcation::run_with(sweep_args, params, &table_in)
+                .with_context(|| format!("stage bifurcation ({name}, {label} table)"))?;
+            if name == "speed" {
+                let points = sweep.data.bifurcation.iter().map(|&(p, _, l)| (p, l));
+                speed_points.push((label, points.collect()));
+            }
+            let intervals = sweep.intervals;
             let title = match label {
                 "floated-unmodified" => "floated mesh without the tooth modification".to_string(),
                 l => format!("{l} mesh"),
@@ -328,9 +357,14 @@ pub fn run(mut args: RunArgs) -> Result<()> {
                     "motion".into(),
                     "values".into(),
                 ],
-                interval_rows(&intervals, scale, digits),
+                (scale, digits),
                 format!("bifurcation-{name}-{label}/bifurcation.png"),
             ));
+            sweeps.push(dynamics::SweepRegimes {
+                param: param.param().name().to_string(),
+                table: label.to_string(),
+                intervals,
+            });
         }
     }
 
@@ -339,13 +373,21 @@ pub fn run(mut args: RunArgs) -> Result<()> {
     if !unfloated {
         stage_tables.push(("standard", standard.clone(), 0.0));
     }
-    let regime_sections = crate::run_regimes::run_regime_stage(&crate::run_regimes::RegimeStage {
-        config: &args.config,
+    let regimes = crate::run_regimes::run_regime_stage(&crate::run_regimes::RegimeStage {
+        config: &config,
         out,
         run: r,
         integration: &args.integration,
         tables: stage_tables,
+        speed_points: &speed_points,
     })?;
+    // What the run found, from the stages' results in memory; the page below shows it.
+    let report = dynamics::RunReport {
+        dynamics: run_summary,
+        sweeps,
+        continuations: regimes.continuations,
+        maps: regimes.maps,
+    };
 
     let rel = |p: &Path| -> String {
         p.strip_prefix(out)
@@ -408,15 +450,15 @@ pub fn run(mut args: RunArgs) -> Result<()> {
             .into(),
         paragraphs: vec![format!(
             "Method: {method}. Standard mesh {} and mesh floated by {float_mm} mm {}.",
-            rel(&standard),
-            rel(&floated)
+            rel(&standard.path),
+            rel(&floated.path)
         )],
         images,
         files,
         ..Section::default()
     });
     let summary: serde_json::Value =
-        serde_json::to_value(&run_summary).context("the dynamics stage's summary")?;
+        serde_json::to_value(&report.dynamics).context("the dynamics stage's summary")?;
     let (images, files) = listing("dynamics");
     sections.push(Section {
         heading: "Dynamics at the configured speed".into(),
@@ -434,7 +476,11 @@ pub fn run(mut args: RunArgs) -> Result<()> {
         files,
         ..Section::default()
     });
-    for (caption, header, rows, png) in sweep_tables {
+    // Each sweep's page beside its regimes in the report (the two lists were filled together).
+    for ((caption, header, (scale, digits), png), sweep) in
+        sweep_tables.into_iter().zip(&report.sweeps)
+    {
+        let rows = interval_rows(&sweep.intervals, scale, digits);
         let dir = png.split('/').next().unwrap_or_default().to_string();
         let (_, files) = listing(&dir);
         sections.push(Section {
@@ -451,7 +497,7 @@ pub fn run(mut args: RunArgs) -> Result<()> {
             ..Section::default()
         });
     }
-    sections.extend(regime_sections);
+    sections.extend(regimes.sections);
     let page = render(
         &format!("facegear run: {}", args.config.display()),
         &sections,
@@ -502,27 +548,38 @@ mod tests {
     }
 
     /// A float below 5 µm was once named `float0.00mm` like the standard mesh and overwrote
-    /// its table. Now the stage hands over the paths it wrote: 3 µm and 0 are two files, each
-    /// holding its own float; an unfloated design is one table used as both. (Analytic method,
-    /// 8 positions: milliseconds; the naming does not depend on the method.)
+    /// its table. Now the stage hands over the tables it wrote with their paths: 3 µm and 0 are
+    /// two files, each holding its own float; an unfloated design is one table used as both.
+    /// The table handed over in memory is the file's table exactly (round-trip decimals), so
+    /// the later stages see what a reader of the folder sees. (Analytic method, 8 positions:
+    /// milliseconds; the naming does not depend on the method.)
     #[test]
     fn a_float_of_3_um_and_the_standard_mesh_are_two_tables() {
-        let config = Path::new(concat!(
+        let config = ConfigFile::read(Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/../examples/seed-helicopter.toml"
-        ));
+        )))
+        .expect("the example");
         let dir = tempfile::tempdir().expect("temp dir");
         let (standard, floated) = stiffness_stage(
-            config,
+            &config,
             0.003,
             Some(8),
             StiffnessMethod::Analytic,
             &dir.path().join("stiffness"),
         )
         .expect("stage");
-        assert_ne!(standard, floated);
-        let s = table::StiffnessTable::from_csv_path(&standard).expect("standard table");
-        let f = table::StiffnessTable::from_csv_path(&floated).expect("floated table");
+        assert_ne!(standard.path, floated.path);
+        let s = table::StiffnessTable::from_csv_path(&standard.path).expect("standard table");
+        let f = table::StiffnessTable::from_csv_path(&floated.path).expect("floated table");
+        assert_eq!(
+            s, standard.table,
+            "the standard table in memory is its file's"
+        );
+        assert_eq!(
+            f, floated.table,
+            "the floated table in memory is its file's"
+        );
         assert_eq!(s.meta.float_offset_m, Some(0.0));
         assert_eq!(f.meta.float_offset_m, Some(0.003 * 1e-3));
         assert_ne!(
@@ -530,7 +587,7 @@ mod tests {
             "two computations, not one copied"
         );
         let (a, b) = stiffness_stage(
-            config,
+            &config,
             0.0,
             Some(8),
             StiffnessMethod::Analytic,
@@ -539,7 +596,7 @@ mod tests {
         .expect("stage");
         assert_eq!(a, b);
         assert_eq!(
-            table::StiffnessTable::from_csv_path(&a)
+            table::StiffnessTable::from_csv_path(&a.path)
                 .expect("table")
                 .meta
                 .float_offset_m,

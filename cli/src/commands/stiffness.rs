@@ -82,7 +82,9 @@ pub const TABLE_FILE: &str = "k_mesh.csv";
 /// What `stiffness` writes into its folder, for the messages.
 const TABLE_NAMES: &str = "k_mesh.csv (or k_mesh_float<F>mm.csv per float) and its plots";
 
-/// A table `stiffness` wrote: the case it holds and where it is.
+/// A table `stiffness` wrote: the case it holds, where it is and the table itself, so that a
+/// caller (`run`) hands it on in memory rather than reading its file back (the file's numbers
+/// are the same: the writer prints round-trip decimals).
 #[derive(Debug, Clone, PartialEq)]
 pub struct WrittenTable {
     /// The pinion float, mm (as given to `--float-mm`, or the config's).
@@ -91,6 +93,8 @@ pub struct WrittenTable {
     pub torque_n_m: f64,
     /// The table's path.
     pub path: PathBuf,
+    /// The table as written.
+    pub table: StiffnessTable,
 }
 
 /// `T.csv` → `T_float0.1mm.csv`.
@@ -252,6 +256,15 @@ pub(crate) fn report_fields(
 /// Unreadable or invalid config, FE or contact failures, unwritable outputs.
 pub fn run(args: StiffnessArgs) -> Result<Vec<WrittenTable>> {
     let cfg = crate::config::ConfigFile::read(&args.config)?;
+    run_with(&cfg, args)
+}
+
+/// As [`run`], on a config already read (`args.config` only names it): `run` hands over the
+/// copies of the config it wrote itself without reading them back.
+///
+/// # Errors
+/// As [`run`].
+pub fn run_with(cfg: &crate::config::ConfigFile, args: StiffnessArgs) -> Result<Vec<WrittenTable>> {
     let cfg_name = cfg.file();
     let design = cfg.design().clone();
     // The potential-energy model has no initial gaps to modify: refuse the section rather than
@@ -424,11 +437,11 @@ pub fn run(args: StiffnessArgs) -> Result<Vec<WrittenTable>> {
                 float_mm: 0.0,
                 torque_n_m: case.torque_n_m,
                 path: args.out.clone(),
+                table: table.clone(),
             }]
         }
         (Design::FaceGear(_), StiffnessMethod::Analytic) => {
             let n = run.cases.len();
-            let mut summary = Vec::with_capacity(n);
             let mut written = Vec::with_capacity(n);
             for (i, case) in run.cases.iter().enumerate() {
                 let f_mm = args
@@ -443,14 +456,15 @@ pub fn run(args: StiffnessArgs) -> Result<Vec<WrittenTable>> {
                     table.mean_k_mesh_n_per_m(),
                     out.display()
                 );
-                summary.push(crate::float_study::summarize(f_mm, table));
                 written.push(WrittenTable {
                     float_mm: f_mm,
                     torque_n_m: case.torque_n_m,
                     path: out,
+                    table: table.clone(),
                 });
             }
-            write_float_study(&args, &summary, "analytic slices")?;
+            let study = fem::job::float_study::float_study(&run).unwrap_or_default();
+            write_float_study(&args, &study, "analytic slices")?;
             written
         }
         (Design::FaceGear(drive), StiffnessMethod::Fe) => {

@@ -34,7 +34,6 @@ pub(super) fn report_face_gear_fe(
         args.float_mm.len()
     };
     let n_torques = run.cases.len() / n_floats.max(1);
-    let mut summary = Vec::with_capacity(n_floats);
     let mut written = Vec::with_capacity(run.cases.len());
     for (i, case) in run.cases.iter().enumerate() {
         // The float as the user gave it (mm), or the config's.
@@ -89,13 +88,11 @@ pub(super) fn report_face_gear_fe(
             peak(&|s| s.gear.tension_pa) * 1e-6,
             case.stress_s
         );
-        if n_floats > 1 {
-            summary.push(crate::float_study::summarize(f_mm, table));
-        }
         written.push(WrittenTable {
             float_mm: f_mm,
             torque_n_m: torque,
             path: out,
+            table: table.clone(),
         });
     }
     write_lte(&run.lte, &args.out, cfg_name)?;
@@ -103,7 +100,8 @@ pub(super) fn report_face_gear_fe(
         "pinion {} dofs, face gear {} dofs; compliance {:.1} s; total {:.1} s",
         stats.pinion.n_free_dofs, stats.gear.n_free_dofs, stats.compliance_s, run.total_s
     );
-    write_float_study(args, &summary, "FE contact")?;
+    let study = fem::job::float_study::float_study(run).unwrap_or_default();
+    write_float_study(args, &study, "FE contact")?;
     Ok(written)
 }
 
@@ -149,7 +147,7 @@ pub(super) fn write_table_at(
 /// Writes `float_summary.csv` and its plots beside the tables when several floats were run.
 pub(super) fn write_float_study(
     args: &StiffnessArgs,
-    summary: &[crate::float_study::FloatRow],
+    summary: &[fem::job::float_study::FloatRow],
     method: &str,
 ) -> Result<()> {
     if summary.len() > 1 {

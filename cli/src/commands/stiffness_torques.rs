@@ -226,6 +226,7 @@ pub fn report_spur_fe(
             float_mm: 0.0,
             torque_n_m: torque,
             path: out,
+            table: case.table.clone(),
         });
     }
     write_lte(&run.lte, &args.out, cfg_name)?;

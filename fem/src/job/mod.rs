@@ -5,5 +5,7 @@
 //! | job | what it is |
 //! |---|---|
 //! | [`stiffness::run_stiffness`] | the stiffness tables of a design over floats × torques, FE or analytic |
+//! | [`float_study::float_study`] | the stiffness job's cases at several floats summarized, one row per case (`float_summary.csv`) |
 
+pub mod float_study;
 pub mod stiffness;
