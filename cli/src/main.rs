@@ -22,6 +22,7 @@ mod regime_map_store;
 mod report_captions;
 mod resources;
 mod run_regimes;
+mod run_stiffness;
 mod sweep_check;
 mod sweep_folder;
 

@@ -5,13 +5,15 @@
 //! in the shard, its x and y are the grid's values at that cell (written with a round-trip
 //! format, so they compare exactly), its label is a known class, and no other row has its cell.
 //! A row that fails is reported and its cell runs again (resume) or the shard is refused
-//! (merge).
+//! (merge). The rows' text, its reading and those checks are [`dynamics::map_store`]'s; this
+//! file places the folder's files, draws the heat maps and merges shards.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use dynamics::{MapCell, Motion};
+use dynamics::map_store::{map_file_text, map_header, map_row_line, read_map_rows, MapGrid};
+use dynamics::MapCell;
 
 use crate::commands::regime_map::{axis_label, ColourBy, MapRecord};
 use crate::plot_regime_map::{
@@ -20,208 +22,50 @@ use crate::plot_regime_map::{
 
 /// The record of a map folder.
 pub const MAP: &str = "map.json";
-/// The rows of a map folder.
-pub const MAP_CSV: &str = "regime_map.csv";
+pub use dynamics::map_store::MAP_CSV;
 /// The files a map folder holds (what `--force` removes).
 const MAP_FILES: [&str; 4] = [MAP, MAP_CSV, "regime_map.png", "regime_map.svg"];
-/// The columns after the cell and its x and y.
-const TAIL: &str = "motion,period,lyapunov_per_s,contact_loss_fraction,dynamic_factor,lambda_rms_m,accuracy_passed,max_abs_multiplier,error,dynamic_root_stress_pinion_pa,dynamic_root_stress_gear_pa,dynamic_contact_pressure_pa";
-/// The fields of a row.
-const FIELDS: usize = 15;
 /// The rows of a map folder that check, by cell, and those that do not (line number, why).
-pub type ReadCells = (BTreeMap<usize, MapCell>, Vec<(usize, String)>);
+pub type ReadCells = dynamics::map_store::MapRows;
 
 /// How many untrusted rows a message lists.
 const SHOWN: usize = 10;
 
-fn opt(v: Option<f64>) -> String {
-    v.map_or(String::new(), |v| format!("{v:?}"))
-}
-
-/// The CSV line of a cell (newline-terminated).
+/// The CSV line of a cell (newline-terminated; [`dynamics::map_store::map_row_line`]).
 pub fn row_line(c: &MapCell) -> String {
-    let period = match c.motion {
-        Motion::Periodic(n) => n.to_string(),
-        _ => String::new(),
-    };
-    let error = c.error.as_deref().unwrap_or("");
-    // The error text is the only free text: quote it as CSV does.
-    let error = if error.contains([',', '"', '\n', '\r']) {
-        format!(
-            "\"{}\"",
-            error.replace('"', "\"\"").replace(['\n', '\r'], " ")
-        )
-    } else {
-        error.to_string()
-    };
-    let d = c.dynamic_stress;
-    format!(
-        "{},{:?},{:?},{},{period},{},{},{},{},{},{},{error},{},{},{}\n",
-        c.index,
-        c.x,
-        c.y,
-        c.motion,
-        opt(c.lyapunov_per_s),
-        opt(c.contact_loss_fraction),
-        opt(c.dynamic_factor),
-        opt(c.lambda_rms_m),
-        c.accuracy_passed.map_or(String::new(), |b| b.to_string()),
-        opt(c.max_abs_multiplier),
-        opt(d.and_then(|d| d.root_stress_pinion_pa)),
-        opt(d.and_then(|d| d.root_stress_gear_pa)),
-        opt(d.and_then(|d| d.contact_pressure_pa)),
-    )
+    map_row_line(c)
 }
 
 fn header(record: &MapRecord) -> String {
     let (x, y) = record.columns();
-    format!("cell,{x},{y},{TAIL}\n")
+    map_header(&x, &y)
 }
 
-/// Reads `regime_map.csv` of a folder: the rows that check, by cell, and the rows that do not
-/// (their line number and why). A last line not ended by a newline (cut by a kill) is left out.
+/// Reads `regime_map.csv` of a folder ([`dynamics::map_store::read_map_rows`]): the rows that
+/// check, by cell, and the rows that do not (their line number and why). A last line not ended
+/// by a newline (cut by a kill) is left out.
 ///
 /// # Errors
 /// The file cannot be read, or its header is not this map's.
 pub fn read_cells(dir: &Path, record: &MapRecord) -> Result<ReadCells> {
     let path = dir.join(MAP_CSV);
-    let mut kept = BTreeMap::new();
-    let mut untrusted = Vec::new();
     if !path.exists() {
-        return Ok((kept, untrusted));
+        return Ok((BTreeMap::new(), Vec::new()));
     }
-    let mut text = crate::io::read_text(&path)?;
-    match text.rfind('\n') {
-        Some(i) if i + 1 < text.len() => {
-            untrusted.push((text.lines().count(), "a line cut by a kill".to_string()));
-            text.truncate(i + 1);
-        }
-        Some(_) => {}
-        None => text.clear(),
-    }
-    let mut lines = text.lines();
-    let expected = header(record);
-    match lines.next() {
-        None => return Ok((kept, untrusted)),
-        Some(h) if h == expected.trim_end() => {}
-        Some(h) => bail!(
-            "{}: header `{h}` is not this map's (`{}`); replace it with --force",
-            path.display(),
-            expected.trim_end()
-        ),
-    }
+    let text = crate::io::read_text(&path)?;
     let (xs, ys) = record.grid()?;
     let cells = record.shard_cells()?;
-    let mut seen: BTreeSet<usize> = BTreeSet::new();
-    let mut twice: BTreeSet<usize> = BTreeSet::new();
-    for (n, line) in lines.enumerate() {
-        let line_no = n + 2;
-        match parse_row(line, &xs, &ys, &cells) {
-            Ok(cell) => {
-                if !seen.insert(cell.index) {
-                    twice.insert(cell.index);
-                    untrusted.push((
-                        line_no,
-                        format!("cell {} is on another row too", cell.index),
-                    ));
-                } else {
-                    kept.insert(cell.index, cell);
-                }
-            }
-            Err(e) => untrusted.push((line_no, e)),
-        }
-    }
-    for c in twice {
-        kept.remove(&c);
-    }
-    Ok((kept, untrusted))
-}
-
-fn parse_row(
-    line: &str,
-    xs: &[f64],
-    ys: &[f64],
-    cells: &BTreeSet<usize>,
-) -> std::result::Result<MapCell, String> {
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .from_reader(line.as_bytes());
-    let rec = reader
-        .records()
-        .next()
-        .ok_or("an empty line")?
-        .map_err(|e| format!("not CSV: {e}"))?;
-    if rec.len() != FIELDS {
-        return Err(format!("{} fields, the header has {FIELDS}", rec.len()));
-    }
-    let num = |i: usize, what: &str| -> std::result::Result<Option<f64>, String> {
-        let s = &rec[i];
-        if s.is_empty() {
-            return Ok(None);
-        }
-        s.parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .map(Some)
-            .ok_or_else(|| format!("{what} `{s}` is not a finite number"))
+    let grid = MapGrid {
+        xs: &xs,
+        ys: &ys,
+        cells: &cells,
     };
-    let index: usize = rec[0]
-        .parse()
-        .map_err(|_| format!("cell `{}` is not an index", &rec[0]))?;
-    if !cells.contains(&index) {
-        return Err(format!("cell {index} is not a cell of this map's shard"));
-    }
-    let (ix, iy) = (index % xs.len(), index / xs.len());
-    let x = num(1, "x")?.ok_or("no x")?;
-    let y = num(2, "y")?.ok_or("no y")?;
-    if x != xs[ix] || y != ys[iy] {
-        return Err(format!(
-            "cell {index} is at ({:?}, {:?}) on the grid, the row says ({x:?}, {y:?})",
-            xs[ix], ys[iy]
-        ));
-    }
-    let motion: Motion = rec[3]
-        .parse()
-        .map_err(|_| format!("label `{}` is not a class", &rec[3]))?;
-    let accuracy_passed = match &rec[9] {
-        "" => None,
-        "true" => Some(true),
-        "false" => Some(false),
-        other => return Err(format!("accuracy_passed `{other}` is not true or false")),
-    };
-    Ok(MapCell {
-        index,
-        x,
-        y,
-        motion,
-        lyapunov_per_s: num(5, "lyapunov_per_s")?,
-        contact_loss_fraction: num(6, "contact_loss_fraction")?,
-        dynamic_factor: num(7, "dynamic_factor")?,
-        lambda_rms_m: num(8, "lambda_rms_m")?,
-        accuracy_passed,
-        max_abs_multiplier: num(10, "max_abs_multiplier")?,
-        error: (!rec[11].is_empty()).then(|| rec[11].to_string()),
-        dynamic_stress: dynamic_stress(
-            num(12, "dynamic_root_stress_pinion_pa")?,
-            num(13, "dynamic_root_stress_gear_pa")?,
-            num(14, "dynamic_contact_pressure_pa")?,
-        ),
-    })
-}
-
-/// The stresses of a row back as the cell had them (none when all three are empty).
-fn dynamic_stress(
-    pinion: Option<f64>,
-    gear: Option<f64>,
-    pressure: Option<f64>,
-) -> Option<dynamics::DynamicStressMax> {
-    (pinion.is_some() || gear.is_some() || pressure.is_some()).then_some(
-        dynamics::DynamicStressMax {
-            root_stress_pinion_pa: pinion,
-            root_stress_gear_pa: gear,
-            contact_pressure_pa: pressure,
-        },
-    )
+    Ok(read_map_rows(
+        &path.display().to_string(),
+        text,
+        &header(record),
+        grid,
+    )?)
 }
 
 /// Writes `regime_map.csv` sorted by cell (atomically) and the heat map of the cells.
@@ -234,10 +78,7 @@ pub fn write_cells(
     cells: &BTreeMap<usize, MapCell>,
     curves: Option<&dynamics::BifurcationCurves>,
 ) -> Result<()> {
-    let mut text = header(record);
-    for c in cells.values() {
-        text.push_str(&row_line(c));
-    }
+    let text = map_file_text(&header(record), cells);
     crate::io::write_atomic(&dir.join(MAP_CSV), text.as_bytes())?;
     if cells.is_empty() {
         return Ok(());

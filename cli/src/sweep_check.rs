@@ -1,90 +1,20 @@
-//! What a sweep folder's rows can be trusted with: the check `bifurcation --resume` and `merge`
-//! run on every kept row before they keep it.
-//!
-//! A value is kept only when
-//! - its `regimes.csv` rows parse (every field, the header's field count, a known motion) and
-//!   are one row for each attractor 0..m, m the `attractors` every row states;
-//! - its parameter is on the sweep's grid (v_i = from + i·(to − from)/(steps − 1)) and in the
-//!   folder's shard;
-//! - `bifurcation.csv` holds exactly `record_periods` Poincaré points for each of its attractors
-//!   (none for a failed one), every one parsed and finite;
-//! - `final_states.csv` holds exactly one parsed state for each attractor (none for a failed one).
-//!
-//! Anything else (a line cut by a kill, a corrupted row, rows written twice, a value of another
-//! shard) makes the value untrusted: `--resume` re-runs it and says why, `merge` refuses the
-//! shard. A line that names no value of the grid (`12x4.5,zz`) cannot be assigned; it is dropped
-//! with its line number, and the point count of the value it belonged to shows which one to
-//! re-run.
+//! The check of a sweep folder's rows on disk ([`dynamics::sweep_store::check`]): the three
+//! files read (a missing one is empty) and handed to the library's verdict.
 
-use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 use anyhow::Result;
-use dynamics::output::RegimeRow;
-use dynamics::NSTATE;
+pub use dynamics::sweep_store::check::Checked;
+use dynamics::sweep_store::check::{check_sweep, SweepTexts};
 
-use crate::commands::bifurcation::{
-    index_of, state_header, SweepData, BIFURCATION, BIFURCATION_HEADER, FINAL_STATES, REGIMES,
-};
+use crate::commands::bifurcation::{BIFURCATION, FINAL_STATES, REGIMES};
 
-/// The verdict on a sweep folder's rows.
-#[derive(Debug, Default)]
-pub struct Checked {
-    /// The rows of the trusted values only.
-    pub kept: SweepData,
-    /// The trusted values: index → final state of attractor 0 (`None` for a failed value).
-    pub done: BTreeMap<usize, Option<[f64; NSTATE]>>,
-    /// Values with a regimes row that cannot be trusted: index → why.
-    pub untrusted: BTreeMap<usize, String>,
-    /// Lines that belong to no value of this folder's grid and shard (file, line, why).
-    pub stray_lines: Vec<String>,
-}
-
-/// The text of a file without a UTF-8 BOM, or empty if the file does not exist.
+/// The text of a file, or empty if the file does not exist.
 fn text_of(path: &Path) -> Result<String> {
     if !path.exists() {
         return Ok(String::new());
     }
-    let text = crate::io::read_text(path)?;
-    Ok(text.strip_prefix('\u{feff}').unwrap_or(&text).to_string())
-}
-
-/// The numbered data lines of a file (1-based line numbers, header excluded); `None` as the
-/// header when the file is empty. A last line without its newline (cut by a kill) is left out.
-fn data_lines(text: &str) -> (Option<&str>, Vec<(usize, &str)>) {
-    let complete = match text.rfind('\n') {
-        Some(i) => &text[..=i],
-        None => "",
-    };
-    let mut lines = complete.lines().map(|l| l.strip_suffix('\r').unwrap_or(l));
-    let header = lines.next();
-    let rows = lines
-        .enumerate()
-        .filter(|(_, l)| !l.is_empty())
-        .map(|(i, l)| (i + 2, l))
-        .collect();
-    (header, rows)
-}
-
-/// Where a row's parameter falls: its index on the grid and in the shard, or why not.
-fn locate(values: &[f64], shard: &BTreeSet<usize>, field: &str) -> Result<usize, String> {
-    let v: f64 = field
-        .trim()
-        .parse()
-        .map_err(|_| format!("parameter `{field}` is not a number"))?;
-    let i =
-        index_of(values, v).ok_or_else(|| format!("parameter {v} is not on the sweep's grid"))?;
-    if !shard.contains(&i) {
-        return Err(format!("parameter {v} belongs to another shard"));
-    }
-    Ok(i)
-}
-
-fn parse_numbers(fields: &[&str]) -> Option<Vec<f64>> {
-    fields
-        .iter()
-        .map(|f| f.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
-        .collect()
+    crate::io::read_text(path)
 }
 
 /// Checks the rows of the sweep folder `dir` against its grid `values`, the indices of its shard
@@ -98,237 +28,14 @@ pub fn check_folder(
     shard_indices: &[usize],
     record_periods: usize,
 ) -> Result<Checked> {
-    let shard: BTreeSet<usize> = shard_indices.iter().copied().collect();
-    let mut out = Checked::default();
-    let mut untrusted: BTreeMap<usize, String> = BTreeMap::new();
-    let mut distrust = |i: usize, why: String| {
-        untrusted.entry(i).or_insert(why);
+    let paths = [REGIMES, BIFURCATION, FINAL_STATES].map(|f| dir.join(f));
+    let names = paths.clone().map(|p| p.display().to_string());
+    let [r, b, f] = paths.map(|p| text_of(&p));
+    let (r, b, f) = (r?, b?, f?);
+    let files = SweepTexts {
+        regimes: (&names[0], &r),
+        bifurcation: (&names[1], &b),
+        final_states: (&names[2], &f),
     };
-
-    // regimes.csv: one row per finished value.
-    let path = dir.join(REGIMES);
-    let text = text_of(&path)?;
-    let mut regimes: BTreeMap<usize, Vec<RegimeRow>> = BTreeMap::new();
-    // Values with a regimes row, parsed or not: the values a run had finished.
-    let mut finished: BTreeSet<usize> = BTreeSet::new();
-    let (header, rows) = data_lines(&text);
-    if let Some(header) = header {
-        let headers = one_record(header).unwrap_or_default();
-        for (line, row) in rows {
-            let Some(rec) = one_record(row) else {
-                out.stray_lines.push(format!(
-                    "{}: line {line} (`{row}`): not a CSV row",
-                    path.display()
-                ));
-                continue;
-            };
-            let i = match locate(values, &shard, rec.get(0).unwrap_or_default()) {
-                Ok(i) => i,
-                Err(why) => {
-                    out.stray_lines
-                        .push(format!("{}: line {line} (`{row}`): {why}", path.display()));
-                    continue;
-                }
-            };
-            finished.insert(i);
-            if rec.len() != headers.len() {
-                distrust(
-                    i,
-                    format!(
-                        "{REGIMES} line {line} has {} fields, the header {}",
-                        rec.len(),
-                        headers.len()
-                    ),
-                );
-                continue;
-            }
-            match rec.deserialize::<RegimeRow>(Some(&headers)) {
-                Ok(r) if r.motion().is_some() => regimes.entry(i).or_default().push(r),
-                Ok(r) => distrust(
-                    i,
-                    format!("{REGIMES} line {line}: unknown motion `{}`", r.motion),
-                ),
-                Err(e) => distrust(i, format!("{REGIMES} line {line} does not parse: {e}")),
-            }
-        }
-    }
-
-    // bifurcation.csv: `param,attractor,lambda_m` per Poincaré point.
-    let mut points: BTreeMap<(usize, usize), Vec<f64>> = BTreeMap::new();
-    let path = dir.join(BIFURCATION);
-    let text = text_of(&path)?;
-    let (header, rows) = data_lines(&text);
-    let header_ok = header.is_none_or(|h| h == BIFURCATION_HEADER);
-    if !header_ok {
-        out.stray_lines.push(format!(
-            "{}: the header is not `{BIFURCATION_HEADER}`; none of its rows is kept",
-            path.display()
-        ));
-    }
-    for (line, row) in rows.into_iter().filter(|_| header_ok) {
-        let fields: Vec<&str> = row.split(',').collect();
-        let i = match locate(values, &shard, fields[0]) {
-            Ok(i) => i,
-            Err(why) => {
-                out.stray_lines
-                    .push(format!("{}: line {line} (`{row}`): {why}", path.display()));
-                continue;
-            }
-        };
-        match parse_numbers(&fields).filter(|v| v.len() == 3 && is_index(v[1])) {
-            Some(v) => points.entry((i, v[1] as usize)).or_default().push(v[2]),
-            None => distrust(
-                i,
-                format!("{BIFURCATION} line {line} (`{row}`) does not parse"),
-            ),
-        }
-    }
-
-    // final_states.csv: one state per successful value.
-    let mut finals: BTreeMap<(usize, usize), Vec<[f64; NSTATE]>> = BTreeMap::new();
-    let path = dir.join(FINAL_STATES);
-    let text = text_of(&path)?;
-    let (header, rows) = data_lines(&text);
-    let expected_header = state_header();
-    let header_ok = header.is_none_or(|h| h == expected_header);
-    if !header_ok {
-        out.stray_lines.push(format!(
-            "{}: the header is not `{expected_header}`; none of its rows is kept",
-            path.display()
-        ));
-    }
-    for (line, row) in rows.into_iter().filter(|_| header_ok) {
-        let fields: Vec<&str> = row.split(',').collect();
-        let i = match locate(values, &shard, fields[0]) {
-            Ok(i) => i,
-            Err(why) => {
-                out.stray_lines
-                    .push(format!("{}: line {line} (`{row}`): {why}", path.display()));
-                continue;
-            }
-        };
-        match parse_numbers(&fields).filter(|v| v.len() == NSTATE + 2 && is_index(v[1])) {
-            Some(v) => {
-                let mut s = [0.0; NSTATE];
-                s.copy_from_slice(&v[2..]);
-                finals.entry((i, v[1] as usize)).or_default().push(s);
-            }
-            None => distrust(i, format!("{FINAL_STATES} line {line} does not parse")),
-        }
-    }
-
-    // The verdict per value with regimes rows: attractors 0..m, each with its points and state.
-    for (&i, rows) in &mut regimes {
-        rows.sort_by_key(|r| r.attractor);
-        let m = rows[0].attractors;
-        let numbered = rows.len() == m
-            && rows
-                .iter()
-                .enumerate()
-                .all(|(a, r)| r.attractor == a && r.attractors == m);
-        if !numbered {
-            distrust(
-                i,
-                format!(
-                    "{} regimes rows, {m} expected (one per attractor; attractors {})",
-                    rows.len(),
-                    rows.iter()
-                        .map(|r| r.attractor.to_string())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            );
-            continue;
-        }
-        for r in rows.iter() {
-            let a = r.attractor;
-            let failed = !r.error.is_empty();
-            let (want_points, want_finals) = if failed { (0, 0) } else { (record_periods, 1) };
-            let have_points = points.get(&(i, a)).map_or(0, Vec::len);
-            let have_finals = finals.get(&(i, a)).map_or(0, Vec::len);
-            if have_points != want_points {
-                distrust(
-                    i,
-                    format!(
-                        "{BIFURCATION} holds {have_points} Poincaré points{}, {want_points} expected",
-                        of_attractor(a, m)
-                    ),
-                );
-            } else if have_finals != want_finals {
-                distrust(
-                    i,
-                    format!(
-                        "{FINAL_STATES} holds {have_finals} states{}, {want_finals} expected",
-                        of_attractor(a, m)
-                    ),
-                );
-            }
-        }
-        // Points or states of an attractor the value has no row for.
-        let extra = points
-            .range((i, m)..(i + 1, 0))
-            .map(|(k, _)| k.1)
-            .chain(finals.range((i, m)..(i + 1, 0)).map(|(k, _)| k.1))
-            .next();
-        if let Some(a) = extra {
-            distrust(
-                i,
-                format!("rows of attractor {a}, which has no {REGIMES} row"),
-            );
-        }
-    }
-    for (i, rows) in regimes {
-        if untrusted.contains_key(&i) {
-            continue;
-        }
-        let state0 = finals.get(&(i, 0)).and_then(|f| f.first().copied());
-        for row in rows {
-            let a = row.attractor;
-            if let Some(s) = finals.get(&(i, a)).and_then(|f| f.first().copied()) {
-                out.kept.final_states.push((row.param, a, s));
-            }
-            out.kept.bifurcation.extend(
-                points
-                    .get(&(i, a))
-                    .into_iter()
-                    .flatten()
-                    .map(|&l| (row.param, a, l)),
-            );
-            out.kept.regimes.push(row);
-        }
-        out.done.insert(i, state0);
-    }
-    // Only values that have a regimes row were ever finished; the others are simply not done.
-    out.untrusted = untrusted
-        .into_iter()
-        .filter(|(i, _)| finished.contains(i) && !out.done.contains_key(i))
-        .collect();
-    Ok(out)
-}
-
-/// " of attractor a" when the value has more than one attractor.
-fn of_attractor(a: usize, m: usize) -> String {
-    if m > 1 {
-        format!(" of attractor {a}")
-    } else {
-        String::new()
-    }
-}
-
-/// Whether a parsed number is an attractor number (a small non-negative integer).
-fn is_index(v: f64) -> bool {
-    v >= 0.0 && v.fract() == 0.0 && v < 1e6
-}
-
-/// One CSV line parsed as a record (quoted fields unquoted), or `None` if it is not one.
-fn one_record(line: &str) -> Option<csv::StringRecord> {
-    let mut r = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .flexible(true)
-        .from_reader(line.as_bytes());
-    let mut rec = csv::StringRecord::new();
-    match r.read_record(&mut rec) {
-        Ok(true) => Some(rec),
-        _ => None,
-    }
+    Ok(check_sweep(files, values, shard_indices, record_periods))
 }

@@ -175,6 +175,17 @@ pub enum DynamicsError {
         reason: String,
     },
 
+    /// A regime-map file's header is another map's (other axes): its rows cannot be trusted.
+    #[error("{file}: header `{found}` is not this map's (`{expected}`); replace it with --force")]
+    MapHeader {
+        /// The file.
+        file: String,
+        /// Its header.
+        found: String,
+        /// This map's header.
+        expected: String,
+    },
+
     /// A sweep shard specification is invalid.
     #[error("invalid shard `{spec}`: {reason}")]
     Shard {

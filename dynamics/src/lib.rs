@@ -20,6 +20,7 @@
 //! | [`step_choice`] | the RK4 steps per period that stability needs |
 //! | [`tangent_renormalization`] | how often the Lyapunov tangent is renormalised within a long (low-speed) period |
 //! | [`run_sweep`], [`SweepSpec`], [`Shard`] | parallel / continuation sweeps, shards, resume |
+//! | [`sweep_store`], [`map_store`] | the rows of a sweep folder and of a regime-map folder as written and read back, checked |
 //! | [`run_sweep_cancellable`], [`Cancel`] | a sweep that another thread can stop between values |
 //! | [`attractors`], [`StartKind`] | K starts per value (zero, up, down, random), distinct attractors, basin shares |
 //! | [`check_periodic_label`], [`FloquetCheck`] | a P-n label backed by its shot orbit and Floquet multipliers |
@@ -100,6 +101,7 @@ pub mod floquet_check;
 pub mod gear_radius;
 pub mod integrate;
 pub mod lyapunov;
+pub mod map_store;
 pub mod model;
 pub mod model_param;
 pub mod orbit_statistics;

@@ -137,6 +137,50 @@ fn face_gear_chain_standard_and_floated() {
         Err(e) => panic!("{e}"),
     };
     assert_relative_eq!(rg, lc1, max_relative = 1e-12);
+
+    // The float study of the stiffness job at the two floats (fem::job::float_study, what
+    // `facegear stiffness --float-mm 0,0.1` writes): the job's analytic tables are this test's
+    // (the same options), so its rows are the column means above; the positions are uniform,
+    // so the phase-weighted means are the plain means (1e-12: rounding of the sums).
+    let job = match run_stiffness(
+        &StiffnessRequest {
+            design: Design::FaceGear(drive.clone()),
+            mesh: MeshSettings::default(),
+            positions,
+            floats_m: vec![0.0, float_m],
+            torques_n_m: vec![torque],
+            method: StiffnessMethod::Analytic,
+            meta: table::TableMeta::default(),
+            keep_bodies: false,
+        },
+        &NoProgress,
+    ) {
+        Ok(r) => r,
+        Err(e) => panic!("{e}"),
+    };
+    let Some(study) = float_study(&job) else {
+        panic!("two floats and no float study")
+    };
+    assert_eq!(study.len(), 2, "one row per float");
+    let mut study_centres = Vec::new();
+    for (row, m, f) in [(&study[0], &standard, 0.0), (&study[1], &floated, float_m)] {
+        assert_eq!(row.float_offset_m, f);
+        assert_relative_eq!(row.mean_n_per_m, m.mean_n_per_m, max_relative = 1e-12);
+        let Some((centre, lo, hi)) = row.load_centre_radius_m else {
+            panic!("the analytic table has its load centres")
+        };
+        assert_relative_eq!(centre, mean(&m.load_centre_radius_m), max_relative = 1e-12);
+        assert!(lo <= centre && centre <= hi, "{lo} ≤ {centre} ≤ {hi}");
+        study_centres.push(centre);
+    }
+    eprintln!(
+        "float study: mean k_m {:.4e} → {:.4e} N/m, mean load centre {:.5} → {:.5} m",
+        study[0].mean_n_per_m, study[1].mean_n_per_m, study_centres[0], study_centres[1]
+    );
+    assert!(
+        study_centres[1] > study_centres[0],
+        "the study shows the float moving the load outward"
+    );
     let params = match DynamicsParams::new(
         &MeshGeometry {
             pinion_teeth: drive.pinion.teeth,
@@ -218,5 +262,80 @@ fn face_gear_chain_standard_and_floated() {
         }
         other => panic!("no definite class at the configured speed: {other}"),
     }
+
+    // The speed × float map of `facegear run` at the configured speed, one cell per table
+    // (dynamics::run_map: each cell run from rest and its label checked), counted by the run
+    // report's dynamics::class_counts: the floated cell is the run above by the map's own
+    // path, so it has the run's class, and each of the two cells is counted once.
+    let meta0 = table::TableMeta {
+        float_offset_m: Some(0.0),
+        ..table::TableMeta::default()
+    };
+    let standard_table = match standard.to_table(meta0) {
+        Ok(t) => t,
+        Err(e) => panic!("{e}"),
+    };
+    let rg0 = match gear_radius(
+        &standard_table,
+        "standard table",
+        &sections.dynamics,
+        "seed",
+    ) {
+        Ok((r, _)) => r,
+        Err(e) => panic!("{e}"),
+    };
+    let tables = [
+        MapTable {
+            y: 0.0,
+            table: &standard_table,
+            source: "standard table",
+            gear_mean_contact_radius_m: rg0,
+        },
+        MapTable {
+            y: float_m,
+            table: &back,
+            source: "floated table",
+            gear_mean_contact_radius_m: rg,
+        },
+    ];
+    let spec = MapSpec {
+        x_param: ModelParam::SpeedRpm,
+        x: MapAxis {
+            from: params.pinion_speed_rpm,
+            to: params.pinion_speed_rpm,
+            steps: 1,
+        },
+        y: MapY::Tables(&tables),
+        shard: None,
+    };
+    let cells = Mutex::new(BTreeMap::new());
+    let map_settings = IntegratorSettings {
+        record_timeseries: false,
+        ..settings
+    };
+    if let Err(e) = run_map(
+        &params,
+        &spec,
+        &map_settings,
+        &RegimeSettings::default(),
+        &BTreeSet::new(),
+        |cell: MapCell| {
+            if let Ok(mut c) = cells.lock() {
+                c.insert(cell.index, cell);
+            }
+        },
+    ) {
+        panic!("{e}");
+    }
+    let cells = match cells.into_inner() {
+        Ok(c) => c,
+        Err(e) => panic!("{e}"),
+    };
+    let counts = class_counts(&cells);
+    eprintln!("speed × float map at the configured speed: {counts:?}");
+    assert_eq!(counts.iter().map(|c| c.cells).sum::<usize>(), 2);
+    // Cell c = i_y·n_x + i_x: the floated table is the second y value.
+    assert_eq!(cells.get(&1).map(|c| c.motion), Some(class.motion));
+    assert!(counts.iter().any(|c| c.class == class.motion.to_string()));
     eprintln!("test 2 wall time {:.1} s", started.elapsed().as_secs_f64());
 }

@@ -16,14 +16,18 @@
 //! (`--test-threads=1`; test 1 1.8 s, test 2 6.5 s, test 3 4.2 s), far inside the two
 //! minutes.
 
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 use std::time::Instant;
 
 use approx::assert_relative_eq;
 use dynamics::{
-    gear_radius, run_regime, DynamicsParams, DynamicsSections, IntegratorSettings, MeshGeometry,
-    Model, Motion, RegimeSettings, RunLabel, RunOutput, StiffnessTable, NSTATE,
+    class_counts, gear_radius, run_map, run_regime, DynamicsParams, DynamicsSections,
+    IntegratorSettings, MapAxis, MapCell, MapSpec, MapTable, MapY, MeshGeometry, Model, ModelParam,
+    Motion, RegimeSettings, RunLabel, RunOutput, StiffnessTable, NSTATE,
 };
+use fem::job::float_study::float_study;
 use fem::job::stiffness::{run_stiffness, StiffnessMethod, StiffnessRequest};
 use fem::mesh::settings::MeshSettings;
 use fem::progress::NoProgress;

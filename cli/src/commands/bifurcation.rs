@@ -77,8 +77,7 @@ pub struct BifurcationArgs {
 }
 
 pub use dynamics::sweep_store::{
-    index_of, state_header, SweepData, SweepRecord, BIFURCATION, BIFURCATION_HEADER, FINAL_STATES,
-    REGIMES, REGIME_INTERVALS, SWEEP,
+    SweepData, SweepRecord, BIFURCATION, FINAL_STATES, REGIMES, REGIME_INTERVALS, SWEEP,
 };
 
 /// The text of a sweep file, if it exists.

@@ -9,6 +9,7 @@
 //! `final_states.csv` (`param,attractor,` the 12 states). Numbers are written with Rust's
 //! round-trip format (`{:?}`), so a value read back is the value written, to the bit.
 
+pub mod check;
 pub mod record;
 pub mod rows;
 
