@@ -73,7 +73,7 @@ mod tests {
     /// The unmodified copy of the relieved example is the nominal design, every other key kept.
     #[test]
     fn the_unmodified_copy_drops_the_modification_only() {
-        let text = include_str!("../../../examples/seed-helicopter-relieved.toml");
+        let text = include_str!("../../examples/seed-helicopter-relieved.toml");
         let copy = without_modification(text, "relieved.toml").expect("TOML");
         assert!(!copy.contains("[modification") && !copy.contains("tip_relief_m"));
         let back = ConfigFile::from_text(&copy, Path::new("copy.toml")).expect("valid");
