@@ -29,7 +29,7 @@ pub struct SweepRegimes {
     pub param: String,
     /// The table it ran on, as the run names it (`floated`, `standard`, …).
     pub table: String,
-    /// The intervals, in parameter order ([`crate::regime_intervals`]).
+    /// The intervals, in parameter order ([`crate::regime_intervals()`]).
     pub intervals: Vec<RegimeInterval>,
 }
 
