@@ -20,6 +20,7 @@
 //! | [`step_choice`] | the RK4 steps per period that stability needs |
 //! | [`tangent_renormalization`] | how often the Lyapunov tangent is renormalised within a long (low-speed) period |
 //! | [`run_sweep`], [`SweepSpec`], [`Shard`] | parallel / continuation sweeps, shards, resume |
+//! | [`sweep_store`], [`map_store`] | the rows of a sweep folder and of a regime-map folder as written and read back, checked |
 //! | [`run_sweep_cancellable`], [`Cancel`] | a sweep that another thread can stop between values |
 //! | [`attractors`], [`StartKind`] | K starts per value (zero, up, down, random), distinct attractors, basin shares |
 //! | [`check_periodic_label`], [`FloquetCheck`] | a P-n label backed by its shot orbit and Floquet multipliers |
@@ -27,6 +28,7 @@
 //! | [`continue_branches`], [`Branch`], [`BifurcationPoint`] | pseudo-arclength continuation of a periodic orbit, folds, period doublings, Neimark–Sacker points, grazings located; branch switching onto the 2n-orbit at a period doubling |
 //! | [`PoincareMap`], [`RelativeCoordinates`] | the stroboscopic map and its monodromy (variational equation + saltation) |
 //! | [`samples`] | reference problems with exact answers (Lorenz, linear oscillators, Hénon) |
+//! | [`RunReport`], [`class_counts`], [`ContinuationSummary`] | what `facegear run` reports of its dynamics stages, from their results in memory |
 //!
 //! ## The model
 //!
@@ -99,6 +101,7 @@ pub mod floquet_check;
 pub mod gear_radius;
 pub mod integrate;
 pub mod lyapunov;
+pub mod map_store;
 pub mod model;
 pub mod model_param;
 pub mod orbit_statistics;
@@ -109,6 +112,7 @@ pub mod regime;
 pub mod regime_intervals;
 pub mod regime_map;
 pub mod relative_coordinates;
+pub mod run_report;
 pub mod samples;
 pub mod shooting;
 pub mod simulation;
@@ -147,6 +151,10 @@ pub use regime::{run_regime, AccuracyCheck, Regime, RegimeRun, RegimeSettings};
 pub use regime_intervals::{intervals_csv, regime_intervals, value_regimes, RegimeInterval};
 pub use regime_map::{run_map, run_map_cancellable, MapAxis, MapCell, MapSpec, MapTable, MapY};
 pub use relative_coordinates::{RelativeCoordinates, NREL};
+pub use run_report::{
+    class_counts, ClassCount, ContinuationOutcome, ContinuationSummary, LocatedPoint, MapClasses,
+    RunReport, SweepRegimes, TableContinuation,
+};
 pub use shooting::{find_periodic_orbit, shoot, PeriodicOrbit, ShootingSettings};
 pub use simulation::{simulate, IntegratorSettings, RunLabel, RunOutput, RunStatistics};
 pub use spectrum::{amplitude_spectrum, Spectrum};
