@@ -36,6 +36,9 @@ pub fn stiffness_stage(
             config: config.path.clone(),
             float_mm: floats.clone(),
             torque_n_m: Vec::new(),
+            // One torque: no loaded TE over load, so no peak-to-peak refinement.
+            pp_tolerance_m: fem::lte_extrema::ExtremaSettings::default().tolerance_m,
+            pp_max_levels: fem::lte_extrema::ExtremaSettings::default().max_levels,
             positions,
             method,
             vtk: None,

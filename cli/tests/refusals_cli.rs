@@ -196,6 +196,32 @@ fn case9_stiffness_positions_zero_names_the_flag_before_the_compliance() {
 }
 
 #[test]
+fn stiffness_peak_to_peak_refinement_settings_are_checked_before_the_compliance() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("k");
+    for (flag, value, valid) in [
+        ("--pp-tolerance-m", "-1e-9", "finite and > 0"),
+        ("--pp-max-levels", "17", "0 to 16"),
+    ] {
+        let (e, secs) = refused(&[
+            "stiffness",
+            "--config",
+            &spur(),
+            "--torque-n-m",
+            "50,100",
+            flag,
+            value,
+            "--out",
+            &s(&out),
+        ]);
+        has_all(&e, &["--pp-tolerance-m / --pp-max-levels", valid]);
+        assert!(!e.contains("FE compliance"), "{e}");
+        assert!(secs < 5.0, "refused after {secs:.1} s");
+        assert!(!out.exists());
+    }
+}
+
+#[test]
 fn case5_floats_off_the_face_are_refused_up_front_in_design_terms() {
     let tmp = tempfile::tempdir().expect("temp dir");
     // The float study that used to fail after 15 s of FE with partial tables.

@@ -75,6 +75,7 @@ fn the_summary_reports_the_refined_peak_to_peak_within_its_bound_of_a_dense_cycl
         method: StiffnessMethod::Fe,
         meta: table::TableMeta::new(table::TableMethod::Fe),
         keep_bodies: true,
+        lte_peak_to_peak: fem::lte_extrema::ExtremaSettings::default(),
     };
     let run = run_stiffness(&request, &NoProgress).unwrap();
     let Some(FeBodies::Spur(bodies)) = &run.bodies else {

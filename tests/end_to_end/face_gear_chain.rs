@@ -152,6 +152,7 @@ fn face_gear_chain_standard_and_floated() {
             method: StiffnessMethod::Analytic,
             meta: table::TableMeta::default(),
             keep_bodies: false,
+            lte_peak_to_peak: fem::lte_extrema::ExtremaSettings::default(),
         },
         &NoProgress,
     ) {

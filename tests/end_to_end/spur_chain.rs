@@ -54,6 +54,7 @@ fn spur_fe_chain_on_a_coarse_mesh() {
             ..table::TableMeta::new(table::TableMethod::Fe)
         },
         keep_bodies: false,
+        lte_peak_to_peak: fem::lte_extrema::ExtremaSettings::default(),
     };
     let run = match run_stiffness(&request, &NoProgress) {
         Ok(r) => r,

@@ -198,6 +198,9 @@ pub fn run(mut args: RunArgs) -> Result<()> {
                 config: copy.clone(),
                 float_mm: vec![float_mm],
                 torque_n_m: Vec::new(),
+                // One torque: no loaded TE over load, so no peak-to-peak refinement.
+                pp_tolerance_m: fem::lte_extrema::ExtremaSettings::default().tolerance_m,
+                pp_max_levels: fem::lte_extrema::ExtremaSettings::default().max_levels,
                 positions: args.positions,
                 method: args.method,
                 vtk: None,

@@ -54,6 +54,15 @@ pub struct StiffnessArgs {
     /// loaded TE over load beside them (default: `[operating] pinion_torque_n_m`, one table).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = crate::list_flag::number)]
     pub torque_n_m: Vec<f64>,
+    /// With several torques, `lte_summary.csv`'s peak-to-peak loaded TE has its extremes refined
+    /// between the positions until the bound on its error is at most this (m; `fem::lte_extrema`,
+    /// as `relief-map`).
+    #[arg(long, default_value_t = 20e-9, allow_negative_numbers = true)]
+    pub pp_tolerance_m: f64,
+    /// The most halvings of the position step in that refinement (0: the sampled peak-to-peak
+    /// over the positions alone, no extra contact solves).
+    #[arg(long, default_value_t = 10)]
+    pub pp_max_levels: usize,
     /// Positions over one mesh cycle (default: the config's `[fem] positions`, 20 when absent).
     #[arg(allow_negative_numbers = true, long)]
     pub positions: Option<usize>,
@@ -375,7 +384,15 @@ pub fn run_with(cfg: &crate::config::ConfigFile, args: StiffnessArgs) -> Result<
         method,
         meta,
         keep_bodies: args.vtk.is_some(),
+        lte_peak_to_peak: fem::lte_extrema::ExtremaSettings {
+            tolerance_m: args.pp_tolerance_m,
+            max_levels: args.pp_max_levels,
+        },
     };
+    request
+        .lte_peak_to_peak
+        .check()
+        .context("--pp-tolerance-m / --pp-max-levels")?;
     if method == JobMethod::Fe {
         eprintln!(
             "FE compliance of {} (computed once for every float and torque)…",

@@ -223,6 +223,7 @@ fn compute(args: &ValidateArgs, design: &Design, extras: &ConfigExtras) -> Resul
                     ..validate_meta(&args.config, design)
                 },
                 keep_bodies: false,
+                lte_peak_to_peak: fem::lte_extrema::ExtremaSettings::default(),
             };
             let run = run_stiffness(&request, &crate::progress::StageBars::new())
                 .with_context(|| format!("FE stiffness of {}", args.config.display()))?;

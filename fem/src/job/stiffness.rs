@@ -72,6 +72,10 @@ pub struct StiffnessRequest {
     pub meta: TableMeta,
     /// Keep the factorized FE bodies in the run (for the VTK fields of a solved position).
     pub keep_bodies: bool,
+    /// The refinement of each torque's peak-to-peak loaded TE between the positions, when
+    /// several torques are run ([`crate::job::lte_summary`]; `max_levels` 0: the sampled
+    /// peak-to-peak alone, no extra solves).
+    pub lte_peak_to_peak: ExtremaSettings,
 }
 
 /// One (float, torque) case of the job.
@@ -116,7 +120,7 @@ pub struct StiffnessRun {
     /// The loaded TE over load, one row per torque, when more than one torque was run, each
     /// with its peak-to-peak refined between the positions ([`crate::job::lte_summary`]).
     pub lte: Vec<LteSummaryRow>,
-    /// The refinement's settings of `lte` (the defaults of [`ExtremaSettings`]).
+    /// The refinement's settings of `lte` (the request's).
     pub lte_peak_to_peak: ExtremaSettings,
     /// ISO 6336-1 Method B of a spur pair.
     pub iso: Option<Iso6336Stiffness>,
@@ -183,8 +187,9 @@ pub fn modification_metadata(design: &Design) -> Vec<(String, String)> {
 /// Runs the stiffness job, telling `observer` the progress of each stage.
 ///
 /// # Errors
-/// [`FemError::InvalidSetting`] for no torque, several torques with the analytic method, or
-/// floats for a spur pair; the FE, contact, stress and analytic errors of each case.
+/// [`FemError::InvalidSetting`] for no torque, several torques with the analytic method, a
+/// peak-to-peak refinement setting out of range, or floats for a spur pair; the FE, contact,
+/// stress and analytic errors of each case.
 pub fn run_stiffness(
     request: &StiffnessRequest,
     observer: &dyn Observer,
@@ -205,6 +210,9 @@ pub fn run_stiffness(
             valid: "one torque with the analytic method (it has no compliance to reuse)",
         });
     }
+    // Checked before any work whether or not several torques use it, so a bad value is an
+    // error, not an ignored input.
+    request.lte_peak_to_peak.check()?;
     let mut meta = request.meta.clone();
     meta.method = match request.method {
         StiffnessMethod::Fe => TableMethod::Fe,
@@ -322,7 +330,7 @@ fn run_fe(
                     torque,
                     request.positions,
                     &positions,
-                    &ExtremaSettings::default(),
+                    &request.lte_peak_to_peak,
                 )?);
             }
             cases.push(StiffnessCase {
@@ -342,7 +350,7 @@ fn run_fe(
         stats: Some(stats),
         bodies: request.keep_bodies.then_some(bodies),
         lte,
-        lte_peak_to_peak: ExtremaSettings::default(),
+        lte_peak_to_peak: request.lte_peak_to_peak,
         iso,
         total_s: 0.0,
     })
