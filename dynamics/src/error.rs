@@ -147,6 +147,25 @@ pub enum DynamicsError {
         param_value: f64,
     },
 
+    /// The two-parameter continuation of a codimension-1 point did not converge.
+    #[error("{condition} curve of the period-{period} orbit at {x_param} = {x}, {y_param} = {y}: {what}")]
+    CurveNotConverged {
+        /// The defining condition.
+        condition: &'static str,
+        /// The orbit's period, mesh cycles.
+        period: usize,
+        /// The x parameter.
+        x_param: &'static str,
+        /// x where it failed.
+        x: f64,
+        /// The y parameter.
+        y_param: &'static str,
+        /// y where it failed.
+        y: f64,
+        /// What failed.
+        what: String,
+    },
+
     /// RK4 was asked for fewer steps per mesh period than its stability needs.
     #[error("rk4: {steps} steps per mesh period at {param} = {param_value} is beyond RK4's stability limit: the highest natural frequency ω_max = {omega_max_rad_per_s:.1} rad/s needs h ≤ {step_limit_s:.3e} s, i.e. at least {needed} steps per period (pass --steps-per-period {needed} or more, or leave it out to choose automatically)")]
     StepsTooFew {

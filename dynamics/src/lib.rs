@@ -91,6 +91,8 @@ pub mod cancel;
 pub mod classify;
 pub mod continuation;
 pub mod continuation_events;
+pub mod curve_conditions;
+pub mod curve_continuation;
 pub mod cycle_stresses;
 pub mod dynamic_stress;
 pub mod error;
@@ -130,6 +132,11 @@ pub use continuation::{
     continue_branches, Branch, BranchPoint, ContinuationSettings, ContinuationSpec,
 };
 pub use continuation_events::{BifurcationKind, BifurcationPoint};
+pub use curve_conditions::{CurveCondition, GrazingExtreme};
+pub use curve_continuation::{
+    continue_curve, curve_points_at_y, ContinuedCurve, ContinuedPoint, CurveEnd, CurvePlane,
+    CurveSeed, CurveSettings,
+};
 pub use cycle_stresses::{CycleStresses, DynamicStressMax};
 pub use error::{DynamicsError, Result};
 pub use floquet::Multiplier;

@@ -1,0 +1,187 @@
+//! The defining conditions of the codimension-1 curves that [`crate::curve_continuation`]
+//! continues in two parameters: one scalar ψ that vanishes on the curve, beside the orbit's
+//! equations Pⁿ(u; x, y) − u = 0.
+//!
+//! ```text
+//! fold             ψ = g(A₊),  A₊ = D(Φ − I)D⁻¹   (a multiplier at +1)
+//! period doubling  ψ = g(A₋),  A₋ = D(Φ + I)D⁻¹   (a multiplier at −1)
+//! grazing          ψ = (λ_ext − s·b) / b,   λ_ext = λ_min or λ_max of the orbit, s = ±1
+//!
+//! g(A): the minimally augmented test function,  ⎡ A   β ⎤ ⎡ v ⎤   ⎡ 0 ⎤
+//!                                               ⎣ γᵀ  0 ⎦ ⎣ g ⎦ = ⎣ 1 ⎦
+//! ```
+//!
+//! β and γ are the left and right singular vectors of A's smallest singular value at the
+//! last accepted point of the curve (renewed at every point, fixed within one corrector).
+//! The bordered matrix is nonsingular when A has a simple zero singular value and β, γ are
+//! not orthogonal to its null vectors, and then g = 0 exactly where A is singular: unlike
+//! det(Φ ± I) = ∏(μᵢ ± 1), g is O(1)-scaled whatever the other nine multipliers are, and its
+//! gradient does not vanish at a simple fold or period doubling. D is the weighting of
+//! [`RelativeCoordinates::weight`](crate::RelativeCoordinates::weight) (velocities / ω_m),
+//! which makes A's entries comparable. λ_min and λ_max are parabola-refined extremes of a
+//! uniform sampling of the orbit ([`crate::continuation::refined_extrema`]).
+//!
+//! Reference: W. Govaerts, *Numerical Methods for Bifurcations of Dynamical Equilibria*,
+//! SIAM 2000, §3.4 (minimally augmented systems); Yu. A. Kuznetsov, *Elements of Applied
+//! Bifurcation Theory*, 3rd ed., Springer 2004, §10.2.
+
+use nalgebra::{SMatrix, SVector};
+use serde::Serialize;
+
+use crate::continuation_events::BifurcationKind;
+use crate::relative_coordinates::{RelMatrix, NREL};
+
+/// Which extreme of λ touches the backlash surface at a grazing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GrazingExtreme {
+    /// λ_min = +b: the onset of contact loss.
+    MinAtPlusB,
+    /// λ_max = +b: the orbit leaves the drive-side contact entirely.
+    MaxAtPlusB,
+    /// λ_min = −b: the onset of back-side impact.
+    MinAtMinusB,
+    /// λ_max = −b.
+    MaxAtMinusB,
+}
+
+/// The defining condition of a codimension-1 curve (module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CurveCondition {
+    /// A multiplier at +1: ψ = g(D(Φ − I)D⁻¹).
+    Fold,
+    /// A multiplier at −1: ψ = g(D(Φ + I)D⁻¹).
+    PeriodDoubling,
+    /// An extreme of λ at ±b: ψ = (λ_ext ∓ b)/b.
+    Grazing(GrazingExtreme),
+}
+
+impl CurveCondition {
+    /// The condition of a point located by a one-parameter continuation, from its type and
+    /// the test that vanished ([`crate::BifurcationPoint::detail`]); `None` for a
+    /// Neimark–Sacker point (not continued in two parameters).
+    pub fn of_located(kind: BifurcationKind, detail: &str) -> Option<Self> {
+        match (kind, detail) {
+            (BifurcationKind::Fold, _) => Some(CurveCondition::Fold),
+            (BifurcationKind::PeriodDoubling, _) => Some(CurveCondition::PeriodDoubling),
+            (BifurcationKind::Grazing, "lambda_min = +b") => {
+                Some(CurveCondition::Grazing(GrazingExtreme::MinAtPlusB))
+            }
+            (BifurcationKind::Grazing, "lambda_max = +b") => {
+                Some(CurveCondition::Grazing(GrazingExtreme::MaxAtPlusB))
+            }
+            (BifurcationKind::Grazing, "lambda_min = -b") => {
+                Some(CurveCondition::Grazing(GrazingExtreme::MinAtMinusB))
+            }
+            (BifurcationKind::Grazing, "lambda_max = -b") => {
+                Some(CurveCondition::Grazing(GrazingExtreme::MaxAtMinusB))
+            }
+            _ => None,
+        }
+    }
+
+    /// The bifurcation type of the curve.
+    pub fn kind(self) -> BifurcationKind {
+        match self {
+            CurveCondition::Fold => BifurcationKind::Fold,
+            CurveCondition::PeriodDoubling => BifurcationKind::PeriodDoubling,
+            CurveCondition::Grazing(_) => BifurcationKind::Grazing,
+        }
+    }
+
+    /// The defining condition as written to files.
+    pub fn detail(self) -> &'static str {
+        match self {
+            CurveCondition::Fold => "mu = +1 (bordered g)",
+            CurveCondition::PeriodDoubling => "mu = -1 (bordered g)",
+            CurveCondition::Grazing(GrazingExtreme::MinAtPlusB) => "lambda_min = +b",
+            CurveCondition::Grazing(GrazingExtreme::MaxAtPlusB) => "lambda_max = +b",
+            CurveCondition::Grazing(GrazingExtreme::MinAtMinusB) => "lambda_min = -b",
+            CurveCondition::Grazing(GrazingExtreme::MaxAtMinusB) => "lambda_max = -b",
+        }
+    }
+
+    /// Whether ψ needs the monodromy matrix (fold, period doubling) rather than the sampled
+    /// orbit (grazing).
+    pub(crate) fn needs_monodromy(self) -> bool {
+        !matches!(self, CurveCondition::Grazing(_))
+    }
+
+    /// The shift σ of A = D(Φ − σI)D⁻¹: +1 for a fold, −1 for a period doubling.
+    fn shift(self) -> f64 {
+        match self {
+            CurveCondition::Fold => 1.0,
+            _ => -1.0,
+        }
+    }
+
+    /// A = D(Φ − σI)D⁻¹ from the weighted Φ (D Φ D⁻¹).
+    pub(crate) fn shifted(self, phi_weighted: &RelMatrix) -> RelMatrix {
+        phi_weighted - RelMatrix::identity() * self.shift()
+    }
+
+    /// ψ of a grazing from the orbit's refined λ extremes and the half backlash, m.
+    pub(crate) fn grazing_test(self, lambda_min_m: f64, lambda_max_m: f64, b_m: f64) -> f64 {
+        let scale = if b_m > 0.0 { b_m } else { 1e-6 };
+        let v = match self {
+            CurveCondition::Grazing(GrazingExtreme::MinAtPlusB) => lambda_min_m - b_m,
+            CurveCondition::Grazing(GrazingExtreme::MaxAtPlusB) => lambda_max_m - b_m,
+            CurveCondition::Grazing(GrazingExtreme::MinAtMinusB) => lambda_min_m + b_m,
+            CurveCondition::Grazing(GrazingExtreme::MaxAtMinusB) => lambda_max_m + b_m,
+            _ => f64::NAN,
+        };
+        v / scale
+    }
+}
+
+/// The bordering vectors β (left) and γ (right) of the minimally augmented g.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Border {
+    beta: SVector<f64, NREL>,
+    gamma: SVector<f64, NREL>,
+}
+
+impl Border {
+    /// β, γ: the singular vectors of A's smallest singular value; `None` if the SVD fails.
+    pub(crate) fn of(a: &RelMatrix) -> Option<Self> {
+        let svd = nalgebra::SVD::try_new(*a, true, true, f64::EPSILON, 10_000)?;
+        let k = svd.singular_values.imin();
+        let beta = svd.u?.column(k).into_owned();
+        let gamma = svd.v_t?.row(k).transpose();
+        Some(Self { beta, gamma })
+    }
+
+    /// g(A) of the module doc; `None` if the bordered matrix is singular.
+    pub(crate) fn g(&self, a: &RelMatrix) -> Option<f64> {
+        let mut m = SMatrix::<f64, { NREL + 1 }, { NREL + 1 }>::zeros();
+        m.fixed_view_mut::<NREL, NREL>(0, 0).copy_from(a);
+        m.fixed_view_mut::<NREL, 1>(0, NREL).copy_from(&self.beta);
+        m.fixed_view_mut::<1, NREL>(NREL, 0)
+            .copy_from(&self.gamma.transpose());
+        let mut rhs = SVector::<f64, { NREL + 1 }>::zeros();
+        rhs[NREL] = 1.0;
+        m.lu().solve(&rhs).map(|s| s[NREL])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// g vanishes exactly where A is singular and changes sign through it, for a diagonal A
+    /// whose smallest entry d crosses 0: with β = γ = ±e₃ (the SVD at d > 0), A v + β g = 0
+    /// and γᵀv = 1 give v = γ, g = −d.
+    #[test]
+    fn the_bordered_g_of_a_diagonal_matrix_is_its_smallest_entry() {
+        let diag = |d: f64| {
+            RelMatrix::from_fn(|i, j| if i == j { 1.0 + i as f64 } else { 0.0 })
+                - RelMatrix::from_fn(|i, j| if i == 3 && j == 3 { 4.0 - d } else { 0.0 })
+        };
+        let border = Border::of(&diag(0.01)).expect("svd");
+        for d in [0.01, 1e-6, -0.02] {
+            let g = border.g(&diag(d)).expect("nonsingular bordered matrix");
+            assert!((g + d).abs() <= 1e-14, "d = {d}: g = {g}");
+        }
+    }
+}

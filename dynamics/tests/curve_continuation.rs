@@ -1,0 +1,161 @@
+//! Two-parameter continuation of codimension-1 points (`dynamics::continue_curve`) on the seed
+//! config and synthetic table, against the points that one-parameter continuations locate
+//! independently on rows of the plane (a different extended system: the branch's own
+//! arclength and the Illinois iteration on a test-function sign change).
+
+use std::path::Path;
+use std::time::Instant;
+
+use dynamics::{
+    continue_branches, continue_curve, curve_points_at_y, BifurcationKind, BifurcationPoint,
+    ContinuationSettings, ContinuationSpec, ContinuedCurve, CurveCondition, CurvePlane, CurveSeed,
+    CurveSettings, DynamicsParams, ModelParam, StiffnessTable,
+};
+
+const TABLE: &str = "../examples/seed-helicopter-stiffness-synthetic.csv";
+
+fn table() -> StiffnessTable {
+    StiffnessTable::from_csv_path(Path::new(env!("CARGO_MANIFEST_DIR")).join(TABLE))
+        .expect("the bundled synthetic table is valid")
+}
+
+fn seed() -> DynamicsParams {
+    dynamics::samples::seed_params().expect("the bundled config is valid")
+}
+
+/// The located points of `kind` of the period-1 branch continued in `param` over [from, to].
+fn located(
+    params: &DynamicsParams,
+    table: &StiffnessTable,
+    param: ModelParam,
+    (from, to): (f64, f64),
+    kind: BifurcationKind,
+) -> Vec<BifurcationPoint> {
+    let branches = continue_branches(
+        params,
+        table,
+        TABLE,
+        &ContinuationSpec {
+            param,
+            from,
+            to,
+            period: Some(1),
+        },
+        &ContinuationSettings::default(),
+    )
+    .expect("the branch continues");
+    branches[0]
+        .bifurcations
+        .iter()
+        .filter(|e| e.kind == kind)
+        .cloned()
+        .collect()
+}
+
+fn print_curve(curve: &ContinuedCurve) {
+    for p in &curve.points {
+        eprintln!(
+            "  {:.4}, {:.6e}  ψ = {:.1e}  residual {:.1e}  max|μ| = {:.6}",
+            p.x, p.y, p.test_residual, p.newton_residual, p.max_abs_multiplier
+        );
+    }
+    eprintln!(
+        "  {} points, ends {:?} / {:?}",
+        curve.points.len(),
+        curve.start,
+        curve.finish
+    );
+}
+
+/// The distance of the multiplier nearest `target` (±1) from it.
+fn nearest(p: &dynamics::ContinuedPoint, target: f64) -> f64 {
+    p.multipliers
+        .iter()
+        .map(|m| (m.re - target).hypot(m.im))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The PD that continuation in e_a locates at 7800 rpm (e_a* ≈ 24.38 µm), continued in (speed,
+/// e_a) over e_a*·[0.97, 1.03] × [7650, 7950] rpm, passes through the PD points that
+/// continuation in speed locates on the rows e_a*·0.985 and e_a*·1.015 (7744.8 and 7854.2 rpm).
+///
+/// Tolerance: a row point is located to its Illinois bracket (the `bracket` it reports, at most
+/// 10⁻⁷ of the 7650 rpm start); the curve's points solve ψ = g(Φ + I) to 10⁻⁹ and the orbit to
+/// 10⁻¹⁰, an x error of |ψ|/|∂ψ/∂x| ≲ 10⁻⁶ rpm here: asserted |Δx| ≤ bracket + 10⁻⁵ rpm
+/// (measured: 8.4·10⁻⁶ rpm against a bracket of 1.8·10⁻⁴, and 4·10⁻¹¹ rpm against 1.8·10⁻⁹).
+/// Every curve point also has a multiplier within 10⁻⁶ of −1 (from Φ alone, not from ψ).
+#[test]
+fn the_period_doubling_curve_passes_through_the_points_located_on_neighbouring_rows() {
+    let started = Instant::now();
+    let table = table();
+    let at_7800 = seed().with_speed_rpm(7800.0, "test").expect("speed");
+    let pd = located(
+        &at_7800,
+        &table,
+        ModelParam::StaticTeAmplitudeM,
+        (0.0, 3e-5),
+        BifurcationKind::PeriodDoubling,
+    );
+    let pd = &pd[0];
+    let ea = pd.param_value;
+    assert!((ea - 24.3819e-6).abs() < 1e-9, "e_a* = {ea:e} m");
+    let plane = CurvePlane {
+        params: &at_7800,
+        table: &table,
+        source: TABLE,
+        x_param: ModelParam::SpeedRpm,
+        y_param: ModelParam::StaticTeAmplitudeM,
+        x_range: (7650.0, 7950.0),
+        y_range: (0.97 * ea, 1.03 * ea),
+    };
+    let settings = CurveSettings::default();
+    let curve = continue_curve(
+        &plane,
+        &CurveSeed {
+            condition: CurveCondition::PeriodDoubling,
+            period_mesh_cycles: 1,
+            state: pd.point.state,
+            x: 7800.0,
+            y: ea,
+        },
+        &settings,
+    )
+    .expect("the PD curve continues");
+    eprintln!("PD curve ({:.1} s):", started.elapsed().as_secs_f64());
+    print_curve(&curve);
+    for p in &curve.points {
+        assert!(p.test_residual.abs() <= settings.test_tolerance);
+        assert!(
+            nearest(p, -1.0) <= 1e-6,
+            "at ({}, {:e}) min |μ + 1| = {:e}",
+            p.x,
+            p.y,
+            nearest(p, -1.0)
+        );
+    }
+    for f in [0.985, 1.015] {
+        let params = ModelParam::StaticTeAmplitudeM
+            .apply(&at_7800, f * ea, "test")
+            .expect("in range");
+        let row = located(
+            &params,
+            &table,
+            ModelParam::SpeedRpm,
+            (7650.0, 7950.0),
+            BifurcationKind::PeriodDoubling,
+        );
+        assert_eq!(row.len(), 1, "{row:?}");
+        let on_curve = curve_points_at_y(&plane, &curve, f * ea, &settings).expect("crossing");
+        assert_eq!(on_curve.len(), 1);
+        let dx = on_curve[0].x - row[0].param_value;
+        eprintln!(
+            "row e_a = {:e}: one-parameter PD {:.5} rpm (bracket {:.1e}), curve {:.5} rpm, Δ = {dx:.2e} rpm",
+            f * ea,
+            row[0].param_value,
+            row[0].bracket,
+            on_curve[0].x
+        );
+        assert!(dx.abs() <= row[0].bracket + 1e-5, "Δx = {dx} rpm");
+    }
+    eprintln!("total {:.1} s", started.elapsed().as_secs_f64());
+}
