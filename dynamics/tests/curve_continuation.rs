@@ -159,3 +159,97 @@ fn the_period_doubling_curve_passes_through_the_points_located_on_neighbouring_r
     }
     eprintln!("total {:.1} s", started.elapsed().as_secs_f64());
 }
+
+/// The S of the P1 branch between 5050 and 5150 rpm (two folds near 5085 and 5095 rpm, the jump
+/// and hysteresis of a backlash gear), each fold continued in (speed, mesh damping ratio ζ_m)
+/// from the seed's ζ_m = 0.03: the two fold curves pass through the four folds that
+/// continuation in speed locates at ζ_m = 0.025 and 0.035, one curve through each upper and
+/// one through each lower fold. (Issue 9 asks for a single-DOF backlash oscillator here; the
+/// crate has no such sample, so the seed model's own S-shaped branch is used.)
+///
+/// Tolerance as in the PD test: |Δx| ≤ the row fold's bracket + 10⁻⁵ rpm (measured: 6·10⁻⁹,
+/// 8·10⁻⁸, 3·10⁻¹² and 9·10⁻¹¹ rpm); every curve point has a multiplier within 10⁻⁶ of +1
+/// (from Φ alone). Both tests together: 29 s with the load average at 15 on 2 cores.
+#[test]
+fn the_fold_curves_pass_through_the_folds_located_at_other_damping_ratios() {
+    let started = Instant::now();
+    let table = table();
+    let params = seed();
+    let folds = located(
+        &params,
+        &table,
+        ModelParam::SpeedRpm,
+        (5050.0, 5150.0),
+        BifurcationKind::Fold,
+    );
+    assert_eq!(folds.len(), 2, "{folds:?}");
+    let plane = CurvePlane {
+        params: &params,
+        table: &table,
+        source: TABLE,
+        x_param: ModelParam::SpeedRpm,
+        y_param: ModelParam::MeshDampingRatio,
+        x_range: (5000.0, 5200.0),
+        y_range: (0.02, 0.04),
+    };
+    let settings = CurveSettings::default();
+    let curves: Vec<ContinuedCurve> = folds
+        .iter()
+        .map(|f| {
+            continue_curve(
+                &plane,
+                &CurveSeed {
+                    condition: CurveCondition::Fold,
+                    period_mesh_cycles: 1,
+                    state: f.point.state,
+                    x: f.param_value,
+                    y: params.mesh_damping_ratio,
+                },
+                &settings,
+            )
+            .expect("the fold curve continues")
+        })
+        .collect();
+    for (k, c) in curves.iter().enumerate() {
+        eprintln!("fold curve {k} from {:.4} rpm:", folds[k].param_value);
+        print_curve(c);
+        for p in &c.points {
+            assert!(p.test_residual.abs() <= settings.test_tolerance);
+            assert!(
+                nearest(p, 1.0) <= 1e-6,
+                "at ({}, {}) min |μ − 1| = {:e}",
+                p.x,
+                p.y,
+                nearest(p, 1.0)
+            );
+        }
+    }
+    for zeta in [0.025, 0.035] {
+        let p = ModelParam::MeshDampingRatio
+            .apply(&params, zeta, "test")
+            .expect("in range");
+        let mut row = located(
+            &p,
+            &table,
+            ModelParam::SpeedRpm,
+            (5000.0, 5200.0),
+            BifurcationKind::Fold,
+        );
+        assert_eq!(row.len(), 2, "ζ_m = {zeta}: {row:?}");
+        row.sort_by(|a, b| a.param_value.total_cmp(&b.param_value));
+        // Curve k was seeded at fold k of ζ_m = 0.03 (folds[0] the upper, reached first going up).
+        for (k, c) in curves.iter().enumerate() {
+            let on_curve = curve_points_at_y(&plane, c, zeta, &settings).expect("crossing");
+            assert_eq!(on_curve.len(), 1, "curve {k} at ζ_m = {zeta}");
+            let upper = folds[k].param_value > folds[1 - k].param_value;
+            let r = &row[usize::from(upper)];
+            let dx = on_curve[0].x - r.param_value;
+            eprintln!(
+                "ζ_m = {zeta}: one-parameter fold {:.6} rpm (bracket {:.1e}), curve {k} {:.6} rpm, Δ = {dx:.1e} rpm",
+                r.param_value, r.bracket, on_curve[0].x
+            );
+            assert!(dx.abs() <= r.bracket + 1e-5, "Δx = {dx} rpm");
+        }
+    }
+    eprintln!("total {:.1} s", started.elapsed().as_secs_f64())
+}
