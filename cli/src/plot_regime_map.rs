@@ -19,13 +19,15 @@ pub struct HeatCell {
     pub class: String,
 }
 
-/// A located bifurcation curve drawn over the map: a polyline through its points (one per map
-/// row where it was located), a marker at each.
+/// A bifurcation curve drawn over the map: a polyline (a continued curve's points, or row
+/// points linked) and markers of its type (the points located on the map's rows).
 pub struct CurveOverlay {
     /// The legend's name of its type (`period-doubling`, …).
     pub kind: String,
-    /// (x, y) of its located points, in row order.
-    pub points: Vec<(f64, f64)>,
+    /// (x, y) of the polyline, in curve order (none or one point: no line).
+    pub line: Vec<(f64, f64)>,
+    /// (x, y) of the markers.
+    pub markers: Vec<(f64, f64)>,
 }
 
 /// The marker of a curve type: its index in the legend order (fold, period-doubling,
@@ -241,13 +243,15 @@ fn draw<DB: DrawingBackend>(
         .draw()
         .map_err(err)?;
     for c in curves {
-        chart
-            .draw_series(LineSeries::new(
-                c.points.iter().copied(),
-                ShapeStyle::from(&BLACK).stroke_width(2),
-            ))
-            .map_err(err)?;
-        for &p in &c.points {
+        if c.line.len() >= 2 {
+            chart
+                .draw_series(LineSeries::new(
+                    c.line.iter().copied(),
+                    ShapeStyle::from(&BLACK).stroke_width(2),
+                ))
+                .map_err(err)?;
+        }
+        for &p in &c.markers {
             draw_marker(chart.plotting_area(), p, curve_style(&c.kind)).map_err(err)?;
         }
     }

@@ -232,7 +232,10 @@ pub fn write_cells(
     dir: &Path,
     record: &MapRecord,
     cells: &BTreeMap<usize, MapCell>,
-    curves: Option<&dynamics::BifurcationCurves>,
+    curves: Option<(
+        &dynamics::BifurcationCurves,
+        Option<&dynamics::TracedCurves>,
+    )>,
 ) -> Result<()> {
     let mut text = header(record);
     for c in cells.values() {
@@ -262,7 +265,9 @@ pub fn write_cells(
         xs.len() * ys.len()
     );
     let labels = (axis_label(&record.x_param), axis_label(&record.y_param));
-    let overlay = curves.map(overlay_of).unwrap_or_default();
+    let overlay = curves
+        .map(|(rows, traced)| overlay_of(rows, traced))
+        .unwrap_or_default();
     save_heat_map(
         &dir.join("regime_map"),
         &title,
@@ -348,18 +353,49 @@ pub fn write_cells(
     Ok(())
 }
 
-/// The curves of [`dynamics::bifurcation_curves()`] as polylines over the map.
-fn overlay_of(curves: &dynamics::BifurcationCurves) -> Vec<CurveOverlay> {
-    (0..curves.curve_count())
-        .filter_map(|id| {
-            let pts: Vec<_> = curves.points.iter().filter(|p| p.curve == id).collect();
-            let first = pts.first()?;
-            Some(CurveOverlay {
-                kind: first.kind.name().to_string(),
-                points: pts.iter().map(|p| (p.x, p.y)).collect(),
+/// The curves over the map: with `traced`, each continued curve as a line and the located
+/// row points as markers of their type; without (a map over tables), the row points of
+/// [`dynamics::bifurcation_curves()`] linked from row to row, a marker at each.
+fn overlay_of(
+    rows: &dynamics::BifurcationCurves,
+    traced: Option<&dynamics::TracedCurves>,
+) -> Vec<CurveOverlay> {
+    let Some(traced) = traced else {
+        return (0..rows.curve_count())
+            .filter_map(|id| {
+                let pts: Vec<_> = rows.points.iter().filter(|p| p.curve == id).collect();
+                let first = pts.first()?;
+                let xy: Vec<(f64, f64)> = pts.iter().map(|p| (p.x, p.y)).collect();
+                Some(CurveOverlay {
+                    kind: first.kind.name().to_string(),
+                    line: xy.clone(),
+                    markers: xy,
+                })
             })
+            .collect();
+    };
+    let mut out: Vec<CurveOverlay> = traced
+        .curves
+        .iter()
+        .map(|c| CurveOverlay {
+            kind: c.condition.kind().name().to_string(),
+            line: c.points.iter().map(|p| (p.x, p.y)).collect(),
+            // One marker of its type at the curve's middle point names the line's type.
+            markers: c
+                .points
+                .get(c.points.len() / 2)
+                .map(|p| vec![(p.x, p.y)])
+                .unwrap_or_default(),
         })
-        .collect()
+        .collect();
+    for p in &rows.points {
+        out.push(CurveOverlay {
+            kind: p.kind.name().to_string(),
+            line: Vec::new(),
+            markers: vec![(p.x, p.y)],
+        });
+    }
+    out
 }
 
 /// The bin edges of the dynamic-factor map.

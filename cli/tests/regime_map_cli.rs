@@ -346,7 +346,7 @@ fn curves_are_located_points_on_the_map_rows() {
     let header = text.lines().find(|l| !l.starts_with('#')).expect("header");
     assert_eq!(
         header,
-        "curve,kind,test,period_mesh_cycles,speed_rpm,static_te_amplitude_m,bracket_x,max_abs_multiplier"
+        "curve,kind,test,period_mesh_cycles,speed_rpm,static_te_amplitude_m,bracket_x,max_abs_multiplier,test_residual,source"
     );
     let points: Vec<Vec<String>> = text
         .lines()
@@ -359,7 +359,14 @@ fn curves_are_located_points_on_the_map_rows() {
     for p in &points {
         let (x, y) = (num(&p[4]), num(&p[5]));
         assert!((7600.0..=8000.0).contains(&x), "{p:?}");
-        assert!(y == 2.2e-5 || y == 2.4e-5, "{p:?}");
+        // Row points on the rows; the two-parameter curves' points anywhere in the box.
+        match p[9].as_str() {
+            "row" => assert!(y == 2.2e-5 || y == 2.4e-5, "{p:?}"),
+            _ => assert!(
+                (2.2e-5..=2.4e-5).contains(&y) && p[9] == "continued",
+                "{p:?}"
+            ),
+        }
         assert!(
             ["fold", "period-doubling", "neimark-sacker", "grazing"].contains(&p[1].as_str()),
             "{p:?}"
@@ -367,7 +374,7 @@ fn curves_are_located_points_on_the_map_rows() {
     }
     let pd = points
         .iter()
-        .find(|p| p[1] == "period-doubling" && num(&p[5]) == 2.4e-5)
+        .find(|p| p[1] == "period-doubling" && num(&p[5]) == 2.4e-5 && p[9] == "row")
         .expect("a period doubling on the row e_a = 24 µm");
     eprintln!("PD at {} rpm, e_a = {} m", pd[4], pd[5]);
     let x = num(&pd[4]);

@@ -29,6 +29,7 @@ use serde::Serialize;
 use crate::continuation::{continue_branches, ContinuationSettings, ContinuationSpec};
 use crate::continuation_events::BifurcationKind;
 use crate::error::{DynamicsError, Result};
+use crate::model::State;
 use crate::model_param::ModelParam;
 use crate::params::DynamicsParams;
 use table::StiffnessTable;
@@ -69,6 +70,10 @@ pub struct CurvePoint {
     pub bracket_x: f64,
     /// max |μ| of the branch point returned there.
     pub max_abs_multiplier: f64,
+    /// The orbit's Poincaré point there (12 states), m and m/s: the seed of its two-parameter
+    /// continuation ([`crate::curve_tracing`]).
+    #[serde(skip)]
+    pub state: State,
 }
 
 /// What one row gave.
@@ -149,7 +154,7 @@ pub fn bifurcation_curves(
             "two different finite values",
         ));
     }
-    type RowPoints = Vec<(BifurcationKind, &'static str, usize, f64, f64, f64)>;
+    type RowPoints = Vec<(BifurcationKind, &'static str, usize, f64, f64, f64, State)>;
     let solve_row = |r: &CurveRowInput<'_>| -> Result<(usize, RowPoints)> {
         let legs: Vec<(f64, f64)> = match r.start_x {
             None => vec![(x_from, x_to)],
@@ -178,6 +183,7 @@ pub fn bifurcation_curves(
                         e.param_value,
                         e.bracket,
                         e.point.max_abs_multiplier,
+                        e.point.state,
                     )
                 })
             }));
@@ -253,6 +259,7 @@ pub fn bifurcation_curves(
                 y: row.y,
                 bracket_x: p.4,
                 max_abs_multiplier: p.5,
+                state: p.6,
             });
         }
         prev = ids;
@@ -263,33 +270,4 @@ pub fn bifurcation_curves(
         points,
         rows: solved.into_iter().map(|(r, _)| r).collect(),
     })
-}
-
-/// The CSV of the curves: units in the header, one row per located point, then the rows whose
-/// continuation failed as comment lines.
-pub fn curves_csv(curves: &BifurcationCurves, x_column: &str, y_column: &str) -> String {
-    let mut s = format!(
-        "# facegear bifurcation curves: at each y, the periodic branch continued in {x_column} and its bifurcation points located (dynamics::bifurcation_curves); points of one type, test and period linked between consecutive y into curves\n# units: {x_column} and {y_column} in the units their names state; bracket_x in the unit of {x_column}\ncurve,kind,test,period_mesh_cycles,{x_column},{y_column},bracket_x,max_abs_multiplier\n"
-    );
-    for p in &curves.points {
-        s += &format!(
-            "{},{},{},{},{},{},{:e},{}\n",
-            p.curve,
-            p.kind.name(),
-            p.detail,
-            p.period_mesh_cycles,
-            p.x,
-            p.y,
-            p.bracket_x,
-            p.max_abs_multiplier
-        );
-    }
-    for r in curves.rows.iter().filter(|r| r.error.is_some()) {
-        s += &format!(
-            "# row {y_column} = {}: continuation failed: {}\n",
-            r.y,
-            r.error.as_deref().unwrap_or_default().replace('\n', " ")
-        );
-    }
-    s
 }

@@ -513,6 +513,11 @@ impl CurveSystem<'_> {
                     }
                 }
                 match best {
+                    // The leg starts on the edge and leaves the box at once (a seed on a row
+                    // at the box's edge): it ends there, with no point of its own.
+                    Some((frac, _, _)) if frac <= 1e-9 => {
+                        return Ok((points, CurveEnd::Boundary));
+                    }
                     Some((frac, k, edge)) => {
                         let mut e = ZVector::zeros();
                         e[k] = 1.0;

@@ -93,6 +93,7 @@ pub mod continuation;
 pub mod continuation_events;
 pub mod curve_conditions;
 pub mod curve_continuation;
+pub mod curve_tracing;
 pub mod cycle_stresses;
 pub mod dynamic_stress;
 pub mod error;
@@ -124,7 +125,7 @@ pub mod zero_one_test;
 pub use attractors::StartKind;
 pub use bifurcation::{run_sweep, run_sweep_cancellable, Shard, SweepPoint, SweepSpec};
 pub use bifurcation_curves::{
-    bifurcation_curves, curves_csv, BifurcationCurves, CurvePoint, CurveRow, CurveRowInput,
+    bifurcation_curves, BifurcationCurves, CurvePoint, CurveRow, CurveRowInput,
 };
 pub use cancel::Cancel;
 pub use classify::{classify, Classification, ClassifySettings, Evidence, Motion};
@@ -137,6 +138,7 @@ pub use curve_continuation::{
     continue_curve, curve_points_at_y, ContinuedCurve, ContinuedPoint, CurveEnd, CurvePlane,
     CurveSeed, CurveSettings,
 };
+pub use curve_tracing::{curves_csv, trace_row_curves, SeedFailure, TracedCurves};
 pub use cycle_stresses::{CycleStresses, DynamicStressMax};
 pub use error::{DynamicsError, Result};
 pub use floquet::Multiplier;

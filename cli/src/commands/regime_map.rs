@@ -461,19 +461,25 @@ pub fn run(args: RegimeMapArgs) -> Result<()> {
     drop(file);
     let (cells, _) = read_cells(dir, &record)?;
     let curves = if args.curves {
-        let (c, without_p1) = map_curves(&record, &cells, &params, single.as_ref(), &tables)?;
+        let (c, traced, without_p1) =
+            map_curves(&record, &cells, &params, single.as_ref(), &tables)?;
         let (xc, yc) = record.columns();
-        let mut text = dynamics::curves_csv(&c, &xc, &yc);
+        let mut text = dynamics::curves_csv(&c, traced.as_ref(), &xc, &yc);
         for y in without_p1 {
             text +=
                 &format!("# row {yc} = {y}: no cell labelled P1 to start the continuation from\n");
         }
         crate::io::write_atomic(&dir.join(CURVES_CSV), text.as_bytes())?;
-        Some(c)
+        Some((c, traced))
     } else {
         None
     };
-    write_cells(dir, &record, &cells, curves.as_ref())?;
+    write_cells(
+        dir,
+        &record,
+        &cells,
+        curves.as_ref().map(|(c, t)| (c, t.as_ref())),
+    )?;
     let mut counts: BTreeMap<String, usize> = BTreeMap::new();
     for c in cells.values() {
         *counts.entry(c.motion.to_string()).or_default() += 1;
@@ -494,15 +500,22 @@ pub fn run(args: RegimeMapArgs) -> Result<()> {
 
 /// The bifurcation curves of the map's plane: at every y row with a cell labelled P1, the P1
 /// orbit shot at the first such cell and continued in x both ways
-/// (`dynamics::bifurcation_curves`, the continuation's default settings). A row without a P1
-/// cell, or whose continuation fails, is named on stderr and in the CSV.
+/// (`dynamics::bifurcation_curves`, the continuation's default settings); on a map of one
+/// table, every located row point then seeds the two-parameter continuation of its curve
+/// over the map's box (`dynamics::trace_row_curves`; a map over tables has no continuous y,
+/// its row points are linked from row to row). A row without a P1 cell, a row whose
+/// continuation fails and a seed that does not continue are named on stderr and in the CSV.
 fn map_curves(
     record: &MapRecord,
     cells: &BTreeMap<usize, MapCell>,
     params: &dynamics::DynamicsParams,
     single: Option<&(PathBuf, StiffnessTable, dynamics::DynamicsParams)>,
     tables: &[FloatTable],
-) -> Result<(dynamics::BifurcationCurves, Vec<f64>)> {
+) -> Result<(
+    dynamics::BifurcationCurves,
+    Option<dynamics::TracedCurves>,
+    Vec<f64>,
+)> {
     let x_param = ModelParam::from_name(&record.x_param).context("x parameter")?;
     let (xs, ys) = record.grid()?;
     let sources: Vec<String> = tables
@@ -583,7 +596,51 @@ fn map_curves(
         curves.curve_count(),
         started.elapsed().as_secs_f64()
     );
-    Ok((curves, without_p1))
+    let traced = match (single, &single_source) {
+        (Some(s), Some(src)) => {
+            let y_param = ModelParam::from_name(&record.y_param).context("y parameter")?;
+            let lo_hi = |v: &[f64]| {
+                let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                (lo, hi)
+            };
+            let plane = dynamics::CurvePlane {
+                params,
+                table: &s.1,
+                source: src,
+                x_param,
+                y_param,
+                x_range: lo_hi(&[record.x.from, record.x.to]),
+                y_range: lo_hi(&ys),
+            };
+            let started = std::time::Instant::now();
+            let traced =
+                dynamics::trace_row_curves(&plane, &curves, &dynamics::CurveSettings::default())?;
+            for f in &traced.failures {
+                let p = &curves.points[f.point];
+                eprintln!(
+                    "warning: bifurcation curves: the {} point at {} = {}, {} = {} did not continue in two parameters: {}",
+                    p.kind.name(),
+                    record.x_param,
+                    p.x,
+                    record.y_param,
+                    p.y,
+                    f.error
+                );
+            }
+            eprintln!(
+                "bifurcation curves: {} curves continued in ({}, {}) from the row points ({} points) in {:.1} s",
+                traced.curves.len(),
+                record.x_param,
+                record.y_param,
+                traced.curves.iter().map(|c| c.points.len()).sum::<usize>(),
+                started.elapsed().as_secs_f64()
+            );
+            Some(traced)
+        }
+        _ => None,
+    };
+    Ok((curves, traced, without_p1))
 }
 
 /// Whether a folder holds a regime map.
