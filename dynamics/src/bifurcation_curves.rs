@@ -13,12 +13,12 @@
 //! ```
 //!
 //! Every point is a located codimension-1 point of its row (to the continuation's location
-//! tolerance, `bracket` in x); the segments between rows are drawn straight. This is a family
-//! of one-parameter continuations, not the continuation of the codimension-1 manifold itself:
-//! where a curve turns back in y between two rows, or two curves meet at a codimension-2 point
-//! (a cusp, a 1:2 resonance), the linking sees only the located points on each side, and a
-//! finer set of y rows is the remedy. A row whose continuation fails (no orbit at x_from, the
-//! branch lost) keeps its error and joins no curve.
+//! tolerance, `bracket` in x). The linking is what a map over a set of tables (y: the tables'
+//! float offsets, not a continuous parameter) draws, straight segments between rows; on a
+//! plane of two model parameters the located points instead seed the two-parameter
+//! continuation of their curves ([`crate::curve_tracing`], [`crate::continue_curve`]), which
+//! follows a curve between and beyond the rows, through its turns in y. A row whose
+//! continuation fails (no orbit at x_from, the branch lost) keeps its error and joins no curve.
 //!
 //! Reference: Yu. A. Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd ed., Springer
 //! 2004, ch. 8 (two-parameter bifurcation diagrams) and §10.3 (continuation of codim-1 points).

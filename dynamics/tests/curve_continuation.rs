@@ -7,9 +7,10 @@ use std::path::Path;
 use std::time::Instant;
 
 use dynamics::{
-    continue_branches, continue_curve, curve_points_at_y, BifurcationKind, BifurcationPoint,
+    continue_branches, continue_curve, curve_points_at_y, shoot, BifurcationKind, BifurcationPoint,
     ContinuationSettings, ContinuationSpec, ContinuedCurve, CurveCondition, CurvePlane, CurveSeed,
-    CurveSettings, DynamicsParams, ModelParam, StiffnessTable,
+    CurveSettings, DynamicsParams, MapSettings, Model, ModelParam, PoincareMap,
+    RelativeCoordinates, ShootingSettings, StiffnessTable,
 };
 
 const TABLE: &str = "../examples/seed-helicopter-stiffness-synthetic.csv";
@@ -250,6 +251,100 @@ fn the_fold_curves_pass_through_the_folds_located_at_other_damping_ratios() {
             );
             assert!(dx.abs() <= r.bracket + 1e-5, "Δx = {dx} rpm");
         }
+    }
+    eprintln!("total {:.1} s", started.elapsed().as_secs_f64())
+}
+
+/// The grazing where the P1 orbit's λ_min rises through +b near 7615 rpm (contact loss ends),
+/// continued in (speed, ζ_m) from the seed's ζ_m = 0.03: the curve passes through the grazings
+/// that continuation in speed locates at ζ_m = 0.028 and 0.032, and on it λ_min = b.
+///
+/// Tolerance: |Δx| ≤ the row grazing's bracket + 10⁻⁴ rpm (ψ = (λ_min − b)/b is solved to
+/// 10⁻⁹, and λ_min is the parabola-refined extreme of 1024 samples per period on both sides).
+/// Measured: 5.7·10⁻⁷ rpm at ζ_m = 0.028; at 0.032 the row's own location stopped with a
+/// bracket of 0.41 rpm (its corrector failed inside the bracket, which it reports) and the
+/// curve's point lies 0.019 rpm from it; so each curve point at a row is also checked
+/// independently: Newton shooting afresh at its (speed, ζ_m) from its state, then 8192 bare
+/// samples of the orbit: |λ_min − b| ≤ 10⁻⁹ m, as the one-parameter grazing test asserts.
+#[test]
+fn the_grazing_curve_passes_through_the_grazings_located_at_other_damping_ratios() {
+    let started = Instant::now();
+    let table = table();
+    let params = seed();
+    let range = (7590.0, 7650.0);
+    let grazing = |p: &DynamicsParams| {
+        let g = located(
+            p,
+            &table,
+            ModelParam::SpeedRpm,
+            range,
+            BifurcationKind::Grazing,
+        );
+        assert_eq!(g.len(), 1, "{g:?}");
+        assert_eq!(g[0].detail, "lambda_min = +b");
+        g[0].clone()
+    };
+    let g0 = grazing(&params);
+    let plane = CurvePlane {
+        params: &params,
+        table: &table,
+        source: TABLE,
+        x_param: ModelParam::SpeedRpm,
+        y_param: ModelParam::MeshDampingRatio,
+        x_range: (7550.0, 7700.0),
+        y_range: (0.027, 0.033),
+    };
+    let settings = CurveSettings::default();
+    let condition = CurveCondition::of_located(g0.kind, g0.detail).expect("a grazing");
+    let curve = continue_curve(
+        &plane,
+        &CurveSeed {
+            condition,
+            period_mesh_cycles: 1,
+            state: g0.point.state,
+            x: g0.param_value,
+            y: params.mesh_damping_ratio,
+        },
+        &settings,
+    )
+    .expect("the grazing curve continues");
+    eprintln!("grazing curve ({:.1} s):", started.elapsed().as_secs_f64());
+    print_curve(&curve);
+    for zeta in [0.028, 0.032] {
+        let p = ModelParam::MeshDampingRatio
+            .apply(&params, zeta, "test")
+            .expect("in range");
+        let row = grazing(&p);
+        let on_curve = curve_points_at_y(&plane, &curve, zeta, &settings).expect("crossing");
+        assert_eq!(on_curve.len(), 1);
+        let dx = on_curve[0].x - row.param_value;
+        eprintln!(
+            "ζ_m = {zeta}: one-parameter grazing {:.6} rpm (bracket {:.1e}), curve {:.6} rpm, Δ = {dx:.1e} rpm",
+            row.param_value, row.bracket, on_curve[0].x
+        );
+        assert!(dx.abs() <= row.bracket + 1e-4, "Δx = {dx} rpm");
+        let q = ModelParam::SpeedRpm
+            .apply(&p, on_curve[0].x, "test")
+            .expect("speed");
+        let model = Model::new(&q, &table, TABLE).expect("model");
+        let map = PoincareMap::new(&model, MapSettings::default());
+        let rc = RelativeCoordinates::new(&model);
+        let orbit = shoot(
+            &map,
+            &rc.reduce(&on_curve[0].state),
+            1,
+            &ShootingSettings::default(),
+        )
+        .expect("the orbit shoots");
+        let lambda_min = map
+            .sample(&orbit.state, 1, 8192)
+            .expect("samples")
+            .iter()
+            .map(|s| s.lambda_m)
+            .fold(f64::INFINITY, f64::min);
+        let gap = lambda_min - model.half_backlash_m;
+        eprintln!("  fresh shooting there: λ_min − b = {gap:.2e} m");
+        assert!(gap.abs() <= 1e-9, "λ_min − b = {gap:e} m");
     }
     eprintln!("total {:.1} s", started.elapsed().as_secs_f64())
 }
