@@ -5,6 +5,7 @@
 //! ```text
 //! fold             ψ = g(A₊),  A₊ = D(Φ − I)D⁻¹   (a multiplier at +1)
 //! period doubling  ψ = g(A₋),  A₋ = D(Φ + I)D⁻¹   (a multiplier at −1)
+//! Neimark–Sacker   ψ = |μ_c|² − 1,  μ_c the complex multiplier nearest the unit circle
 //! grazing          ψ = (λ_ext − s·b) / b,   λ_ext = λ_min or λ_max of the orbit, s = ±1
 //!
 //! g(A): the minimally augmented test function,  ⎡ A   β ⎤ ⎡ v ⎤   ⎡ 0 ⎤
@@ -45,6 +46,16 @@ pub enum GrazingExtreme {
     MaxAtMinusB,
 }
 
+/// The Neimark–Sacker ψ of the module doc from the multipliers; `None` without a complex pair
+/// (|Im μ| > 10⁻⁶|μ|).
+pub(crate) fn neimark_sacker_psi(mu: &[crate::floquet::Multiplier]) -> Option<f64> {
+    mu.iter()
+        .filter(|m| m.im.abs() > 1e-6 * m.abs())
+        .map(|m| m.abs())
+        .min_by(|a, b| (a - 1.0).abs().total_cmp(&(b - 1.0).abs()))
+        .map(|r| r * r - 1.0)
+}
+
 /// The defining condition of a codimension-1 curve (module doc).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -53,16 +64,19 @@ pub enum CurveCondition {
     Fold,
     /// A multiplier at −1: ψ = g(D(Φ + I)D⁻¹).
     PeriodDoubling,
+    /// A complex pair on the unit circle: ψ = |μ_c|² − 1.
+    NeimarkSacker,
     /// An extreme of λ at ±b: ψ = (λ_ext ∓ b)/b.
     Grazing(GrazingExtreme),
 }
 
 impl CurveCondition {
     /// The condition of a point located by a one-parameter continuation, from its type and
-    /// the test that vanished ([`crate::BifurcationPoint::detail`]); `None` for a
-    /// Neimark–Sacker point (not continued in two parameters).
+    /// the test that vanished ([`crate::BifurcationPoint::detail`]); `None` for a detail
+    /// this module does not know.
     pub fn of_located(kind: BifurcationKind, detail: &str) -> Option<Self> {
         match (kind, detail) {
+            (BifurcationKind::NeimarkSacker, _) => Some(CurveCondition::NeimarkSacker),
             (BifurcationKind::Fold, _) => Some(CurveCondition::Fold),
             (BifurcationKind::PeriodDoubling, _) => Some(CurveCondition::PeriodDoubling),
             (BifurcationKind::Grazing, "lambda_min = +b") => {
@@ -86,6 +100,7 @@ impl CurveCondition {
         match self {
             CurveCondition::Fold => BifurcationKind::Fold,
             CurveCondition::PeriodDoubling => BifurcationKind::PeriodDoubling,
+            CurveCondition::NeimarkSacker => BifurcationKind::NeimarkSacker,
             CurveCondition::Grazing(_) => BifurcationKind::Grazing,
         }
     }
@@ -95,6 +110,7 @@ impl CurveCondition {
         match self {
             CurveCondition::Fold => "mu = +1 (bordered g)",
             CurveCondition::PeriodDoubling => "mu = -1 (bordered g)",
+            CurveCondition::NeimarkSacker => "|mu|^2 = 1 (complex pair)",
             CurveCondition::Grazing(GrazingExtreme::MinAtPlusB) => "lambda_min = +b",
             CurveCondition::Grazing(GrazingExtreme::MaxAtPlusB) => "lambda_max = +b",
             CurveCondition::Grazing(GrazingExtreme::MinAtMinusB) => "lambda_min = -b",
@@ -102,10 +118,15 @@ impl CurveCondition {
         }
     }
 
-    /// Whether ψ needs the monodromy matrix (fold, period doubling) rather than the sampled
-    /// orbit (grazing).
+    /// Whether ψ needs the monodromy matrix (fold, period doubling, Neimark–Sacker) rather
+    /// than the sampled orbit (grazing).
     pub(crate) fn needs_monodromy(self) -> bool {
         !matches!(self, CurveCondition::Grazing(_))
+    }
+
+    /// Whether ψ is the bordered g (fold, period doubling).
+    pub(crate) fn is_bordered(self) -> bool {
+        matches!(self, CurveCondition::Fold | CurveCondition::PeriodDoubling)
     }
 
     /// The shift σ of A = D(Φ − σI)D⁻¹: +1 for a fold, −1 for a period doubling.

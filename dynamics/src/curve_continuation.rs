@@ -1,6 +1,6 @@
-//! Two-parameter continuation of a codimension-1 point (fold, period doubling, grazing) of a
-//! periodic orbit: the curve in the plane (x, y) along which the point persists, by
-//! pseudo-arclength on the extended system of the orbit and its defining condition.
+//! Two-parameter continuation of a codimension-1 point (fold, period doubling, Neimark–Sacker,
+//! grazing) of a periodic orbit: the curve in the plane (x, y) along which the point persists,
+//! by pseudo-arclength on the extended system of the orbit and its defining condition.
 //!
 //! ```text
 //! unknowns   z = (w, s_x, s_y),  w = D u / U,  s_x = x / X,  s_y = y / Y
@@ -17,7 +17,8 @@
 //! ∂G/∂x and ∂G/∂y are central differences of the map with h = 10⁻⁵ max(|p|, box width), as
 //! in [`crate::continuation`] (the parameters enter the model builder, where no variational
 //! equation exists). ∇ψ is a central difference in each of the 12 normalized unknowns with
-//! step `gradient_step` (10⁻⁵ by default): ψ of a fold or period doubling needs Φ at the
+//! step `gradient_step` (10⁻⁵ by default): ψ of a fold, period doubling or Neimark–Sacker
+//! point needs Φ at the
 //! displaced point, so every corrector iteration integrates 25 monodromies and 4 maps (in
 //! parallel). The truncation error is O(h²) ≈ 10⁻¹⁰ and the rounding ≈ rtol/h ≈ 10⁻⁶
 //! relative; an inexact gradient only slows Newton, it does not move the solution: a point
@@ -38,7 +39,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::continuation::refined_extrema;
-use crate::curve_conditions::{Border, CurveCondition};
+use crate::curve_conditions::{neimark_sacker_psi, Border, CurveCondition};
 use crate::error::{DynamicsError, Result};
 use crate::floquet::{max_abs, multipliers, Multiplier};
 use crate::model::{Model, State};
@@ -271,8 +272,12 @@ impl CurveSystem<'_> {
     }
 
     fn psi_of_phi(&self, phi: &RelMatrix, border: Option<&Border>) -> Option<f64> {
-        let a = self.condition.shifted(&self.coords.weighted(phi));
-        border?.g(&a)
+        let weighted = self.coords.weighted(phi);
+        if self.condition.is_bordered() {
+            border?.g(&self.condition.shifted(&weighted))
+        } else {
+            neimark_sacker_psi(&multipliers(&weighted)?)
+        }
     }
 
     fn grazing_psi(&self, model: &Model, map: &PoincareMap, u: &RelState) -> Result<f64> {
@@ -442,7 +447,7 @@ impl CurveSystem<'_> {
         let weighted = self.coords.weighted(&ev.phi);
         let mu = multipliers(&weighted)
             .ok_or_else(|| self.lost(x, y, "the Schur iteration on Φ did not converge"))?;
-        let border = if self.condition.needs_monodromy() {
+        let border = if self.condition.is_bordered() {
             Border::of(&self.condition.shifted(&weighted))
         } else {
             None
@@ -640,7 +645,7 @@ fn system<'a>(
 /// The seed corrected onto the curve at its own y, with its tangent.
 fn corrected_seed(sys: &CurveSystem<'_>, seed: &CurveSeed) -> Result<ContinuedPoint> {
     let z0 = sys.z_of(&sys.coords.reduce(&seed.state), seed.x, seed.y);
-    let border = if sys.condition.needs_monodromy() {
+    let border = if sys.condition.is_bordered() {
         let model = sys
             .model_at(seed.x, seed.y)?
             .ok_or_else(|| sys.lost(seed.x, seed.y, "the seed is outside the parameters' range"))?;

@@ -4,7 +4,7 @@
 //! points stay on as markers.
 //!
 //! ```text
-//! for each located row point (rows in order, then x), not a Neimark–Sacker point:
+//! for each located row point (rows in order, then x):
 //!     if a curve already continued passes through it: mark it as on that curve
 //!     else: continue its curve in (x, y) over the map's box; mark every row point of the
 //!           same condition and period that lies on the new curve

@@ -349,3 +349,68 @@ fn the_grazing_curve_passes_through_the_grazings_located_at_other_damping_ratios
     }
     eprintln!("total {:.1} s", started.elapsed().as_secs_f64())
 }
+
+/// The Neimark–Sacker point where the P1 orbit loses stability near 7388 rpm (a complex pair
+/// through the unit circle), continued in (speed, ζ_m) from the seed's ζ_m = 0.03: the curve
+/// passes through the Neimark–Sacker points that continuation in speed locates at ζ_m = 0.028
+/// and 0.032 (ψ = |μ_c|² − 1 here, the one-parameter test the bialternate product
+/// Re ∏_{i<j}(μᵢμⱼ − 1)). Tolerance: |Δx| ≤ the row point's bracket + 10⁻⁵ rpm (measured
+/// 1.1·10⁻⁷ and 1.6·10⁻⁷ rpm).
+#[test]
+fn the_neimark_sacker_curve_passes_through_the_points_located_at_other_damping_ratios() {
+    let started = Instant::now();
+    let table = table();
+    let params = seed();
+    let range = (7300.0, 7450.0);
+    let first_ns = |p: &DynamicsParams| {
+        let ns = located(
+            p,
+            &table,
+            ModelParam::SpeedRpm,
+            range,
+            BifurcationKind::NeimarkSacker,
+        );
+        assert_eq!(ns.len(), 1, "{ns:?}");
+        ns[0].clone()
+    };
+    let ns0 = first_ns(&params);
+    let plane = CurvePlane {
+        params: &params,
+        table: &table,
+        source: TABLE,
+        x_param: ModelParam::SpeedRpm,
+        y_param: ModelParam::MeshDampingRatio,
+        x_range: range,
+        y_range: (0.027, 0.033),
+    };
+    let settings = CurveSettings::default();
+    let curve = continue_curve(
+        &plane,
+        &CurveSeed {
+            condition: CurveCondition::NeimarkSacker,
+            period_mesh_cycles: 1,
+            state: ns0.point.state,
+            x: ns0.param_value,
+            y: params.mesh_damping_ratio,
+        },
+        &settings,
+    )
+    .expect("the Neimark–Sacker curve continues");
+    eprintln!("NS curve ({:.1} s):", started.elapsed().as_secs_f64());
+    print_curve(&curve);
+    for zeta in [0.028, 0.032] {
+        let p = ModelParam::MeshDampingRatio
+            .apply(&params, zeta, "test")
+            .expect("in range");
+        let row = first_ns(&p);
+        let on_curve = curve_points_at_y(&plane, &curve, zeta, &settings).expect("crossing");
+        assert_eq!(on_curve.len(), 1);
+        let dx = on_curve[0].x - row.param_value;
+        eprintln!(
+            "ζ_m = {zeta}: one-parameter NS {:.6} rpm (bracket {:.1e}), curve {:.6} rpm, Δ = {dx:.1e} rpm",
+            row.param_value, row.bracket, on_curve[0].x
+        );
+        assert!(dx.abs() <= row.bracket + 1e-5, "Δx = {dx} rpm");
+    }
+    eprintln!("total {:.1} s", started.elapsed().as_secs_f64())
+}
