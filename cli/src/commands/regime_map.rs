@@ -77,8 +77,9 @@ pub struct RegimeMapArgs {
     /// refused).
     #[arg(long)]
     pub force: bool,
-    /// After the cells, locate the bifurcation curves (fold, period doubling, Neimark–Sacker,
-    /// grazing) by continuing the periodic branch in x at every y of the map, write
+    /// After the cells, locate the bifurcation points (fold, period doubling, Neimark–Sacker,
+    /// grazing) by continuing the periodic branch in x at every y of the map, continue each
+    /// point's curve in the two parameters (x, y) over the map (a map of one table), write
     /// `bifurcation_curves.csv` and draw them over the maps (a whole map only, not a shard).
     #[arg(long, conflicts_with = "shard")]
     pub curves: bool,
