@@ -18,6 +18,7 @@ mod plot_relief_map;
 mod progress;
 #[cfg(test)]
 mod reader_fuzz;
+mod regime_map_curves;
 mod regime_map_store;
 mod report_captions;
 mod resources;

@@ -194,7 +194,7 @@ mod tests {
     /// whose smallest entry d crosses 0: with β = γ = ±e₃ (the SVD at d > 0), A v + β g = 0
     /// and γᵀv = 1 give v = γ, g = −d.
     #[test]
-    fn the_bordered_g_of_a_diagonal_matrix_is_its_smallest_entry() {
+    fn the_bordered_g_of_a_diagonal_matrix_is_minus_its_smallest_entry() {
         let diag = |d: f64| {
             RelMatrix::from_fn(|i, j| if i == j { 1.0 + i as f64 } else { 0.0 })
                 - RelMatrix::from_fn(|i, j| if i == 3 && j == 3 { 4.0 - d } else { 0.0 })

@@ -93,6 +93,7 @@ pub mod continuation;
 pub mod continuation_events;
 pub mod curve_conditions;
 pub mod curve_continuation;
+mod curve_system;
 pub mod curve_tracing;
 pub mod cycle_stresses;
 pub mod dynamic_stress;
