@@ -2,6 +2,10 @@
 //! config and synthetic table, against the points that one-parameter continuations locate
 //! independently on rows of the plane (a different extended system: the branch's own
 //! arclength and the Illinois iteration on a test-function sign change).
+//!
+//! Cost: the four tests take 38 s at a load average of 8–10 on 2 cores (96 s at 16–18) with
+//! the default map settings (dopri5, rtol 1e-11); no reduced accuracy was needed, the boxes
+//! are kept small instead (a few per cent of a parameter, ≤ 25 points per curve).
 
 use std::path::Path;
 use std::time::Instant;
@@ -170,7 +174,7 @@ fn the_period_doubling_curve_passes_through_the_points_located_on_neighbouring_r
 ///
 /// Tolerance as in the PD test: |Δx| ≤ the row fold's bracket + 10⁻⁵ rpm (measured: 6·10⁻⁹,
 /// 8·10⁻⁸, 3·10⁻¹² and 9·10⁻¹¹ rpm); every curve point has a multiplier within 10⁻⁶ of +1
-/// (from Φ alone). Both tests together: 29 s with the load average at 15 on 2 cores.
+/// (from Φ alone).
 #[test]
 fn the_fold_curves_pass_through_the_folds_located_at_other_damping_ratios() {
     let started = Instant::now();
