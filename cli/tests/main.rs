@@ -1,7 +1,7 @@
 //! The integration tests of `cli`, built as one test binary with each file a module: one
 //! compile and link step instead of one per file, so that the README's test command builds
 //! quickly after its first command. Run one file's tests with
-//! `cargo test --release -p facegear-cli --test cli_tests <file>::`.
+//! `cargo test --release --workspace --test cli_tests <file>::`.
 
 mod config_cli;
 mod continue_cli;

@@ -1,7 +1,7 @@
 //! The integration tests of `dynamics`, built as one test binary with each file a module: one
 //! compile and link step instead of one per file, so that the README's test command builds
 //! quickly after its first command. Run one file's tests with
-//! `cargo test --release -p facegear-dynamics --test dynamics_tests <file>::`.
+//! `cargo test --release --workspace --test dynamics_tests <file>::`.
 
 mod attractors;
 mod bifurcation_curves;
@@ -11,6 +11,7 @@ mod classification;
 mod common;
 mod continuation;
 mod continuation_params;
+mod curve_continuation;
 mod energy_and_modes;
 mod integrators_and_lyapunov;
 mod labels;

@@ -1,7 +1,7 @@
 //! The integration tests of `fem`, built as one test binary with each file a module: one
 //! compile and link step instead of one per file, so that the README's test command builds
 //! quickly after its first command. Run one file's tests with
-//! `cargo test --release -p facegear-fem --test fem_tests <file>::`.
+//! `cargo test --release --workspace --test fem_tests <file>::`.
 
 mod analytic_face_gear_contact;
 mod calculix;

@@ -79,8 +79,9 @@ pub struct RegimeMapArgs {
     /// refused).
     #[arg(long)]
     pub force: bool,
-    /// After the cells, locate the bifurcation curves (fold, period doubling, Neimark–Sacker,
-    /// grazing) by continuing the periodic branch in x at every y of the map, write
+    /// After the cells, locate the bifurcation points (fold, period doubling, Neimark–Sacker,
+    /// grazing) by continuing the periodic branch in x at every y of the map, continue each
+    /// point's curve in the two parameters (x, y) over the map (a map of one table), write
     /// `bifurcation_curves.csv` and draw them over the maps (a whole map only, not a shard).
     #[arg(long, conflicts_with = "shard")]
     pub curves: bool,
@@ -417,19 +418,30 @@ pub fn run_with(args: RegimeMapArgs, inputs: MapInputs) -> Result<BTreeMap<usize
     drop(file);
     let (cells, _) = read_cells(dir, &record)?;
     let curves = if args.curves {
-        let (c, without_p1) = map_curves(&record, &cells, &params, single.as_ref(), &tables)?;
+        let (c, traced, without_p1) = crate::regime_map_curves::map_curves(
+            &record,
+            &cells,
+            &params,
+            single.as_ref(),
+            &tables,
+        )?;
         let (xc, yc) = record.columns();
-        let mut text = dynamics::curves_csv(&c, &xc, &yc);
+        let mut text = dynamics::curves_csv(&c, traced.as_ref(), &xc, &yc);
         for y in without_p1 {
             text +=
                 &format!("# row {yc} = {y}: no cell labelled P1 to start the continuation from\n");
         }
         crate::io::write_atomic(&dir.join(CURVES_CSV), text.as_bytes())?;
-        Some(c)
+        Some((c, traced))
     } else {
         None
     };
-    write_cells(dir, &record, &cells, curves.as_ref())?;
+    write_cells(
+        dir,
+        &record,
+        &cells,
+        curves.as_ref().map(|(c, t)| (c, t.as_ref())),
+    )?;
     let mut counts: BTreeMap<String, usize> = BTreeMap::new();
     for c in cells.values() {
         *counts.entry(c.motion.to_string()).or_default() += 1;
@@ -446,100 +458,6 @@ pub fn run_with(args: RegimeMapArgs, inputs: MapInputs) -> Result<BTreeMap<usize
         dir.display()
     );
     Ok(cells)
-}
-
-/// The bifurcation curves of the map's plane: at every y row with a cell labelled P1, the P1
-/// orbit shot at the first such cell and continued in x both ways
-/// (`dynamics::bifurcation_curves`, the continuation's default settings). A row without a P1
-/// cell, or whose continuation fails, is named on stderr and in the CSV.
-fn map_curves(
-    record: &MapRecord,
-    cells: &BTreeMap<usize, MapCell>,
-    params: &dynamics::DynamicsParams,
-    single: Option<&(PathBuf, StiffnessTable, dynamics::DynamicsParams)>,
-    tables: &[FloatTable],
-) -> Result<(dynamics::BifurcationCurves, Vec<f64>)> {
-    let x_param = ModelParam::from_name(&record.x_param).context("x parameter")?;
-    let (xs, ys) = record.grid()?;
-    let sources: Vec<String> = tables
-        .iter()
-        .map(|t| t.path.display().to_string())
-        .collect();
-    let row_params: Vec<dynamics::DynamicsParams> = match single {
-        Some(_) => {
-            let y_param = ModelParam::from_name(&record.y_param).context("y parameter")?;
-            ys.iter()
-                .map(|&y| y_param.apply(params, y, "--y-from/--y-to"))
-                .collect::<std::result::Result<_, _>>()?
-        }
-        None => tables.iter().map(|t| t.params.clone()).collect(),
-    };
-    let single_source = single.map(|s| s.0.display().to_string());
-    let mut without_p1 = Vec::new();
-    let mut rows: Vec<dynamics::CurveRowInput<'_>> = Vec::new();
-    for (j, &y) in ys.iter().enumerate() {
-        let start = (0..xs.len())
-            .filter_map(|i| cells.get(&(j * xs.len() + i)))
-            .find(|c| c.motion.to_string() == "P1")
-            .map(|c| c.x);
-        let Some(start_x) = start else {
-            without_p1.push(y);
-            continue;
-        };
-        let (table, source) = match (single, &single_source) {
-            (Some(s), Some(src)) => (&s.1, src.as_str()),
-            _ => (&tables[j].table, sources[j].as_str()),
-        };
-        rows.push(dynamics::CurveRowInput {
-            y,
-            params: &row_params[j],
-            table,
-            source,
-            start_x: Some(start_x),
-        });
-    }
-    for y in &without_p1 {
-        eprintln!(
-            "warning: bifurcation curves: row {} = {y}: no cell labelled P1 to start the continuation from",
-            record.y_param
-        );
-    }
-    if rows.len() < 2 {
-        bail!(
-            "--curves: {} of the map's {} rows have a cell labelled P1 to start from; the curves need two",
-            rows.len(),
-            ys.len()
-        );
-    }
-    let started = std::time::Instant::now();
-    eprintln!(
-        "bifurcation curves: continuing the branch in {} at {} rows …",
-        record.x_param,
-        rows.len()
-    );
-    let curves = dynamics::bifurcation_curves(
-        x_param,
-        record.x.from,
-        record.x.to,
-        Some(1),
-        &rows,
-        &dynamics::ContinuationSettings::default(),
-    )?;
-    for r in curves.rows.iter().filter(|r| r.error.is_some()) {
-        eprintln!(
-            "warning: bifurcation curves: row {} = {}: continuation failed: {}",
-            record.y_param,
-            r.y,
-            r.error.as_deref().unwrap_or_default()
-        );
-    }
-    eprintln!(
-        "bifurcation curves: {} located points on {} curves in {:.1} s",
-        curves.points.len(),
-        curves.curve_count(),
-        started.elapsed().as_secs_f64()
-    );
-    Ok((curves, without_p1))
 }
 
 /// Whether a folder holds a regime map.
