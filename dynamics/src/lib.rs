@@ -143,7 +143,9 @@ pub use params::{
     DynamicsParams, DynamicsSection, DynamicsSections, MeshGeometry, OperatingSection,
 };
 pub use poincare::PoincareSection;
-pub use regime::{run_regime, AccuracyCheck, Regime, RegimeRun, RegimeSettings};
+pub use regime::{
+    run_regime, run_regime_with, AccuracyCheck, LabelEvidence, Regime, RegimeRun, RegimeSettings,
+};
 pub use regime_intervals::{intervals_csv, regime_intervals, value_regimes, RegimeInterval};
 pub use regime_map::{run_map, run_map_cancellable, MapAxis, MapCell, MapSpec, MapTable, MapY};
 pub use relative_coordinates::{RelativeCoordinates, NREL};

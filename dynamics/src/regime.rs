@@ -19,10 +19,24 @@
 //!    the two end points in the (λ, λ'/ω_m) plane. dopri5's floor is ε₁; RK4's is its rounding
 //!    (see `recurrence_floor`: its fixed-step map repeats exactly, its truncation error is a
 //!    bias that the accuracy check tests).
-//! 4. **Accuracy check.** The final window is integrated again from its start state with the
-//!    refined integrator and classified alike. The label stands if the class is the same and,
-//!    for P-n, the n points agree within τ; otherwise the label is `unconverged` and both
-//!    classes are reported.
+//! 4. **Accuracy check.** The last two windows are integrated again from the start state of
+//!    the first of them with the refined integrator (so the refined run has R + align periods
+//!    to settle on its own orbit before the final window's times), and the final window's
+//!    times are classified alike. The label stands if the class is the same and, for P-n, the
+//!    n points agree within max(accuracy_relative_tolerance · A, ε); otherwise the label is
+//!    `unconverged` and both classes are reported. (Re-running the final window alone, from
+//!    its own start, is not enough: at 7217.4 rpm and k_p = 5e8 N/m on the bundled synthetic
+//!    table RK4 at 128 steps gives a P2 whose split, 1.2 % of A, decays so slowly under 256
+//!    steps that the final window alone still looks P2, while RK4 at 256 and 512 steps and
+//!    dopri5 at rtol 1e-11 from rest all reach P1.)
+//!
+//! What is integrated with the tangent (λ₁) and tested for K: only what a label can rest on
+//! ([`run_regime_with`]). A window's class is P-n by the recurrence of its points alone, so the
+//! windows of the extension run for their state only, and only the last two windows before
+//! the transient limit (which decide a chaotic, quasi-periodic or unresolved label) carry λ₁
+//! and K; the final window of a P-n label is run again with them when every label reports
+//! them ([`LabelEvidence::Every`]). The state trajectory is the same bit for bit with and
+//! without the tangent, so the labels and their numbers do not depend on this.
 //!
 //! Floquet multipliers of a P-n label come from the periodic orbit found by shooting
 //! ([`crate::floquet_check`], run by the sweeps on each P-n label); they are not part of this
@@ -132,6 +146,8 @@ struct Window {
     one_period_error: f64,
     amplitude: f64,
     k: Option<f64>,
+    /// Whether λ₁ and K were computed (see [`window`]).
+    evidence: bool,
 }
 
 /// ε, the recurrence floor, m. dopri5's steps are placed anew every period, so its period map
@@ -281,10 +297,21 @@ fn classify_points(
         one_period_error: 0.0,
         amplitude,
         k,
+        evidence: true,
     }
 }
 
 /// Integrates and classifies one window (align + record periods) from `start`.
+///
+/// With `evidence` the window carries its λ₁ (the tangent integrated alongside, if the
+/// settings ask for it) and its 0–1 value K, and a non-periodic window gets its full class
+/// (chaotic, quasi-periodic or unresolved). Without, the state alone is integrated and the
+/// class is decided by the recurrence only: a P-n is the same P-n (the class of a periodic
+/// window does not look at λ₁ or K, [`classify()`]), anything else is `unresolved`. The state
+/// trajectory is the same bit for bit either way (the tangent does not feed back into the
+/// state, [`crate::integrate::rk4::GearRk4::step_with_tangent`]), so a window run without
+/// evidence and again with it gives the same points, statistics and floor.
+#[allow(clippy::too_many_arguments)]
 fn window(
     model: &Model,
     s: &IntegratorSettings,
@@ -293,22 +320,34 @@ fn window(
     start: &State,
     label: &RunLabel,
     earlier: &[f64],
+    evidence: bool,
+    timeseries: bool,
 ) -> Result<Window> {
     let w = IntegratorSettings {
         transient_periods: s.lyapunov_align_periods,
+        lyapunov: s.lyapunov && evidence,
+        record_timeseries: timeseries,
         ..s.clone()
     };
     let out = simulate(model, &w, start, label)?;
     let error = one_period_error(model, s, fine, start, label)?;
     let floor = recurrence_floor(model, s, &out, error);
-    let mut w = classify_window(model, rs, out, floor, earlier);
+    let mut w = if evidence {
+        classify_window(model, rs, out, floor, earlier)
+    } else {
+        let amplitude = out.statistics.orbit_amplitude_m(model.mesh_frequency_hz);
+        classify_points(model, rs, out, floor, amplitude, None)
+    };
     w.one_period_error = error;
+    w.evidence = evidence;
     Ok(w)
 }
 
 /// The refined re-run of the last two windows from the start of the first of them, without
 /// the gap between them: align, then 2R + align recorded periods. Its last R Poincaré points
-/// fall at the same times as the final window's; K is computed on all of them.
+/// fall at the same times as the final window's; K is computed on all of them. `evidence` as
+/// in [`window`]: without it the state alone is integrated and only a periodic class is told.
+#[allow(clippy::too_many_arguments)]
 fn refined_window(
     model: &Model,
     s: &IntegratorSettings,
@@ -317,24 +356,48 @@ fn refined_window(
     start: &State,
     label: &RunLabel,
     floor: f64,
+    evidence: bool,
 ) -> Result<Window> {
     let r = s.record_periods;
     let w = IntegratorSettings {
         transient_periods: s.lyapunov_align_periods,
         record_periods: 2 * r + s.lyapunov_align_periods,
         record_timeseries: false,
+        lyapunov: fine.lyapunov && evidence,
         ..fine.clone()
     };
     let mut out = simulate(model, &w, start, label)?;
     let amplitude = out.statistics.orbit_amplitude_m(model.mesh_frequency_hz);
-    let k = zero_one_test(&out.poincare.lambda_m).ok().flatten();
+    let k = if evidence {
+        zero_one_test(&out.poincare.lambda_m).ok().flatten()
+    } else {
+        None
+    };
     let p = &mut out.poincare;
     let cut = p.len() - r;
     p.period_index.drain(..cut);
     p.states.drain(..cut);
     p.lambda_m.drain(..cut);
     p.lambda_rate_m_per_s.drain(..cut);
-    Ok(classify_points(model, rs, out, floor, amplitude, k))
+    let mut w = classify_points(model, rs, out, floor, amplitude, k);
+    w.evidence = evidence;
+    Ok(w)
+}
+
+/// The accuracy check's verdict on a refined window: the point shift of a P-n in both, and
+/// whether the class (and the points within `tolerance`) survived.
+fn verdict(model: &Model, last: &Window, fine: &Window, tolerance: f64) -> (Option<f64>, bool) {
+    let point_shift_m = match (last.class.motion, fine.class.motion) {
+        (Motion::Periodic(n), Motion::Periodic(m)) if n == m => Some(cycle_distance(
+            &last.out.poincare.plane_points(model.mesh_frequency_hz),
+            &fine.out.poincare.plane_points(model.mesh_frequency_hz),
+            n as usize,
+        )),
+        _ => None,
+    };
+    let passed =
+        fine.class.motion == last.class.motion && point_shift_m.is_none_or(|d| d <= tolerance);
+    (point_shift_m, passed)
 }
 
 /// Whether two classified windows show the same attractor.
@@ -352,7 +415,21 @@ fn agree(model: &Model, a: &Window, b: &Window) -> bool {
     }
 }
 
-/// Runs the model from `initial` and labels its motion (see the module doc).
+/// Which labels carry the λ₁ and the 0–1 value K of their final window.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LabelEvidence {
+    /// Every label, whatever its class (the sweeps and `dynamics` report λ₁ for every value).
+    Every,
+    /// Only the labels whose class rests on them: chaotic, quasi-periodic, unresolved (and
+    /// `unconverged` at the transient limit). A P-n label is told by the recurrence of its
+    /// points alone and is backed by its Floquet multipliers
+    /// ([`crate::floquet_check::checked_regime`]), so its final window is not integrated
+    /// with the tangent (regime maps: their cells report max |μ| for P-n, λ₁ otherwise).
+    NonPeriodic,
+}
+
+/// Runs the model from `initial` and labels its motion (see the module doc), every label with
+/// its λ₁ and K ([`LabelEvidence::Every`]).
 ///
 /// # Errors
 /// [`DynamicsError::StepsTooFew`] for too few RK4 steps without `auto_steps`; those of
@@ -363,6 +440,31 @@ pub fn run_regime(
     rs: &RegimeSettings,
     initial: &State,
     label: &RunLabel,
+) -> Result<RegimeRun> {
+    run_regime_with(model, settings, rs, initial, label, LabelEvidence::Every)
+}
+
+/// [`run_regime`] with the choice of which labels carry λ₁ and K.
+///
+/// The label is the same either way. Only the windows whose class can decide a non-periodic
+/// label (the last two before the transient limit) are integrated with the tangent and get K;
+/// every other window is integrated for its state alone, which tells a P-n (the recurrence)
+/// from anything else, and that is all the extension loop asks of it: a non-periodic window
+/// before the limit only continues the loop. The final window of a P-n label is integrated
+/// again from its start with the tangent when `evidence` is [`LabelEvidence::Every`] (the
+/// same state trajectory bit for bit, [`window`]). The refined re-run of a P-n label is
+/// integrated for its state first, and again with the tangent only if it is not periodic
+/// (its class is then reported).
+///
+/// # Errors
+/// As [`run_regime`].
+pub fn run_regime_with(
+    model: &Model,
+    settings: &IntegratorSettings,
+    rs: &RegimeSettings,
+    initial: &State,
+    label: &RunLabel,
+    evidence: LabelEvidence,
 ) -> Result<RegimeRun> {
     settings.validate()?;
     let s = with_enough_steps(model, settings, label)?;
@@ -385,11 +487,28 @@ pub fn run_regime(
     let limit = rs
         .max_transient_periods
         .max(s.transient_periods + window_len);
-    let mut prev = window(model, &s, &fine, rs, &start, label, &[])?;
+    // The loop below ends at the limit after the window that leaves no room for another
+    // (used + L + align > limit after it). A window started at `used` = u is that last one
+    // if u + 2L + align > limit, the one before it if u + 3L + align > limit: those two
+    // decide a label at the limit and carry the evidence.
+    let at_limit = |u: usize| u + 3 * window_len + s.lyapunov_align_periods > limit;
+    let first_at_limit = used + 2 * window_len + s.lyapunov_align_periods > limit;
+    let mut prev = window(
+        model,
+        &s,
+        &fine,
+        rs,
+        &start,
+        label,
+        &[],
+        first_at_limit,
+        s.record_timeseries && first_at_limit,
+    )?;
     let mut prev_start = start;
     let mut agreed;
-    let (last, before_last_start) = loop {
+    let (mut last, last_start, earlier, before_last_start) = loop {
         let next_start = prev.out.final_state;
+        let full = at_limit(used);
         let w = window(
             model,
             &s,
@@ -398,6 +517,8 @@ pub fn run_regime(
             &next_start,
             label,
             &prev.out.poincare.lambda_m,
+            full,
+            s.record_timeseries && full,
         )?;
         used += window_len;
         agreed = agree(model, &prev, &w);
@@ -408,26 +529,58 @@ pub fn run_regime(
         let periodic = matches!(w.class.motion, Motion::Periodic(_));
         let room = used + window_len + s.lyapunov_align_periods <= limit;
         if (agreed && periodic) || !room {
-            break (w, prev_start);
+            debug_assert!(w.evidence || periodic);
+            break (w, next_start, prev.out.poincare.lambda_m, prev_start);
         }
         prev = w;
         prev_start = next_start;
     };
+    // A P-n's final window run for its state alone: again with the tangent and K if every
+    // label reports them, and with the time series if asked for.
+    let want_evidence = evidence == LabelEvidence::Every && !last.evidence;
+    let want_series = s.record_timeseries && last.out.timeseries.is_none();
+    if want_evidence || want_series {
+        let again = window(
+            model,
+            &s,
+            &fine,
+            rs,
+            &last_start,
+            label,
+            &earlier,
+            last.evidence || want_evidence,
+            s.record_timeseries,
+        )?;
+        debug_assert_eq!(again.class.motion, last.class.motion);
+        last = again;
+    }
     let transient_periods_used = used + s.lyapunov_align_periods;
 
-    // The accuracy check: the last two windows again, refined, from the same state.
-    let fine_w = refined_window(model, &s, &fine, rs, &before_last_start, label, last.floor)?;
-    let point_shift_m = match (last.class.motion, fine_w.class.motion) {
-        (Motion::Periodic(n), Motion::Periodic(m)) if n == m => Some(cycle_distance(
-            &last.out.poincare.plane_points(model.mesh_frequency_hz),
-            &fine_w.out.poincare.plane_points(model.mesh_frequency_hz),
-            n as usize,
-        )),
-        _ => None,
-    };
+    // The accuracy check: the last two windows again, refined, from the same state (the
+    // refined run has R + align periods to settle on its own orbit before the final window's
+    // times). A P-n asks only whether the refined run is the same P-n at the same points: its
+    // state first, its λ₁ and K (its class) only if it is not periodic. Any other class: with
+    // λ₁ and K.
     let shift_tolerance_m = rs.accuracy_relative_tolerance * last.amplitude;
-    let passed = fine_w.class.motion == last.class.motion
-        && point_shift_m.is_none_or(|d| d <= shift_tolerance_m.max(last.floor));
+    let tolerance = shift_tolerance_m.max(last.floor);
+    let refine = |evidence: bool| {
+        refined_window(
+            model,
+            &s,
+            &fine,
+            rs,
+            &before_last_start,
+            label,
+            last.floor,
+            evidence,
+        )
+    };
+    let periodic = matches!(last.class.motion, Motion::Periodic(_));
+    let mut fine_w = refine(!periodic)?;
+    if !matches!(fine_w.class.motion, Motion::Periodic(_)) && !fine_w.evidence {
+        fine_w = refine(true)?;
+    }
+    let (point_shift_m, passed) = verdict(model, &last, &fine_w, tolerance);
     let motion = if agreed && passed {
         last.class.motion
     } else {

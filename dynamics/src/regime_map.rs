@@ -10,7 +10,11 @@
 //! - Every cell starts from q = v = 0: a map shows the attractor reached from rest at every
 //!   (x, y). Coexisting attractors are the business of `bifurcation --starts`.
 //! - A P-n label is checked as in the sweeps ([`crate::floquet_check::checked_regime`]): it
-//!   stands only with its shot, Floquet-stable orbit, whose max |μ| the cell carries.
+//!   stands only with its shot, Floquet-stable orbit, whose max |μ| the cell carries. It is
+//!   backed by those multipliers and not by λ₁: the cells are run with
+//!   [`LabelEvidence::NonPeriodic`], so a P-n cell has no λ₁ (and costs no tangent
+//!   integration), a chaotic, quasi-periodic, unresolved or unconverged-at-the-limit cell has
+//!   its λ₁. The labels are the same as with λ₁ everywhere ([`crate::regime::run_regime_with`]).
 
 use std::collections::BTreeSet;
 
@@ -27,7 +31,7 @@ use crate::floquet_check::checked_regime;
 use crate::model::{Model, NSTATE};
 use crate::model_param::ModelParam;
 use crate::params::DynamicsParams;
-use crate::regime::{run_regime, RegimeSettings};
+use crate::regime::{run_regime_with, LabelEvidence, RegimeSettings};
 use crate::simulation::{IntegratorSettings, RunLabel};
 use table::StiffnessTable;
 
@@ -167,7 +171,7 @@ pub struct MapCell {
     pub y: f64,
     /// The label (or `Failed`).
     pub motion: Motion,
-    /// λ₁, 1/s, where computed.
+    /// λ₁, 1/s, where computed: the labels that rest on it (not a P-n: see the module doc).
     pub lyapunov_per_s: Option<f64>,
     /// Share of time with the teeth apart.
     pub contact_loss_fraction: Option<f64>,
@@ -287,7 +291,15 @@ where
                 record_timeseries: settings.record_timeseries || cycle.is_some(),
                 ..settings.clone()
             };
-            let run = run_regime(&model, &settings, regime, &zero, &label)?;
+            // A P-n cell is backed by its multipliers (below), not by λ₁.
+            let run = run_regime_with(
+                &model,
+                &settings,
+                regime,
+                &zero,
+                &label,
+                LabelEvidence::NonPeriodic,
+            )?;
             let dynamic_stress = dynamic_stress_of(&model, cycle, &run);
             // The label check of the sweeps: a P-n stands only with its shot, stable orbit.
             let (checked, floquet) = checked_regime(&model, &run);

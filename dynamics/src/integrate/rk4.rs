@@ -53,6 +53,18 @@ impl<'a> GearRk4<'a> {
         self.steps_per_period
     }
 
+    /// The stage index of the next step's start, j0 + 2 wrapped to 0 at the period's end (a
+    /// compare, not an integer division per step).
+    #[inline(always)]
+    fn next_step_start(&self, j0: usize) -> usize {
+        let j = j0 + 2;
+        if j == self.stage_excitation.len() {
+            0
+        } else {
+            j
+        }
+    }
+
     /// Advances `x` by one step; `i` is the step's index within its period (0..C·S).
     #[inline]
     pub fn step(&self, x: &mut State, i: usize) -> StepStart {
@@ -61,7 +73,7 @@ impl<'a> GearRk4<'a> {
         let j0 = 2 * i;
         let e0 = &self.stage_excitation[j0];
         let e1 = &self.stage_excitation[j0 + 1];
-        let e2 = &self.stage_excitation[(j0 + 2) % (2 * self.steps_per_period)];
+        let e2 = &self.stage_excitation[self.next_step_start(j0)];
         let mut k1 = [0.0; NSTATE];
         let mut k2 = [0.0; NSTATE];
         let mut k3 = [0.0; NSTATE];
@@ -105,7 +117,7 @@ impl<'a> GearRk4<'a> {
             &self.stage_excitation[j0],
             &self.stage_excitation[j0 + 1],
             &self.stage_excitation[j0 + 1],
-            &self.stage_excitation[(j0 + 2) % (2 * self.steps_per_period)],
+            &self.stage_excitation[self.next_step_start(j0)],
         ];
         let mut k = [[0.0; NSTATE]; 4];
         let mut l = [[0.0; NSTATE]; 4];
