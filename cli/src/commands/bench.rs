@@ -1,5 +1,6 @@
-//! `facegear bench`: RK4 steps per second per core on a model, and the wall time of a speed
-//! sweep on all cores (the figures the README records).
+//! `facegear bench`: RK4 steps per second per core on a model, the wall time of a speed sweep
+//! on all cores, and the cells per second of a regime map of checked labels (the figures the
+//! README records).
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -7,7 +8,8 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::Args;
 use dynamics::{
-    run_sweep, simulate, IntegratorSettings, Model, ModelParam, RunLabel, SweepSpec, NSTATE,
+    run_map, run_sweep, simulate, IntegratorSettings, MapAxis, MapSpec, MapY, Model, ModelParam,
+    RunLabel, SweepSpec, NSTATE,
 };
 
 use super::dynamics::inputs_from;
@@ -62,6 +64,31 @@ pub struct BenchArgs {
     /// Recorded periods of each sweep value.
     #[arg(allow_negative_numbers = true, long, default_value_t = 100)]
     pub record_periods: usize,
+    /// Speeds of the timed regime map (the sweep's speed range; 0: no map).
+    #[arg(allow_negative_numbers = true, long, default_value_t = 24)]
+    pub map_x_steps: usize,
+    /// Pinion support stiffnesses of the timed regime map, 5e8 to 2e9 N/m.
+    #[arg(allow_negative_numbers = true, long, default_value_t = 8)]
+    pub map_y_steps: usize,
+}
+
+/// CPU time of this process so far (user + system), s; `None` where /proc is not readable.
+fn process_cpu_s() -> Option<f64> {
+    cpu_s("/proc/self/stat")
+}
+
+/// CPU time of the calling thread so far, s (as [`process_cpu_s`]): on a shared machine the
+/// steps per CPU-second do not fall with the load as the steps per second of wall time do.
+fn thread_cpu_s() -> Option<f64> {
+    cpu_s("/proc/thread-self/stat")
+}
+
+fn cpu_s(path: &str) -> Option<f64> {
+    let stat = std::fs::read_to_string(path).ok()?;
+    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+    let ticks = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    // Linux reports these in clock ticks of 1/100 s (USER_HZ).
+    Some(ticks / 100.0)
 }
 
 /// The bundled seed design and its synthetic table, built into the binary: `bench` measures the
@@ -146,15 +173,28 @@ pub fn run(args: BenchArgs) -> Result<()> {
             ..IntegratorSettings::default()
         };
         let mut best = f64::INFINITY;
+        let mut best_cpu = f64::INFINITY;
         let mut steps = 0;
         for _ in 0..3 {
             let t = Instant::now();
+            let c = thread_cpu_s();
             let out = simulate(&model, &settings, &[0.0; NSTATE], &label)?;
             best = best.min(t.elapsed().as_secs_f64());
+            if let (Some(a), Some(b)) = (c, thread_cpu_s()) {
+                best_cpu = best_cpu.min(b - a);
+            }
             steps = out.steps;
         }
+        let per_cpu = if best_cpu.is_finite() && best_cpu > 0.0 {
+            format!(
+                "; {:.2} million per CPU-second of the thread",
+                steps as f64 / best_cpu / 1e6
+            )
+        } else {
+            String::new()
+        };
         println!(
-            "{what}: {:.2} million steps/s on one core ({} steps in {:.3} s, best of 3, {} steps/period, {} rpm)",
+            "{what}: {:.2} million steps/s on one core ({} steps in {:.3} s, best of 3, {} steps/period, {} rpm){per_cpu}",
             steps as f64 / best / 1e6,
             steps,
             best,
@@ -192,11 +232,86 @@ pub fn run(args: BenchArgs) -> Result<()> {
         },
     )?;
     let wall = t.elapsed().as_secs_f64();
+    print_sweep(&args, count.into_inner(), wall, threads);
+    if args.map_x_steps > 0 && args.map_y_steps > 0 {
+        bench_map(&args, &params, &table, &settings, threads)?;
+    }
+    Ok(())
+}
+
+/// Times a regime map from rest over the sweep's speeds × pinion support stiffness 5e8–2e9 N/m,
+/// every label checked as `regime-map` checks it, and prints cells per second and CPU per cell.
+fn bench_map(
+    args: &BenchArgs,
+    params: &dynamics::DynamicsParams,
+    table: &table::StiffnessTable,
+    settings: &IntegratorSettings,
+    threads: usize,
+) -> Result<()> {
+    let spec = MapSpec {
+        x_param: ModelParam::SpeedRpm,
+        x: MapAxis {
+            from: args.from_rpm,
+            to: args.to_rpm,
+            steps: args.map_x_steps,
+        },
+        y: MapY::Param {
+            param: ModelParam::PinionSupportStiffness,
+            axis: MapAxis {
+                from: 5e8,
+                to: 2e9,
+                steps: args.map_y_steps,
+            },
+            table: (table, "bench"),
+        },
+        shard: None,
+    };
+    let cpu0 = process_cpu_s();
+    let t = Instant::now();
+    let classes = std::sync::Mutex::new(std::collections::BTreeMap::<String, usize>::new());
+    let cells = run_map(
+        params,
+        &spec,
+        settings,
+        &dynamics::RegimeSettings::default(),
+        &Default::default(),
+        |c| {
+            if let Ok(mut m) = classes.lock() {
+                *m.entry(c.motion.to_string()).or_default() += 1;
+            }
+        },
+    )?;
+    let wall = t.elapsed().as_secs_f64();
+    let cpu = match (cpu0, process_cpu_s()) {
+        (Some(a), Some(b)) => format!("{:.1} ms of CPU per cell", (b - a) / cells as f64 * 1e3),
+        _ => "CPU time unknown".into(),
+    };
+    let classes = classes
+        .into_inner()
+        .unwrap_or_default()
+        .into_iter()
+        .map(|(k, n)| format!("{k} ×{n}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    println!(
+        "regime map {}..{} rpm × 5e8..2e9 N/m, {} × {} cells from rest, checked labels ({classes}): {:.2} s wall on {} threads, {:.1} cells/s, {cpu}",
+        args.from_rpm,
+        args.to_rpm,
+        args.map_x_steps,
+        args.map_y_steps,
+        wall,
+        threads,
+        cells as f64 / wall,
+    );
+    Ok(())
+}
+
+fn print_sweep(args: &BenchArgs, count: usize, wall: f64, threads: usize) {
     println!(
         "speed sweep {}..{} rpm, {} labelled values (≥ {} transient periods, two record windows of {} periods that must agree, the transient extended up to {} periods, and the accuracy re-run at 2× steps), {} steps/period: {:.2} s wall on {} threads",
         args.from_rpm,
         args.to_rpm,
-        count.into_inner(),
+        count,
         args.transient_periods,
         args.record_periods,
         dynamics::RegimeSettings::default().max_transient_periods,
@@ -204,5 +319,4 @@ pub fn run(args: BenchArgs) -> Result<()> {
         wall,
         threads,
     );
-    Ok(())
 }
