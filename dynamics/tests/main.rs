@@ -14,6 +14,7 @@ mod continuation_params;
 mod curve_continuation;
 mod energy_and_modes;
 mod integrators_and_lyapunov;
+mod label_evidence;
 mod labels;
 mod low_speed;
 mod multi_cycle;
