@@ -7,6 +7,7 @@ pub mod crosscheck;
 pub mod dynamics;
 pub mod float_equilibrium;
 pub mod geometry;
+mod geometry_plots;
 pub mod merge;
 pub mod mesh;
 pub mod orbit;
