@@ -9,9 +9,14 @@
 //!                                                   n points, both in the (λ, λ'/ω_m) plane)
 //! ```
 //!
-//! The label stands when Newton converges, the orbit is Floquet-stable (max |μ| < 1) and
-//! d ≤ the accuracy check's shift tolerance (the run's points are the same orbit up to the run's
-//! integration error). Otherwise the run's P-n is not an attractor the model has: RK4's map has a
+//! The label stands when Newton converges, the orbit's least period is n, the orbit is
+//! Floquet-stable (max |μ| < 1) and d ≤ the accuracy check's shift tolerance (the run's points
+//! are the same orbit up to the run's integration error). The least period is tested because a
+//! P-m orbit is also a fixed point of Pⁿ for every multiple n of m: Newton on Pⁿ from a run
+//! labelled P-n can converge to a P-m orbit (m | n, m < n) whose points lie within the shift
+//! tolerance of the run's n points, which the distance d alone would let through. The orbit
+//! repeats after m cycles when max_k ‖p_{k+m} − p_k‖ ≤ τ, the recurrence tolerance with which the
+//! classifier found the run's n. Otherwise the run's P-n is not an attractor the model has: RK4's map has a
 //! periodic attractor that the exact flow does not (an unstable orbit, or none nearby), and the
 //! label becomes `unconverged` with the reason in [`FloquetStatus`]. The run's Poincaré point is
 //! already on the attractor to the run's integration error, so Newton starts within ~1e-8 of
@@ -25,9 +30,11 @@ use serde::{Deserialize, Serialize};
 use crate::classify::{cycle_distance, Motion};
 use crate::floquet::Multiplier;
 use crate::model::Model;
-use crate::regime::RegimeRun;
+use crate::regime::{run_regime, RegimeRun, RegimeSettings};
 use crate::shooting::{shoot, ShootingSettings};
+use crate::simulation::{IntegratorSettings, RunLabel};
 use crate::variational::PoincareMap;
+use crate::State;
 
 /// What the shooting said about a P-n label.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -40,6 +47,9 @@ pub enum FloquetStatus {
     NotConverged,
     /// Newton converged to an orbit farther from the run's points than the shift tolerance.
     OtherOrbit,
+    /// Newton converged to an orbit whose least period is a proper divisor of the label's n
+    /// (its points repeat within the recurrence tolerance after fewer mesh cycles).
+    ShorterPeriod,
 }
 
 impl FloquetStatus {
@@ -50,6 +60,7 @@ impl FloquetStatus {
             FloquetStatus::Unstable => "unstable",
             FloquetStatus::NotConverged => "not-converged",
             FloquetStatus::OtherOrbit => "other-orbit",
+            FloquetStatus::ShorterPeriod => "shorter-period",
         }
     }
 }
@@ -61,6 +72,10 @@ pub struct FloquetCheck {
     pub status: FloquetStatus,
     /// n, mesh cycles.
     pub period_mesh_cycles: usize,
+    /// The shot orbit's least period, mesh cycles: the smallest m | n with
+    /// max_k ‖p_{k+m} − p_k‖ ≤ τ (None if Newton did not converge).
+    #[serde(default)]
+    pub orbit_period_mesh_cycles: Option<usize>,
     /// max |μ| (None if Newton did not converge).
     pub max_abs_multiplier: Option<f64>,
     /// The 10 multipliers, largest modulus first (empty if Newton did not converge).
@@ -107,6 +122,27 @@ pub fn checked_regime(
     (regime, floquet)
 }
 
+/// One labelled run from `initial` ([`run_regime`]) with its label checked
+/// ([`checked_regime`]): the run with the checked regime in place of the brute-force one, and
+/// the Floquet check of a P-n label. What `facegear dynamics` and the Python `dynamics` report,
+/// so a single run's P-n is backed by its orbit as a sweep's or a map's is.
+///
+/// # Errors
+/// Those of [`run_regime`]; a failed shooting is not an error (the label becomes
+/// `unconverged`, the check says why).
+pub fn run_checked_regime(
+    model: &Model,
+    settings: &IntegratorSettings,
+    rs: &RegimeSettings,
+    initial: &State,
+    label: &RunLabel,
+) -> crate::Result<(RegimeRun, Option<FloquetCheck>)> {
+    let mut run = run_regime(model, settings, rs, initial, label)?;
+    let (regime, floquet) = checked_regime(model, &run);
+    run.regime = regime;
+    Ok((run, floquet))
+}
+
 /// Shoots the P-n orbit of a periodic run from its last Poincaré point and checks it (see the
 /// module doc). `None` if the run's label is not P-n (nothing to check).
 pub fn check_periodic_label(
@@ -125,6 +161,7 @@ pub fn check_periodic_label(
     let failed = |iterations: usize, e: String| FloquetCheck {
         status: FloquetStatus::NotConverged,
         period_mesh_cycles: n,
+        orbit_period_mesh_cycles: None,
         max_abs_multiplier: None,
         multipliers: Vec::new(),
         newton_iterations: iterations,
@@ -160,7 +197,10 @@ pub fn check_periodic_label(
     }
     let run_points = run.output.poincare.plane_points(model.mesh_frequency_hz);
     let d = cycle_distance(&points, &run_points, n);
-    let status = if !orbit.stable {
+    let least = least_period(&points, run.regime.tolerance_m);
+    let status = if least < n {
+        FloquetStatus::ShorterPeriod
+    } else if !orbit.stable {
         FloquetStatus::Unstable
     } else if d > tolerance || !d.is_finite() {
         FloquetStatus::OtherOrbit
@@ -170,6 +210,7 @@ pub fn check_periodic_label(
     Some(FloquetCheck {
         status,
         period_mesh_cycles: n,
+        orbit_period_mesh_cycles: Some(least),
         max_abs_multiplier: Some(orbit.max_abs_multiplier),
         multipliers: orbit.multipliers,
         newton_iterations: orbit.newton_iterations,
@@ -178,4 +219,44 @@ pub fn check_periodic_label(
         shift_tolerance_m: tolerance,
         error: None,
     })
+}
+
+/// The least period of a periodic orbit's n Poincaré points in the (λ, λ'/ω_m) plane: the
+/// smallest m dividing n with max_k ‖p_{(k+m) mod n} − p_k‖ ≤ `tolerance_m` (n if none).
+pub fn least_period(points: &[[f64; 2]], tolerance_m: f64) -> usize {
+    let n = points.len();
+    (1..n)
+        .filter(|m| n % m == 0)
+        .find(|&m| {
+            (0..n).all(|k| {
+                let (p, q) = (points[k], points[(k + m) % n]);
+                (p[0] - q[0]).hypot(p[1] - q[1]) <= tolerance_m
+            })
+        })
+        .unwrap_or(n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::least_period;
+
+    #[test]
+    fn the_least_period_is_the_smallest_divisor_whose_shift_repeats_the_points() {
+        let a = [1e-6, 2e-6];
+        let b = [3e-6, -1e-6];
+        let c = [0.0, 4e-6];
+        // A P1 orbit seen as two or four points.
+        assert_eq!(least_period(&[a, a], 1e-9), 1);
+        assert_eq!(least_period(&[a, [a[0] + 5e-10, a[1]], a, a], 1e-9), 1);
+        // A true P2, and a P2 seen as four points.
+        assert_eq!(least_period(&[a, b], 1e-9), 2);
+        assert_eq!(least_period(&[a, b, a, b], 1e-9), 2);
+        // A P3: no proper divisor but 1, which does not repeat.
+        assert_eq!(least_period(&[a, b, c], 1e-9), 3);
+        // Two points 2 nm apart are one point at a 5 nm tolerance, two at 1 nm.
+        let near = [a[0] + 2e-9, a[1]];
+        assert_eq!(least_period(&[a, near], 5e-9), 1);
+        assert_eq!(least_period(&[a, near], 1e-9), 2);
+        assert_eq!(least_period(&[a], 1e-9), 1);
+    }
 }

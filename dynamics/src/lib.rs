@@ -147,7 +147,9 @@ pub use curve_tracing::{curves_csv, trace_row_curves, SeedFailure, TracedCurves}
 pub use cycle_stresses::{CycleStresses, DynamicStressMax, DynamicStressRecord};
 pub use error::{DynamicsError, Result};
 pub use floquet::Multiplier;
-pub use floquet_check::{check_periodic_label, checked_regime, FloquetCheck, FloquetStatus};
+pub use floquet_check::{
+    check_periodic_label, checked_regime, run_checked_regime, FloquetCheck, FloquetStatus,
+};
 pub use gear_radius::{gear_radius, gear_radius_from_table, GearRadiusSource};
 pub use integrate::Integrator;
 pub use model::{ContactMode, Model, State, NSTATE, STATE_NAMES};

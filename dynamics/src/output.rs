@@ -77,6 +77,10 @@ pub struct RunSummary {
     pub windows_agree: bool,
     /// The refined re-run of the final window.
     pub accuracy_check: AccuracyCheck,
+    /// The Floquet check of a P-n label: its shot orbit, least period and multipliers (`motion`
+    /// is `unconverged` when it failed, `status` says why); absent for other labels.
+    #[serde(default)]
+    pub floquet_check: Option<crate::floquet_check::FloquetCheck>,
     /// Frequency resolution of the spectrum, Hz.
     pub spectrum_resolution_hz: f64,
     /// The spectrum's window.
@@ -97,6 +101,7 @@ impl RunSummary {
         max_transient_periods: usize,
         out: &crate::simulation::RunOutput,
         regime: &crate::regime::Regime,
+        floquet: Option<&crate::floquet_check::FloquetCheck>,
         spectrum: &crate::spectrum::Spectrum,
         wall_time_s: f64,
     ) -> Self {
@@ -134,6 +139,7 @@ impl RunSummary {
             window_motion: regime.window_motion.to_string(),
             windows_agree: regime.windows_agree,
             accuracy_check: regime.accuracy.clone(),
+            floquet_check: floquet.cloned(),
             spectrum_resolution_hz: spectrum.resolution_hz,
             spectrum_window: spectrum.window.clone(),
             steps: out.steps,
@@ -198,7 +204,7 @@ pub struct RegimeRow {
     #[serde(default)]
     pub accuracy_passed: Option<bool>,
     /// The Floquet check of a P-n window label (`stable`, `unstable`, `not-converged`,
-    /// `other-orbit`); empty for other labels.
+    /// `other-orbit`, `shorter-period`); empty for other labels.
     #[serde(default)]
     pub floquet_check: Option<String>,
     /// max |μ| of the shot orbit.

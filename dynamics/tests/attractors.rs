@@ -100,18 +100,32 @@ fn p1_label_carries_floquet_multipliers_that_match_the_lyapunov_exponent() {
     );
 }
 
+/// The P2 of the 24 × 8 regime map of the README (speed 1000–12000 rpm × pinion support
+/// stiffness 5e8–2e9 N/m): 12000 rpm at 5e8 + 1.5e9/7 N/m, with contact loss.
+fn p2_model() -> dynamics::Model {
+    let mut p = seed_params();
+    p.pinion_speed_rpm = 12000.0;
+    let p = ModelParam::PinionSupportStiffness
+        .apply(&p, 5e8 + 1.5e9 / 7.0, "support")
+        .expect("stiffness");
+    model(&p, &synthetic_table())
+}
+
 #[test]
 fn a_p_n_label_off_its_orbit_or_without_one_is_refused() {
-    // 7250 rpm: P5 with contact loss (the sweep: max |μ| = 0.632, stable).
-    let m = seed_model(7250.0);
-    let run = labelled_from_rest(&m, 7250.0);
-    assert_eq!(run.regime.motion, Motion::Periodic(5));
+    let m = p2_model();
+    let run = labelled_from_rest(&m, 12000.0);
+    assert_eq!(run.regime.motion, Motion::Periodic(2));
     let good = check_periodic_label(&m, &run, &shooting()).expect("checked");
     eprintln!(
-        "7250 rpm P5: max|μ| = {:?}, iterations {}, shift {:?} m",
-        good.max_abs_multiplier, good.newton_iterations, good.orbit_shift_m
+        "12000 rpm P2: max|μ| = {:?}, iterations {}, shift {:?} m, least period {:?}",
+        good.max_abs_multiplier,
+        good.newton_iterations,
+        good.orbit_shift_m,
+        good.orbit_period_mesh_cycles
     );
     assert_eq!(good.status, FloquetStatus::Stable);
+    assert_eq!(good.orbit_period_mesh_cycles, Some(2));
     assert!(good.max_abs_multiplier.is_some_and(|mu| mu < 1.0));
     // The run's λ moved by 10 tolerances: Newton still finds the orbit from the (unchanged)
     // state, but the run's points are not on it.
@@ -144,6 +158,78 @@ fn a_p_n_label_off_its_orbit_or_without_one_is_refused() {
     let mut chaotic = run;
     chaotic.regime.motion = Motion::Chaotic;
     assert!(check_periodic_label(&m, &chaotic, &shooting()).is_none());
+}
+
+#[test]
+fn rk4s_p5_at_7250_rpm_is_a_p1_of_the_flow_and_is_refused() {
+    // 7250 rpm from rest at 128 RK4 steps per period: five points spread over 0.24 µm that the
+    // refined re-run at 256 steps repeats, but Newton on P⁵ (dopri5, rtol 1e-11) lands on a
+    // stable P1 within the shift tolerance of them, and a dopri5 run from rest is P1 too.
+    let m = seed_model(7250.0);
+    let run = labelled_from_rest(&m, 7250.0);
+    assert_eq!(run.regime.motion, Motion::Periodic(5));
+    let c = check_periodic_label(&m, &run, &shooting()).expect("checked");
+    eprintln!(
+        "7250 rpm P5: status {:?}, least period {:?}, max|μ| of P⁵ {:?}, shift {:?} m (tolerance {:.3e} m, τ {:.3e} m)",
+        c.status, c.orbit_period_mesh_cycles, c.max_abs_multiplier, c.orbit_shift_m,
+        c.shift_tolerance_m, run.regime.tolerance_m
+    );
+    assert_eq!(c.status, FloquetStatus::ShorterPeriod);
+    assert_eq!(c.orbit_period_mesh_cycles, Some(1));
+    assert!(c.max_abs_multiplier.is_some_and(|mu| mu < 1.0));
+    let (regime, _) = dynamics::checked_regime(&m, &run);
+    assert_eq!(regime.motion, Motion::Unconverged);
+    let dopri = IntegratorSettings {
+        integrator: dynamics::Integrator::Dopri5,
+        rtol: 1e-11,
+        ..IntegratorSettings::default()
+    };
+    let exact = run_regime(
+        &m,
+        &dopri,
+        &RegimeSettings::default(),
+        &[0.0; dynamics::NSTATE],
+        &label(7250.0),
+    )
+    .expect("dopri5 run");
+    assert_eq!(exact.regime.motion, Motion::Periodic(1));
+}
+
+#[test]
+fn a_p2_label_whose_shot_orbit_is_the_p1_twice_is_refused() {
+    // 6500 rpm: P1 (above). The run is relabelled P2 with every other Poincaré point moved by
+    // half the shift tolerance: two points a classifier with τ = δ/4 would call distinct, both
+    // within the shift tolerance of the P1 orbit that Newton on P² finds from the last point.
+    // The distance to the run's points alone would let the P2 stand.
+    let m = seed_model(6500.0);
+    let run = labelled_from_rest(&m, 6500.0);
+    assert_eq!(run.regime.motion, Motion::Periodic(1));
+    let mut p2 = run.clone();
+    p2.regime.motion = Motion::Periodic(2);
+    let delta = 0.5 * run.regime.accuracy.shift_tolerance_m;
+    p2.regime.tolerance_m = 0.25 * delta;
+    let len = p2.output.poincare.lambda_m.len();
+    for k in (0..len).filter(|k| (len - 1 - k) % 2 == 1) {
+        p2.output.poincare.lambda_m[k] += delta;
+    }
+    let c = check_periodic_label(&m, &p2, &shooting()).expect("checked");
+    eprintln!(
+        "6500 rpm as P2: status {:?}, least period {:?}, shift {:?} m (tolerance {:.3e} m), max|μ| {:?}",
+        c.status, c.orbit_period_mesh_cycles, c.orbit_shift_m, c.shift_tolerance_m, c.max_abs_multiplier
+    );
+    assert!(
+        c.orbit_shift_m.is_some_and(|d| d <= c.shift_tolerance_m),
+        "the shift alone would pass"
+    );
+    assert_eq!(c.orbit_period_mesh_cycles, Some(1));
+    assert_eq!(c.status, FloquetStatus::ShorterPeriod);
+    assert!(!c.passed());
+    let (regime, _) = dynamics::checked_regime(&m, &p2);
+    assert_eq!(regime.motion, Motion::Unconverged);
+    // The real P1 keeps its period.
+    let one = check_periodic_label(&m, &run, &shooting()).expect("checked");
+    assert_eq!(one.orbit_period_mesh_cycles, Some(1));
+    assert_eq!(one.status, FloquetStatus::Stable);
 }
 
 #[test]

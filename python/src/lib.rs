@@ -7,7 +7,7 @@
 //! | `geometry(design)` | limits, TCA, unloaded TE, tooth surfaces |
 //! | `stiffness(design, …)` → `[Table]` | `fem::reference::analytic`, `fem::fe_bodies` + the contact cycles |
 //! | `Table` | `table::StiffnessTable` (the table file, NumPy columns, typed metadata) |
-//! | `dynamics(design, table, …)` | `dynamics::run_regime`, `amplitude_spectrum` |
+//! | `dynamics(design, table, …)` | `dynamics::run_checked_regime`, `amplitude_spectrum` |
 //! | `sweep(design, table, …)` | `dynamics::run_sweep_cancellable` |
 //! | `regime_map(design, table, …)` | `dynamics::run_map_cancellable` |
 //!

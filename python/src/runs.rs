@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::sync::Mutex;
 
 use ::dynamics::{
-    amplitude_spectrum, run_regime, run_sweep_cancellable, DynamicsParams, Integrator,
+    amplitude_spectrum, run_checked_regime, run_sweep_cancellable, DynamicsParams, Integrator,
     IntegratorSettings, Model, ModelParam, RegimeSettings, RunLabel, SweepPoint, SweepSpec, NSTATE,
     STATE_NAMES,
 };
@@ -220,10 +220,11 @@ pub fn dynamics<'py>(
             name: "speed-rpm".into(),
             value: params.pinion_speed_rpm,
         };
-        run_regime(&model, &settings, &regime_settings, &[0.0; NSTATE], &label)
+        run_checked_regime(&model, &settings, &regime_settings, &[0.0; NSTATE], &label)
             .map_err(from_dynamics)
     })?;
     let wall = started.elapsed().as_secs_f64();
+    let (run, floquet) = run;
     let (out, regime) = (run.output, run.regime);
     let ts = out
         .timeseries
@@ -238,6 +239,7 @@ pub fn dynamics<'py>(
         int.max_transient_periods,
         &out,
         &regime,
+        floquet.as_ref(),
         &sp,
         wall,
     );

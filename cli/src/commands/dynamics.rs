@@ -6,7 +6,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use dynamics::{
-    amplitude_spectrum, gear_radius, run_regime, DynamicsParams, GearRadiusSource, Integrator,
+    amplitude_spectrum, gear_radius, DynamicsParams, GearRadiusSource, Integrator,
     IntegratorSettings, Model, RegimeSettings, RunLabel, StiffnessTable, NSTATE, STATE_NAMES,
 };
 
@@ -31,20 +31,20 @@ pub struct IntegrationArgs {
     /// RK4 steps per mesh period (dopri5: output samples per period). Left out: 128, raised
     /// where RK4's stability needs more (low speeds); given: refused if too few, with the
     /// number needed.
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub steps_per_period: Option<usize>,
     /// Mesh periods integrated before recording.
-    #[arg(allow_negative_numbers = true, long, default_value_t = 300)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = 300)]
     pub transient_periods: usize,
     /// The transient is extended window by window up to this many periods until two
     /// successive record windows agree (non-periodic labels are only given at this limit).
     #[arg(long, default_value_t = 10_000)]
     pub max_transient_periods: usize,
     /// Mesh periods recorded (Poincaré points, statistics, spectrum, Lyapunov).
-    #[arg(allow_negative_numbers = true, long, default_value_t = 100)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = 100)]
     pub record_periods: usize,
     /// dopri5 relative tolerance.
-    #[arg(allow_negative_numbers = true, long, default_value = "1e-9")]
+    #[arg(allow_hyphen_values = true, long, default_value = "1e-9")]
     pub rtol: f64,
 }
 
@@ -95,7 +95,7 @@ pub struct DynamicsArgs {
     #[arg(long)]
     pub table: PathBuf,
     /// Pinion speed, rpm (overrides the config's operating.pinion_speed_rpm).
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub speed_rpm: Option<f64>,
     #[command(flatten)]
     pub integration: IntegrationArgs,
@@ -200,7 +200,7 @@ pub fn run_job_with(
         value: params.pinion_speed_rpm,
     };
     let started = Instant::now();
-    let labelled = run_regime(
+    let (labelled, floquet) = dynamics::run_checked_regime(
         &model,
         &settings,
         &args.integration.regime(),
@@ -268,6 +268,7 @@ pub fn run_job_with(
         args.integration.max_transient_periods,
         &out,
         &regime,
+        floquet.as_ref(),
         &sp,
         wall,
     );
@@ -362,7 +363,7 @@ pub fn run_job_with(
     .save(&dir.join("spectrum"))?;
 
     println!(
-        "{} rpm: {} (λ₁ = {} 1/s, 0–1 test K = {}, after {} transient periods{}, accuracy check {}: {}), λ rms {:.3} µm, contact loss {:.1} %, max mesh force {:.0} N (dynamic factor {}); wrote {}",
+        "{} rpm: {} (λ₁ = {} 1/s, 0–1 test K = {}, after {} transient periods{}, accuracy check {}: {}{}), λ rms {:.3} µm, contact loss {:.1} %, max mesh force {:.0} N (dynamic factor {}); wrote {}",
         params.pinion_speed_rpm,
         summary.motion,
         summary
@@ -380,6 +381,7 @@ pub fn run_job_with(
         },
         summary.accuracy_check.refined,
         summary.accuracy_check.refined_motion,
+        floquet_words(&regime.window_motion, floquet.as_ref()),
         st.lambda_rms_m * um,
         100.0 * st.contact_loss_fraction,
         st.max_mesh_force_n,
@@ -405,4 +407,25 @@ pub fn run_job_with(
         );
     }
     Ok(summary)
+}
+
+/// The Floquet check of a P-n label in words, for the run's line (empty for other labels).
+fn floquet_words(window: &dynamics::Motion, floquet: Option<&dynamics::FloquetCheck>) -> String {
+    let Some(f) = floquet else {
+        return String::new();
+    };
+    let mu = f
+        .max_abs_multiplier
+        .map_or("n/a".to_string(), |m| format!("{m:.4}"));
+    match f.status {
+        dynamics::FloquetStatus::Stable => format!(", shot orbit stable, max |μ| = {mu}"),
+        dynamics::FloquetStatus::ShorterPeriod => format!(
+            "; the window's {window} refused: its shot orbit repeats after {} mesh cycle(s), max |μ| = {mu}",
+            f.orbit_period_mesh_cycles.unwrap_or(0)
+        ),
+        status => format!(
+            "; the window's {window} refused: shot orbit {}, max |μ| = {mu}",
+            status.name()
+        ),
+    }
 }
