@@ -158,6 +158,21 @@ fn case9_negative_numbers_are_values_and_the_flag_is_named() {
     ]);
     assert!(!e.contains("unexpected argument"), "{e}");
     has_all(&e, &["from", "-5"]);
+    // A negative exponent: clap's own test for a negative number took `-1e-9` for the short
+    // flags `-1`, `-e`, `-9` ("unexpected argument '-1'") before the flags took hyphen values.
+    let (e, _) = refused(&[
+        "dynamics",
+        "--config",
+        &seed(),
+        "--table",
+        &table(),
+        "--rtol",
+        "-1e-9",
+        "--out",
+        &out,
+    ]);
+    assert!(!e.contains("unexpected argument"), "{e}");
+    has_all(&e, &["rtol", "-1e-9"]);
     // A count: clap's own usage error (exit code 2), naming the flag and the value.
     let o = run(&[
         "dynamics",

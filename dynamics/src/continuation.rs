@@ -565,10 +565,10 @@ fn check_settings(from: f64, to: f64, s: &ContinuationSettings) -> Result<()> {
         })
     };
     if !from.is_finite() {
-        return bad("from", from.to_string(), "a finite number");
+        return bad("from", format!("{from:?}"), "a finite number");
     }
     if !(to.is_finite() && to != from) {
-        return bad("to", to.to_string(), "a finite number other than from");
+        return bad("to", format!("{to:?}"), "a finite number other than from");
     }
     if !(s.min_step > 0.0 && s.min_step <= s.initial_step && s.initial_step <= s.max_step) {
         return bad(

@@ -65,7 +65,7 @@ pub enum DynamicsError {
     },
 
     /// A configuration value lies outside its valid range (or is not finite).
-    #[error("{file}: key `{key}` = {value} is out of range: {valid}")]
+    #[error("{file}: key `{key}` = {value:?} is out of range: {valid}")]
     ConfigOutOfRange {
         /// The configuration file (or "command line").
         file: String,

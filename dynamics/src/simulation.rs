@@ -98,10 +98,14 @@ impl IntegratorSettings {
             );
         }
         if !(self.rtol > 0.0 && self.rtol.is_finite()) {
-            return bad("rtol", self.rtol.to_string(), "a finite number > 0");
+            return bad("rtol", format!("{:?}", self.rtol), "a finite number > 0");
         }
         if !(self.atol_m > 0.0 && self.atol_m.is_finite()) {
-            return bad("atol_m", self.atol_m.to_string(), "a finite number > 0");
+            return bad(
+                "atol_m",
+                format!("{:?}", self.atol_m),
+                "a finite number > 0",
+            );
         }
         Ok(())
     }

@@ -7,7 +7,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum FemError {
     /// A material constant outside its physical range.
-    #[error("material: {key} = {value} is outside {valid}")]
+    #[error("material: {key} = {value:?} is outside {valid}")]
     InvalidMaterial {
         /// the offending key, e.g. `poisson_ratio`
         key: &'static str,
@@ -17,7 +17,7 @@ pub enum FemError {
         valid: &'static str,
     },
     /// A mesh or solver setting outside its range.
-    #[error("setting {key} = {value} is outside {valid}")]
+    #[error("setting {key} = {value:?} is outside {valid}")]
     InvalidSetting {
         /// the offending key, e.g. `fem.tooth_layers`
         key: &'static str,
@@ -130,7 +130,7 @@ pub enum FemError {
     },
     /// An axis of a relief map ([`crate::relief_map`]) that is not a grid: a value out of range,
     /// too few values, or values not increasing.
-    #[error("relief map: {axis} = {value} is invalid (valid: {valid})")]
+    #[error("relief map: {axis} = {value:?} is invalid (valid: {valid})")]
     InvalidGrid {
         /// The axis, e.g. `amount_m`, `start_diameter_m`, `crowning_m`, `torque_n_m`.
         axis: &'static str,
@@ -140,7 +140,7 @@ pub enum FemError {
         valid: String,
     },
     /// An input of an analytic method or of a comparison outside its valid range.
-    #[error("`{key}` = {value} is invalid (valid: {valid})")]
+    #[error("`{key}` = {value:?} is invalid (valid: {valid})")]
     InvalidInput {
         /// The input's name.
         key: &'static str,

@@ -44,7 +44,7 @@ pub enum GeometryError {
         kind: String,
     },
     /// A value is outside its valid range.
-    #[error("key `{key}` = {value} is out of range: valid {valid}")]
+    #[error("key `{key}` = {value:?} is out of range: valid {valid}")]
     OutOfRange {
         /// The key, as `section.key`.
         key: String,

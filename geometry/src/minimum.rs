@@ -30,7 +30,7 @@ pub enum MinimumError {
         start: f64,
     },
     /// A setting out of range (the tolerance, the scan's sample count).
-    #[error("minimum: {key} = {value} is not valid ({valid})")]
+    #[error("minimum: {key} = {value:?} is not valid ({valid})")]
     InvalidSetting {
         /// The setting.
         key: &'static str,

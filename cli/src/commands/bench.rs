@@ -31,7 +31,7 @@ pub struct BenchArgs {
     /// Values of the timed speed sweep, both ends included, as `bifurcation --steps`
     /// (`--sweep-values` is the spelling of earlier versions).
     #[arg(
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         long = "steps",
         visible_alias = "sweep-values",
         default_value_t = 600
@@ -40,7 +40,7 @@ pub struct BenchArgs {
     /// First speed of the sweep, rpm, as `bifurcation --from` (`--from-rpm` is the spelling of
     /// earlier versions).
     #[arg(
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         long = "from",
         visible_alias = "from-rpm",
         default_value_t = 1000.0
@@ -49,26 +49,26 @@ pub struct BenchArgs {
     /// Last speed of the sweep, rpm, as `bifurcation --to` (`--to-rpm` is the spelling of
     /// earlier versions).
     #[arg(
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         long = "to",
         visible_alias = "to-rpm",
         default_value_t = 12000.0
     )]
     pub to_rpm: f64,
     /// Steps per mesh period.
-    #[arg(allow_negative_numbers = true, long, default_value_t = 128)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = 128)]
     pub steps_per_period: usize,
     /// Transient periods of each sweep value.
-    #[arg(allow_negative_numbers = true, long, default_value_t = 300)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = 300)]
     pub transient_periods: usize,
     /// Recorded periods of each sweep value.
-    #[arg(allow_negative_numbers = true, long, default_value_t = 100)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = 100)]
     pub record_periods: usize,
     /// Speeds of the timed regime map (the sweep's speed range; 0: no map).
-    #[arg(allow_negative_numbers = true, long, default_value_t = 24)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = 24)]
     pub map_x_steps: usize,
     /// Pinion support stiffnesses of the timed regime map, 5e8 to 2e9 N/m.
-    #[arg(allow_negative_numbers = true, long, default_value_t = 8)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = 8)]
     pub map_y_steps: usize,
 }
 

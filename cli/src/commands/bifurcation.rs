@@ -40,13 +40,13 @@ pub struct BifurcationArgs {
     #[arg(long, value_enum)]
     pub param: ParamArg,
     /// First value, in the parameter's unit (rpm, N/m, N·m, 1 or m).
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub from: f64,
     /// Last value, in the parameter's unit.
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub to: f64,
     /// Number of values, both ends included.
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub steps: usize,
     /// Start each value from the previous value's final state (sequential, in sweep order).
     #[arg(long)]
@@ -67,7 +67,7 @@ pub struct BifurcationArgs {
     pub force: bool,
     /// Pinion speed when another parameter is swept, rpm (overrides the config's
     /// `[operating]` pinion_speed_rpm; not allowed with `--param speed-rpm`).
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub speed_rpm: Option<f64>,
     #[command(flatten)]
     pub integration: IntegrationArgs,

@@ -30,11 +30,11 @@ pub struct FloatEquilibriumArgs {
     #[arg(long)]
     pub config: PathBuf,
     /// Floats at which the mesh stiffness is computed, spread evenly over ±max_float_m (≥ 3).
-    #[arg(allow_negative_numbers = true, long, default_value_t = 9)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = 9)]
     pub samples: usize,
     /// Mesh positions per stiffness evaluation (default: the config's `[fem] positions`, 20 when
     /// absent).
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub positions: Option<usize>,
     /// Also write a copy of the config with `[misalignment]` float_offset_m set to the solution,
     /// ready for `facegear stiffness --config`.

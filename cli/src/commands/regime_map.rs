@@ -23,7 +23,6 @@ use serde::{Deserialize, Serialize};
 use table::StiffnessTable;
 
 use super::dynamics::IntegrationArgs;
-use super::regime_map_tables::FloatTable;
 pub use super::regime_map_tables::MapInputs;
 use crate::param_arg::ParamArg;
 use crate::regime_map_store::{read_cells, write_cells, MAP, MAP_CSV};
@@ -48,25 +47,25 @@ pub struct RegimeMapArgs {
     #[arg(long, value_enum)]
     pub x: ParamArg,
     /// First x value.
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub x_from: f64,
     /// Last x value.
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub x_to: f64,
     /// Number of x values, both ends included.
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub x_steps: usize,
     /// The y parameter (with --table).
     #[arg(long, value_enum, requires_all = ["y_from", "y_to", "y_steps", "table"])]
     pub y: Option<ParamArg>,
     /// First y value.
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub y_from: Option<f64>,
     /// Last y value.
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub y_to: Option<f64>,
     /// Number of y values, both ends included.
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub y_steps: Option<usize>,
     /// Run only shard I/N (0-based I): the cells c with c mod N = I.
     #[arg(long)]

@@ -61,7 +61,7 @@ pub struct ReliefMapArgs {
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = crate::list_flag::number)]
     pub torque_n_m: Vec<f64>,
     /// Positions over one mesh cycle (> 6; default: the config's `[fem] positions`).
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub positions: Option<usize>,
     /// Output folder: `relief_map.csv` and `relief_map_<T>Nm.png/.svg` per torque
     /// (`…_crowning<k>` per crowning of a crowning axis).
@@ -77,7 +77,7 @@ pub struct ReliefMapArgs {
     pub choose_torque_n_m: Option<f64>,
     /// The map's value is each cell's peak-to-peak loaded TE with its extremes refined between
     /// the positions until the bound on its error is at most this (m; `fem::lte_extrema`).
-    #[arg(long, default_value_t = 20e-9, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 20e-9, allow_hyphen_values = true)]
     pub pp_tolerance_m: f64,
     /// The most halvings of the position step in that refinement (0: the sampled peak-to-peak
     /// over the positions alone).

@@ -42,12 +42,12 @@ pub struct RunArgs {
     #[arg(long, value_enum, default_value = "fe")]
     pub method: StiffnessMethod,
     /// Mesh positions of the stiffness tables (default: the config's [fem] positions).
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub positions: Option<usize>,
     /// Values per bifurcation sweep, both ends included, as `bifurcation --steps` (default:
     /// [run] sweep_steps, else 300; `--sweep-steps` is the spelling of earlier versions).
     #[arg(
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         long = "steps",
         visible_alias = "sweep-steps"
     )]
@@ -59,7 +59,7 @@ pub struct RunArgs {
     pub starts: usize,
     /// Pinion torque, N·m, instead of the config's `[operating]` pinion_torque_n_m (a part-load
     /// study); the run then uses a copy of the config, `config-run.toml`, in the output folder.
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub pinion_torque_n_m: Option<f64>,
     /// Speeds of the regime maps (default: [run] map_speed_steps, else 24; 0: no maps).
     #[arg(long)]

@@ -57,14 +57,14 @@ pub struct StiffnessArgs {
     /// With several torques, `lte_summary.csv`'s peak-to-peak loaded TE has its extremes refined
     /// between the positions until the bound on its error is at most this (m; `fem::lte_extrema`,
     /// as `relief-map`).
-    #[arg(long, default_value_t = 20e-9, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 20e-9, allow_hyphen_values = true)]
     pub pp_tolerance_m: f64,
     /// The most halvings of the position step in that refinement (0: the sampled peak-to-peak
     /// over the positions alone, no extra contact solves).
     #[arg(long, default_value_t = 10)]
     pub pp_max_levels: usize,
     /// Positions over one mesh cycle (default: the config's `[fem] positions`, 20 when absent).
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub positions: Option<usize>,
     /// Method.
     #[arg(long, value_enum, default_value = "fe")]
@@ -311,6 +311,13 @@ pub fn run_with(cfg: &crate::config::ConfigFile, args: StiffnessArgs) -> Result<
             2 * harmonics
         );
     }
+    let lte_peak_to_peak = fem::lte_extrema::ExtremaSettings {
+        tolerance_m: args.pp_tolerance_m,
+        max_levels: args.pp_max_levels,
+    };
+    lte_peak_to_peak
+        .check()
+        .context("--pp-tolerance-m / --pp-max-levels")?;
     if let Some(bad) = args.float_mm.iter().find(|v| !v.is_finite()) {
         bail!("--float-mm {bad} is not a finite number");
     }
@@ -384,15 +391,8 @@ pub fn run_with(cfg: &crate::config::ConfigFile, args: StiffnessArgs) -> Result<
         method,
         meta,
         keep_bodies: args.vtk.is_some(),
-        lte_peak_to_peak: fem::lte_extrema::ExtremaSettings {
-            tolerance_m: args.pp_tolerance_m,
-            max_levels: args.pp_max_levels,
-        },
+        lte_peak_to_peak,
     };
-    request
-        .lte_peak_to_peak
-        .check()
-        .context("--pp-tolerance-m / --pp-max-levels")?;
     if method == JobMethod::Fe {
         eprintln!(
             "FE compliance of {} (computed once for every float and torque)…",

@@ -56,7 +56,7 @@ pub struct ValidateArgs {
     #[arg(long)]
     pub no_iso: bool,
     /// Tolerance on every relative error, percent.
-    #[arg(allow_negative_numbers = true, long, default_value_t = 20.0)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = 20.0)]
     pub tolerance_pct: f64,
     /// How the design's stiffness is computed [default: fe, as in every command; not with
     /// `--computed`]. `fe` computes spur pairs; a face gear's FE table comes from `facegear
@@ -69,11 +69,11 @@ pub struct ValidateArgs {
     pub computed: Option<PathBuf>,
     /// Positions over one mesh cycle (default: the config's `[fem] positions`, 20 when absent,
     /// for every method).
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub positions: Option<usize>,
     /// Float offset of the pinion for a face-gear design, mm (overrides
     /// `[misalignment]` float_offset_m).
-    #[arg(allow_negative_numbers = true, long)]
+    #[arg(allow_hyphen_values = true, long)]
     pub float_mm: Option<f64>,
     /// Output folder.
     #[arg(long)]

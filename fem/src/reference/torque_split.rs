@@ -66,7 +66,7 @@ pub struct FloatEquilibrium {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TorqueSplitError {
     /// An input is not a positive finite number.
-    #[error("torque split: {key} = {value} is not valid ({valid})")]
+    #[error("torque split: {key} = {value:?} is not valid ({valid})")]
     InvalidInput {
         /// The input's name (its config key).
         key: &'static str,
