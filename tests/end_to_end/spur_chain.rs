@@ -360,10 +360,18 @@ fn sweep_store_of_the_same_run(
         RegimeSettings::default().max_transient_periods,
         run,
         class,
+        points[0].floquet.as_ref(),
         &spectrum,
         0.0,
     );
     assert_eq!(summary.motion, row.motion);
+    assert_eq!(
+        summary
+            .floquet_check
+            .as_ref()
+            .map(|f| f.status.name().to_string()),
+        row.floquet_check
+    );
     assert_eq!(Some(summary.max_mesh_force_n), row.max_mesh_force_n);
     // The dynamic stresses of the sweep are the run's force record times the table's.
     let stresses =
