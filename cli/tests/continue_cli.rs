@@ -142,7 +142,7 @@ fn continue_refuses_a_zero_start_naming_the_flag() {
     assert!(!run.status.success());
     let err = String::from_utf8_lossy(&run.stderr);
     assert!(
-        err.contains("--from") && err.contains("= 0 is out of range"),
+        err.contains("--from") && err.contains("= 0.0 is out of range"),
         "{err}"
     );
 }

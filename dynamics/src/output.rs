@@ -92,19 +92,20 @@ pub struct RunSummary {
 }
 
 impl RunSummary {
-    /// The summary of a labelled run: the run's output and regime on `model`, integrated with
-    /// `settings` (transient extended up to `max_transient_periods`), the spectrum of its λ and
-    /// its wall time. The one place `summary.json` is formed (the CLI and the Python binding).
+    /// The summary of a labelled run: the run's output and (checked) regime on `model`,
+    /// integrated with `settings` (transient extended up to `max_transient_periods`), the Floquet
+    /// check of a P-n label, the spectrum of its λ and its wall time. The one place
+    /// `summary.json` is formed (the CLI and the Python binding).
     pub fn of_run(
         model: &crate::model::Model,
         settings: &crate::simulation::IntegratorSettings,
         max_transient_periods: usize,
-        out: &crate::simulation::RunOutput,
-        regime: &crate::regime::Regime,
+        run: &crate::regime::RegimeRun,
         floquet: Option<&crate::floquet_check::FloquetCheck>,
         spectrum: &crate::spectrum::Spectrum,
         wall_time_s: f64,
     ) -> Self {
+        let (out, regime) = (&run.output, &run.regime);
         let st = &out.statistics;
         Self {
             motion: regime.motion.to_string(),

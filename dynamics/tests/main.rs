@@ -4,6 +4,7 @@
 //! `cargo test --release --workspace --test dynamics_tests <file>::`.
 
 mod attractors;
+mod backlash_hb;
 mod backlash_oscillator;
 mod bifurcation_curves;
 mod branch_switching;

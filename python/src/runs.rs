@@ -225,7 +225,7 @@ pub fn dynamics<'py>(
     })?;
     let wall = started.elapsed().as_secs_f64();
     let (run, floquet) = run;
-    let (out, regime) = (run.output, run.regime);
+    let (out, regime) = (&run.output, &run.regime);
     let ts = out
         .timeseries
         .as_ref()
@@ -237,8 +237,7 @@ pub fn dynamics<'py>(
         &model,
         &settings,
         int.max_transient_periods,
-        &out,
-        &regime,
+        &run,
         floquet.as_ref(),
         &sp,
         wall,

@@ -358,8 +358,10 @@ fn sweep_store_of_the_same_run(
         model,
         settings,
         RegimeSettings::default().max_transient_periods,
-        run,
-        class,
+        &dynamics::RegimeRun {
+            output: run.clone(),
+            regime: class.clone(),
+        },
         points[0].floquet.as_ref(),
         &spectrum,
         0.0,

@@ -208,7 +208,7 @@ pub fn run_job_with(
         &label,
     )?;
     let wall = started.elapsed().as_secs_f64();
-    let (out, regime) = (labelled.output, labelled.regime);
+    let (out, regime) = (&labelled.output, &labelled.regime);
     if regime.steps_per_period > settings.steps_per_period {
         eprintln!(
             "note: rk4 at {} rpm: {} steps per mesh period are beyond RK4's stability limit (highest natural frequency ω_max = {:.1} rad/s, h ≤ {:.3e} s); ran with {} steps per period instead (pass --steps-per-period to choose, at least that many)",
@@ -261,13 +261,12 @@ pub fn run_job_with(
         .map(|i| vec![sp.frequency_hz[i], sp.mesh_order[i], sp.amplitude[i]]);
     crate::io::write_atomic(&dir.join("spectrum.csv"), &csv_text(&header, rows)?)?;
 
-    let st = out.statistics;
+    let st = &out.statistics;
     let summary = dynamics::output::RunSummary::of_run(
         &model,
         &settings,
         args.integration.max_transient_periods,
-        &out,
-        &regime,
+        &labelled,
         floquet.as_ref(),
         &sp,
         wall,
