@@ -405,7 +405,7 @@ fn bad_grids_are_refused_with_the_axis_and_the_range() {
                 amounts_m: vec![5e-6],
                 ..good.clone()
             },
-            "amount_m = 1 ",
+            "amount_m = 1.0 ",
         ),
         (
             ReliefGrid {
@@ -426,14 +426,14 @@ fn bad_grids_are_refused_with_the_axis_and_the_range() {
                 crownings_m: Some(vec![-1e-6]),
                 ..good.clone()
             },
-            "crowning_m = -0.000001",
+            "crowning_m = -1e-6",
         ),
         (
             ReliefGrid {
                 torques_n_m: vec![0.0],
                 ..good.clone()
             },
-            "torque_n_m = 0",
+            "torque_n_m = 0.0",
         ),
     ];
     let case = ReliefCase::Spur {

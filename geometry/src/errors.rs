@@ -568,7 +568,7 @@ mod tests {
             ..Default::default()
         });
         assert!(
-            e.contains("errors.pinion_runout_m") && e.contains("-0.000001"),
+            e.contains("errors.pinion_runout_m") && e.contains("-1e-6"),
             "{e}"
         );
         assert!(ErrorsConfig::default()

@@ -460,7 +460,7 @@ mod tests {
             ..Default::default()
         });
         assert!(
-            e.contains("modification.pinion.tip_relief_m") && e.contains("-0.000001"),
+            e.contains("modification.pinion.tip_relief_m") && e.contains("-1e-6"),
             "{e}"
         );
         assert!(e.contains("2e-4"), "{e}");
