@@ -13,8 +13,8 @@
 //!
 //! The reduction keeps each command's method and files and shrinks only its counts, to keep the
 //! test's CI cost small (see [`reduce`]): sweeps to 3 values, maps to 3 × 2 cells, `run` to 4
-//! mesh positions (a map with `--curves` also to the first eighth of its x range: the curves
-//! continue each row's branch over the whole range) and `stiffness` to 8 (the loaded-TE study of several torques needs more than
+//! mesh positions (a map with `--curves` over more than 1500 rpm also to its first 500 rpm: the
+//! curves continue each row's branch over the whole range) and `stiffness` to 8 (the loaded-TE study of several torques needs more than
 //! 6; the FE compliance, which dominates, is unchanged), `float-equilibrium` to 8 positions per
 //! float, `run`'s sweeps to one start, `bench`'s sweep to
 //! 4 values (its fixed single-core timing stays), `relief-map` to 2 × 2 cells at 8 positions. The `$ facegear` lines are the README's
@@ -188,10 +188,15 @@ fn reduce(args: &mut Vec<String>) {
             at_most(args, "--x-steps", 3);
             at_most(args, "--y-steps", 2);
             // The curves continue each row's branch over the whole x range: over the run's
-            // 1000–12000 rpm that is many folds and tens of minutes, so the range is cut to its
-            // first eighth (the curves' numbers are checked by regime_map_cli and the dynamics
-            // tests; here the command is run as written).
-            if args.iter().any(|a| a == "--curves") {
+            // 1000–12000 rpm that is many folds and tens of minutes (1000–2500 rpm: 116 s), so a
+            // speed range wider than 1500 rpm is cut to its first 500 rpm (27 s; the curves'
+            // numbers are checked by regime_map_cli and the dynamics tests; here the command is
+            // run as written).
+            let speed_x = args
+                .iter()
+                .position(|a| a == "--x")
+                .is_some_and(|i| args.get(i + 1).is_some_and(|v| v == "speed-rpm"));
+            if speed_x && args.iter().any(|a| a == "--curves") {
                 let value = |flag: &str| {
                     args.iter()
                         .position(|a| a == flag)
@@ -199,7 +204,9 @@ fn reduce(args: &mut Vec<String>) {
                         .and_then(|v| v.parse::<f64>().ok())
                 };
                 if let (Some(from), Some(to)) = (value("--x-from"), value("--x-to")) {
-                    set(args, "--x-to", &format!("{}", from + (to - from) / 8.0));
+                    if to - from > 1500.0 {
+                        set(args, "--x-to", &format!("{}", from + 500.0));
+                    }
                 }
             }
         }

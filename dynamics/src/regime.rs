@@ -452,7 +452,7 @@ pub fn run_regime(
 /// from anything else, and that is all the extension loop asks of it: a non-periodic window
 /// before the limit only continues the loop. The final window of a P-n label is integrated
 /// again from its start with the tangent when `evidence` is [`LabelEvidence::Every`] (the
-/// same state trajectory bit for bit, [`window`]). The refined re-run of a P-n label is
+/// same state trajectory bit for bit, the private `window`). The refined re-run of a P-n label is
 /// integrated for its state first, and again with the tangent only if it is not periodic
 /// (its class is then reported).
 ///

@@ -148,7 +148,7 @@ pub fn run(args: BifurcationArgs) -> Result<Vec<dynamics::RegimeInterval>> {
 /// written to the folder.
 #[derive(Debug)]
 pub struct SweepResult {
-    /// The intervals of equal regime ([`dynamics::regime_intervals`]).
+    /// The intervals of equal regime ([`dynamics::regime_intervals()`]).
     pub intervals: Vec<dynamics::RegimeInterval>,
     /// The sweep's rows.
     pub data: SweepData,
