@@ -72,6 +72,34 @@ fn data_lines(text: &str) -> (Option<&str>, Vec<(usize, &str)>) {
 }
 
 /// Where a row's parameter falls: its index on the grid and in the shard, or why not.
+/// The rows of a numeric file (`bifurcation.csv`, `final_states.csv`) whose first field is a
+/// value of the shard, each as (line, row, fields, value index): none when the header is not
+/// `expected_header`, and every row off the grid, both told in `stray`.
+fn numeric_rows<'a>(
+    (path, text): (&str, &'a str),
+    expected_header: &str,
+    values: &[f64],
+    shard: &BTreeSet<usize>,
+    stray: &mut Vec<String>,
+) -> Vec<(usize, &'a str, Vec<&'a str>, usize)> {
+    let (header, rows) = data_lines(without_bom(text));
+    if header.is_some_and(|h| h != expected_header) {
+        stray.push(format!(
+            "{path}: the header is not `{expected_header}`; none of its rows is kept"
+        ));
+        return Vec::new();
+    }
+    let mut out = Vec::with_capacity(rows.len());
+    for (line, row) in rows {
+        let fields: Vec<&str> = row.split(',').collect();
+        match locate(values, shard, fields[0]) {
+            Ok(i) => out.push((line, row, fields, i)),
+            Err(why) => stray.push(format!("{path}: line {line} (`{row}`): {why}")),
+        }
+    }
+    out
+}
+
 fn locate(values: &[f64], shard: &BTreeSet<usize>, field: &str) -> Result<usize, String> {
     let v: f64 = field
         .trim()
@@ -155,25 +183,14 @@ pub fn check_sweep(
 
     // bifurcation.csv: `param,attractor,lambda_m` per Poincaré point.
     let mut points: BTreeMap<(usize, usize), Vec<f64>> = BTreeMap::new();
-    let (path, text) = (files.bifurcation.0, without_bom(files.bifurcation.1));
-    let (header, rows) = data_lines(text);
-    let header_ok = header.is_none_or(|h| h == BIFURCATION_HEADER);
-    if !header_ok {
-        out.stray_lines.push(format!(
-            "{}: the header is not `{BIFURCATION_HEADER}`; none of its rows is kept",
-            path
-        ));
-    }
-    for (line, row) in rows.into_iter().filter(|_| header_ok) {
-        let fields: Vec<&str> = row.split(',').collect();
-        let i = match locate(values, &shard, fields[0]) {
-            Ok(i) => i,
-            Err(why) => {
-                out.stray_lines
-                    .push(format!("{}: line {line} (`{row}`): {why}", path));
-                continue;
-            }
-        };
+    let rows = numeric_rows(
+        files.bifurcation,
+        BIFURCATION_HEADER,
+        values,
+        &shard,
+        &mut out.stray_lines,
+    );
+    for (line, row, fields, i) in rows {
         match parse_numbers(&fields).filter(|v| v.len() == 3 && is_index(v[1])) {
             Some(v) => points.entry((i, v[1] as usize)).or_default().push(v[2]),
             None => distrust(
@@ -185,26 +202,15 @@ pub fn check_sweep(
 
     // final_states.csv: one state per successful value.
     let mut finals: BTreeMap<(usize, usize), Vec<[f64; NSTATE]>> = BTreeMap::new();
-    let (path, text) = (files.final_states.0, without_bom(files.final_states.1));
-    let (header, rows) = data_lines(text);
-    let expected_header = state_header();
-    let header_ok = header.is_none_or(|h| h == expected_header);
-    if !header_ok {
-        out.stray_lines.push(format!(
-            "{}: the header is not `{expected_header}`; none of its rows is kept",
-            path
-        ));
-    }
-    for (line, row) in rows.into_iter().filter(|_| header_ok) {
-        let fields: Vec<&str> = row.split(',').collect();
-        let i = match locate(values, &shard, fields[0]) {
-            Ok(i) => i,
-            Err(why) => {
-                out.stray_lines
-                    .push(format!("{}: line {line} (`{row}`): {why}", path));
-                continue;
-            }
-        };
+    let header = state_header();
+    let rows = numeric_rows(
+        files.final_states,
+        &header,
+        values,
+        &shard,
+        &mut out.stray_lines,
+    );
+    for (line, _, fields, i) in rows {
         match parse_numbers(&fields).filter(|v| v.len() == NSTATE + 2 && is_index(v[1])) {
             Some(v) => {
                 let mut s = [0.0; NSTATE];
