@@ -6,6 +6,7 @@ mod commands;
 mod config;
 mod design_check;
 mod float_study;
+mod folder_outputs;
 mod html_report;
 mod io;
 mod list_flag;

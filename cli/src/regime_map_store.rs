@@ -256,7 +256,9 @@ fn integrator_words(record: &MapRecord) -> String {
 }
 
 fn remove_map(dir: &Path) -> Result<()> {
-    crate::out_dir::REGIME_MAP_OUTPUTS.remove(dir).map(|_| ())
+    crate::folder_outputs::REGIME_MAP_OUTPUTS
+        .remove(dir)
+        .map(|_| ())
 }
 
 fn read_record(dir: &Path) -> Result<MapRecord> {

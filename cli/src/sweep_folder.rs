@@ -19,16 +19,16 @@ pub fn describe(r: &SweepRecord) -> String {
 
 /// Whether `dir` holds any file of a sweep.
 pub fn holds_sweep(dir: &Path) -> bool {
-    crate::out_dir::SWEEP_OUTPUTS.holds_run(dir)
+    crate::folder_outputs::SWEEP_OUTPUTS.holds_run(dir)
 }
 
 /// Removes the sweep files of `dir` (for `--force`): the data, the record and the pictures and
-/// interval table drawn from them ([`crate::out_dir::SWEEP_OUTPUTS`]).
+/// interval table drawn from them ([`crate::folder_outputs::SWEEP_OUTPUTS`]).
 ///
 /// # Errors
 /// A file exists and cannot be removed.
 pub fn remove_sweep(dir: &Path) -> Result<()> {
-    crate::out_dir::SWEEP_OUTPUTS.remove(dir).map(|_| ())
+    crate::folder_outputs::SWEEP_OUTPUTS.remove(dir).map(|_| ())
 }
 
 /// Claims the (locked) folder `dir` for the sweep `record` with the grid `values` and the
@@ -48,7 +48,7 @@ pub fn claim(
 ) -> Result<Checked> {
     // A regime map's folder, like a sweep's for the map, is taken only with --force, which
     // removes every file of the map.
-    let map = crate::out_dir::REGIME_MAP_OUTPUTS;
+    let map = crate::folder_outputs::REGIME_MAP_OUTPUTS;
     if map.holds_run(dir) {
         if !force {
             bail!(

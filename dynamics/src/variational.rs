@@ -30,7 +30,7 @@ use crate::error::Result;
 use crate::integrate::dopri5::{Dopri5, Dopri5Settings, SwitchedSystem};
 use crate::model::{ContactMode, Model, State, NDOF, NSTATE};
 use crate::relative_coordinates::{RelMatrix, RelState, RelativeCoordinates, NREL};
-use crate::simulation::GearSwitched;
+use crate::simulation_dopri5::GearSwitched;
 
 /// The number of values the variational integration carries: the state and 10 columns.
 const NVAR: usize = NSTATE * (1 + NREL);

@@ -1,0 +1,299 @@
+//! What a command writes into its output folder.
+//!
+//! [`SWEEP_OUTPUTS`] and [`REGIME_MAP_OUTPUTS`] are the one list of every file `bifurcation` and
+//! `regime-map` write into their folder, data files and pictures (a picture stem is drawn as
+//! `.png` and `.svg`). `--force` removes the whole list, so no picture of an earlier run (a
+//! dynamic-stress or dynamic-factor picture of a run coloured otherwise, two-parameter curves of a
+//! run with `--curves`) is left beside the new data; a test runs both commands in every colouring
+//! and checks that they write nothing outside their list.
+
+use std::fs;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+
+/// Every file one command writes into its output folder (module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FolderOutputs {
+    /// The data files; the first ones (`record`) say that the folder holds the command's run.
+    pub data: &'static [&'static str],
+    /// How many of `data`, from the first, mark the folder as holding a run of the command.
+    pub record: usize,
+    /// The pictures, by stem: each is `stem.png` and `stem.svg`.
+    pub pictures: &'static [&'static str],
+}
+
+/// What `bifurcation` writes (`sweep_folder`, `bifurcation_diagram`).
+pub const SWEEP_OUTPUTS: FolderOutputs = FolderOutputs {
+    data: &[
+        dynamics::sweep_store::SWEEP,
+        dynamics::sweep_store::BIFURCATION,
+        dynamics::sweep_store::REGIMES,
+        dynamics::sweep_store::FINAL_STATES,
+        dynamics::sweep_store::REGIME_INTERVALS,
+    ],
+    record: 4,
+    pictures: &[
+        "bifurcation",
+        crate::bifurcation_diagram::DYNAMIC_STRESS_STEM,
+    ],
+};
+
+/// What `regime-map` writes (`regime_map_store`, `commands::regime_map`): the regimes, the
+/// dynamic factor (always), the stresses (per `--colour-by`) and the curves (`--curves`).
+pub const REGIME_MAP_OUTPUTS: FolderOutputs = FolderOutputs {
+    data: &[
+        crate::regime_map_store::MAP,
+        crate::regime_map_store::MAP_CSV,
+        crate::commands::regime_map::CURVES_CSV,
+    ],
+    record: 1,
+    pictures: &[
+        "regime_map",
+        "regime_map_dynamic_factor",
+        "regime_map_dynamic_root_stress_pinion",
+        "regime_map_dynamic_root_stress_gear",
+        "regime_map_dynamic_contact_pressure",
+    ],
+};
+
+impl FolderOutputs {
+    /// Every file name of the list.
+    pub fn files(&self) -> Vec<String> {
+        let mut v: Vec<String> = self.data.iter().map(|f| f.to_string()).collect();
+        for stem in self.pictures {
+            v.push(format!("{stem}.png"));
+            v.push(format!("{stem}.svg"));
+        }
+        v
+    }
+
+    /// Whether `dir` holds a run of the command (one of its record files).
+    pub fn holds_run(&self, dir: &Path) -> bool {
+        self.data[..self.record]
+            .iter()
+            .any(|f| dir.join(f).exists())
+    }
+
+    /// Removes every file of the list from `dir` (`--force`), returning how many there were.
+    ///
+    /// # Errors
+    /// A file exists and cannot be removed (the error names it).
+    pub fn remove(&self, dir: &Path) -> Result<usize> {
+        let mut removed = 0;
+        for f in self.files() {
+            let p = dir.join(&f);
+            if p.exists() {
+                fs::remove_file(&p)
+                    .with_context(|| format!("removing {} (--force)", p.display()))?;
+                removed += 1;
+            }
+        }
+        Ok(removed)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use anyhow::bail;
+    use std::path::PathBuf;
+
+    /// Runs `facegear ARGS` in-process (the binary's own parser and commands).
+    fn facegear(args: &[&str]) -> Result<()> {
+        use clap::Parser;
+        let cli =
+            crate::Cli::try_parse_from(std::iter::once("facegear").chain(args.iter().copied()))?;
+        match cli.command {
+            crate::Command::RegimeMap(a) => crate::commands::regime_map::run(a),
+            crate::Command::Bifurcation(a) => crate::commands::bifurcation::run(a).map(|_| ()),
+            other => bail!("not a command of this test: {other:?}"),
+        }
+    }
+
+    /// The bundled synthetic table with smooth stress columns (normal force, root stresses,
+    /// contact pressure), so that the commands draw their stress pictures.
+    fn stress_table(dir: &Path) -> PathBuf {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let text =
+            fs::read_to_string(root.join("examples/seed-helicopter-stiffness-synthetic.csv"))
+                .expect("the synthetic table");
+        let mut out = String::new();
+        let mut header_seen = false;
+        for line in text.lines() {
+            if line.starts_with("# units:") {
+                out += &format!("{line}, normal_force_n N, root_stress_pinion_pa Pa, root_stress_gear_pa Pa, max_contact_pressure_pa Pa\n");
+            } else if line.starts_with('#') {
+                out += &format!("{line}\n");
+            } else if !header_seen {
+                header_seen = true;
+                out += &format!("{line},normal_force_n,root_stress_pinion_pa,root_stress_gear_pa,max_contact_pressure_pa\n");
+            } else {
+                let phi: f64 = line
+                    .split(',')
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .expect("phase");
+                let w = 1.4e4 * (1.0 + 0.1 * (std::f64::consts::TAU * phi).sin());
+                out += &format!(
+                    "{line},{w:?},{:?},{:?},{:?}\n",
+                    3e4 * w,
+                    2.5e4 * w,
+                    1e7 * w.sqrt()
+                );
+            }
+        }
+        let path = dir.join("stress_table.csv");
+        fs::write(&path, out).expect("write the stress table");
+        path
+    }
+
+    /// The names in `dir` (the lock and hidden temporaries left out).
+    fn listing(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .expect("read dir")
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| !n.starts_with('.'))
+            .collect();
+        v.sort();
+        v
+    }
+
+    /// `regime-map` and `bifurcation` write nothing outside their list, in every colouring; and
+    /// `--force` leaves no file of the run before: the stress pictures of a map coloured by
+    /// the root stress are gone after a map coloured by class, and a sweep replacing a map (or
+    /// a sweep on a table with stresses) leaves none of its files.
+    #[test]
+    fn force_removes_every_file_a_command_wrote_and_nothing_is_written_outside_the_list() {
+        let tmp = tempfile::tempdir().expect("temp dir");
+        let table = stress_table(tmp.path());
+        let synthetic = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../examples/seed-helicopter-stiffness-synthetic.csv");
+        let cfg = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/seed-helicopter.toml");
+        let (cfg, table, synthetic) = (
+            cfg.to_str().expect("utf-8"),
+            table.to_str().expect("utf-8").to_string(),
+            synthetic.to_str().expect("utf-8"),
+        );
+        let dir = tmp.path().join("out");
+        let out = dir.to_str().expect("utf-8");
+        // Short runs: the test is about the files, not the labels.
+        let short = [
+            "--transient-periods",
+            "30",
+            "--max-transient-periods",
+            "30",
+            "--record-periods",
+            "10",
+        ];
+        let map = |table: &str, colour: &str, extra: &[&str]| {
+            let mut a = vec![
+                "regime-map",
+                "--config",
+                cfg,
+                "--table",
+                table,
+                "--x",
+                "speed-rpm",
+                "--x-from",
+                "6000",
+                "--x-to",
+                "7000",
+                "--x-steps",
+                "2",
+                "--y",
+                "pinion-support-stiffness",
+                "--y-from",
+                "8e8",
+                "--y-to",
+                "1e9",
+                "--y-steps",
+                "2",
+                "--colour-by",
+                colour,
+                "--out",
+                out,
+            ];
+            a.extend(short);
+            a.extend(extra);
+            facegear(&a).expect("regime-map");
+        };
+        let map_files = REGIME_MAP_OUTPUTS.files();
+        map(&table, "dynamic-root-stress", &[]);
+        let first = listing(&dir);
+        for f in [
+            "regime_map_dynamic_root_stress_pinion.png",
+            "regime_map_dynamic_factor.svg",
+        ] {
+            assert!(first.contains(&f.to_string()), "{f}: {first:?}");
+        }
+        map(&table, "dynamic-contact-pressure", &["--force"]);
+        let second = listing(&dir);
+        assert!(second.contains(&"regime_map_dynamic_contact_pressure.png".to_string()));
+        assert!(
+            !second.iter().any(|f| f.contains("root_stress")),
+            "the root-stress pictures of the run before are gone: {second:?}"
+        );
+        for f in first.iter().chain(&second) {
+            assert!(
+                map_files.contains(f),
+                "regime-map wrote {f}, not in REGIME_MAP_OUTPUTS"
+            );
+        }
+        map(synthetic, "class", &["--force"]);
+        let third = listing(&dir);
+        assert!(!third.iter().any(|f| f.contains("pressure")), "{third:?}");
+
+        // A sweep into the map's folder: refused without --force, and with it no map file is left.
+        let sweep = |table: &str, extra: &[&str]| {
+            let mut a = vec![
+                "bifurcation",
+                "--config",
+                cfg,
+                "--table",
+                table,
+                "--param",
+                "speed-rpm",
+                "--from",
+                "6000",
+                "--to",
+                "7000",
+                "--steps",
+                "2",
+                "--out",
+                out,
+            ];
+            a.extend(short);
+            a.extend(extra);
+            facegear(&a)
+        };
+        let refused = sweep(&table, &[]).expect_err("a map folder without --force");
+        assert!(
+            format!("{refused:#}").contains("holds a regime map"),
+            "{refused:#}"
+        );
+        sweep(&table, &["--force"]).expect("bifurcation --force");
+        let swept = listing(&dir);
+        let sweep_files = SWEEP_OUTPUTS.files();
+        assert!(
+            swept.contains(&"dynamic_stress.png".to_string()),
+            "{swept:?}"
+        );
+        for f in &swept {
+            assert!(
+                sweep_files.contains(f),
+                "bifurcation left or wrote {f}, not in SWEEP_OUTPUTS"
+            );
+        }
+        // A sweep on a table without stresses draws no stress picture, and --force removed the
+        // one before.
+        sweep(synthetic, &["--force"]).expect("bifurcation --force");
+        assert!(!listing(&dir).contains(&"dynamic_stress.png".to_string()));
+        // And a map replacing the sweep leaves none of the sweep's files.
+        map(&table, "class", &["--force"]);
+        for f in listing(&dir) {
+            assert!(map_files.contains(&f), "{f} left beside the map");
+        }
+    }
+}
