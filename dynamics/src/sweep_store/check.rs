@@ -19,7 +19,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use super::{
-    index_of, state_header, SweepData, BIFURCATION, BIFURCATION_HEADER, FINAL_STATES, REGIMES,
+    state_header, GridIndex, SweepData, BIFURCATION, BIFURCATION_HEADER, FINAL_STATES, REGIMES,
 };
 use crate::model::NSTATE;
 use crate::output::RegimeRow;
@@ -78,7 +78,7 @@ fn data_lines(text: &str) -> (Option<&str>, Vec<(usize, &str)>) {
 fn numeric_rows<'a>(
     (path, text): (&str, &'a str),
     expected_header: &str,
-    values: &[f64],
+    grid: &GridIndex,
     shard: &BTreeSet<usize>,
     stray: &mut Vec<String>,
 ) -> Vec<(usize, &'a str, Vec<&'a str>, usize)> {
@@ -92,7 +92,7 @@ fn numeric_rows<'a>(
     let mut out = Vec::with_capacity(rows.len());
     for (line, row) in rows {
         let fields: Vec<&str> = row.split(',').collect();
-        match locate(values, shard, fields[0]) {
+        match locate(grid, shard, fields[0]) {
             Ok(i) => out.push((line, row, fields, i)),
             Err(why) => stray.push(format!("{path}: line {line} (`{row}`): {why}")),
         }
@@ -100,13 +100,13 @@ fn numeric_rows<'a>(
     out
 }
 
-fn locate(values: &[f64], shard: &BTreeSet<usize>, field: &str) -> Result<usize, String> {
+fn locate(grid: &GridIndex, shard: &BTreeSet<usize>, field: &str) -> Result<usize, String> {
     let v: f64 = field
         .trim()
         .parse()
         .map_err(|_| format!("parameter `{field}` is not a number"))?;
     let i =
-        index_of(values, v).ok_or_else(|| format!("parameter {v} is not on the sweep's grid"))?;
+        grid.find(v).ok_or_else(|| format!("parameter {v} is not on the sweep's grid"))?;
     if !shard.contains(&i) {
         return Err(format!("parameter {v} belongs to another shard"));
     }
@@ -130,6 +130,7 @@ pub fn check_sweep(
     record_periods: usize,
 ) -> Checked {
     let shard: BTreeSet<usize> = shard_indices.iter().copied().collect();
+    let grid = GridIndex::new(values);
     let mut out = Checked::default();
     let mut untrusted: BTreeMap<usize, String> = BTreeMap::new();
     let mut distrust = |i: usize, why: String| {
@@ -150,7 +151,7 @@ pub fn check_sweep(
                     .push(format!("{}: line {line} (`{row}`): not a CSV row", path));
                 continue;
             };
-            let i = match locate(values, &shard, rec.get(0).unwrap_or_default()) {
+            let i = match locate(&grid, &shard, rec.get(0).unwrap_or_default()) {
                 Ok(i) => i,
                 Err(why) => {
                     out.stray_lines
@@ -186,7 +187,7 @@ pub fn check_sweep(
     let rows = numeric_rows(
         files.bifurcation,
         BIFURCATION_HEADER,
-        values,
+        &grid,
         &shard,
         &mut out.stray_lines,
     );
@@ -206,7 +207,7 @@ pub fn check_sweep(
     let rows = numeric_rows(
         files.final_states,
         &header,
-        values,
+        &grid,
         &shard,
         &mut out.stray_lines,
     );

@@ -197,19 +197,85 @@ fn sweep_file(file: &str, row: usize, reason: String) -> DynamicsError {
     }
 }
 
-/// The index of `v` in a sweep's values: exact, or within 1e-12 relative (a value written by
-/// another build's rounding of the grid).
-pub fn index_of(values: &[f64], v: f64) -> Option<usize> {
-    values.iter().position(|&x| x == v).or_else(|| {
-        values
-            .iter()
-            .position(|&x| (x - v).abs() <= 1e-12 * x.abs().max(v.abs()))
-    })
+/// A sweep's values, sorted for lookup: finding the value of a row is a binary search, not a
+/// scan of the grid (a 20 000-value sweep's merge checks 2 million Poincaré rows, 2·10¹⁰
+/// comparisons as a scan).
+#[derive(Debug, Clone)]
+pub struct GridIndex {
+    /// (value, index on the grid), by value and then index.
+    sorted: Vec<(f64, usize)>,
+}
+
+impl GridIndex {
+    /// The index of the grid `values` (in sweep order, up or down).
+    pub fn new(values: &[f64]) -> Self {
+        let mut sorted: Vec<(f64, usize)> = values.iter().copied().zip(0..).collect();
+        sorted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        Self { sorted }
+    }
+
+    /// The index of `v` on the grid: the first value equal to it, else the first within 1e-12
+    /// relative (a value written by another build's rounding of the grid); `None` off the grid
+    /// and for a non-finite `v` (an `inf` parameter is within 1e-12·∞ of every value).
+    pub fn find(&self, v: f64) -> Option<usize> {
+        if !v.is_finite() {
+            return None;
+        }
+        let p = self.sorted.partition_point(|&(x, _)| x < v);
+        if let Some(&(x, i)) = self.sorted.get(p) {
+            if x == v {
+                return Some(i);
+            }
+        }
+        // Off by rounding: the nearest value below or above, whichever comes first on the grid.
+        let near = |k: usize| {
+            self.sorted
+                .get(k)
+                .filter(|&&(x, _)| (x - v).abs() <= 1e-12 * x.abs().max(v.abs()))
+                .map(|&(_, i)| i)
+        };
+        match (p.checked_sub(1).and_then(near), near(p)) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The index finds what a scan of the grid finds, up- and down-sweeps, exact and rounded.
+    #[test]
+    fn the_grid_index_finds_what_a_scan_finds() {
+        let scan = |values: &[f64], v: f64| {
+            values.iter().position(|&x| x == v).or_else(|| {
+                values
+                    .iter()
+                    .position(|&x| (x - v).abs() <= 1e-12 * x.abs().max(v.abs()))
+            })
+        };
+        let up: Vec<f64> = (0..301).map(|i| 1000.0 + i as f64 * 11000.0 / 300.0).collect();
+        let down: Vec<f64> = up.iter().rev().copied().collect();
+        for values in [&up, &down] {
+            let grid = GridIndex::new(values);
+            for &x in values.iter() {
+                for v in [x, x * (1.0 + 4e-13), x * (1.0 - 4e-13), x * (1.0 + 1e-9)] {
+                    assert_eq!(grid.find(v), scan(values, v), "{v}");
+                }
+            }
+            for v in [0.0, 999.0, 12000.5] {
+                assert_eq!(grid.find(v), None, "{v}");
+            }
+            // Where the scan matched ∞ to the first value (|x − ∞| ≤ 1e-12·∞), nothing is found.
+            for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                assert_eq!(grid.find(v), None, "{v}");
+            }
+        }
+        // A one-value grid repeated (from = to): the first index, as a scan.
+        let same = [5000.0; 3];
+        assert_eq!(GridIndex::new(&same).find(5000.0), Some(0));
+    }
 
     /// Written sorted and read back, a sweep's data is what it was (numbers to the bit), and a
     /// last line cut by a kill is left out.
