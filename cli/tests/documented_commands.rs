@@ -12,12 +12,15 @@
 //! (`dynamics --table out/float/k_mesh_float0.1mm.csv`).
 //!
 //! The reduction keeps each command's method and files and shrinks only its counts, to keep the
-//! test's CI cost small (see [`crate::documented_reduce::reduce`]): sweeps to 3 values, maps to 3 × 2 cells, `run` to 4
-//! mesh positions (a map with `--curves` over more than 1500 rpm also to its first 500 rpm: the
-//! curves continue each row's branch over the whole range) and `stiffness` to 8 (the loaded-TE study of several torques needs more than
-//! 6; the FE compliance, which dominates, is unchanged), `float-equilibrium` to 8 positions per
-//! float, `run`'s sweeps to one start, `bench`'s sweep to
-//! 4 values (its fixed single-core timing stays), `relief-map` to 2 × 2 cells at 8 positions. The `$ facegear` lines are the README's
+//! test's CI cost small (see [`crate::documented_reduce::reduce`]): sweeps to 3 values, maps to
+//! 3 × 2 cells, `run` to 4 mesh positions (a map with `--curves` over more than 1500 rpm also to
+//! its first 500 rpm: the curves continue each row's branch over the whole range) and
+//! `stiffness` to 8 (the loaded-TE study of several torques needs more than 6; the FE
+//! compliance, which dominates, is unchanged), `float-equilibrium` to 8 positions per float,
+//! `run`'s sweeps to one start, `bench`'s sweep to 4 values and its map to 3 × 2 (its fixed
+//! single-core timing stays), `relief-map` to 2 × 2 cells at 8 positions; the example configs'
+//! FE meshes are coarser where they set no count ([`COARSE_FEM_KEYS`]). A `--help` example that
+//! the README shows as well runs once, in the README's test. The `$ facegear` lines are the README's
 //! error examples: their `bad.toml` is made from the seed config as the line's comment says
 //! and the printed error must start as the README shows it (up to its `...`). `ccx` steps and the
 //! CalculiX cross-check (minutes of ccx per position) run only where `ccx` is installed and
@@ -29,53 +32,13 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-use crate::documented_reduce::reduce;
+use crate::documented_reduce::{copy_examples, drop_shadowed_coarse_keys, reduce};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("..")
         .canonicalize()
         .expect("the repository root")
-}
-
-/// The tooth-mesh counts the scratch copies of the example configs get where they set none
-/// (`[fem]` keys; the library's defaults are 8, 4, 6 and 3): about 0.6 × the FE dofs of the
-/// seed's pinion and whole face gear, 1.6 × faster, so the README's ten face-gear FE commands
-/// fit CI's time. The body models, the face-gear keys (`face_radial_elements`,
-/// `face_width_elements`, which a README block inserts itself) and every count an example sets
-/// stay as written.
-const COARSE_FEM_KEYS: [(&str, i64); 4] = [
-    ("flank_elements", 5),
-    ("tooth_half_width_elements", 3),
-    ("rim_elements", 4),
-    ("fillet_elements", 2),
-];
-
-/// `examples/` copied into `to`: each `.toml` with the [`COARSE_FEM_KEYS`] it does not set added
-/// to its `[fem]` table (comments and order kept), everything else linked.
-fn copy_examples(to: &Path) {
-    std::fs::create_dir(to).expect("examples folder");
-    for entry in std::fs::read_dir(root().join("examples")).expect("examples/") {
-        let path = entry.expect("entry").path();
-        let target = to.join(path.file_name().expect("a name"));
-        if path.extension().and_then(|e| e.to_str()) != Some("toml") {
-            std::os::unix::fs::symlink(&path, &target).expect("link");
-            continue;
-        }
-        let text = std::fs::read_to_string(&path).expect("example config");
-        let mut doc: toml_edit::DocumentMut = text.parse().expect("example TOML");
-        let fem = doc
-            .entry("fem")
-            .or_insert_with(toml_edit::table)
-            .as_table_mut()
-            .expect("[fem] is a table");
-        for (key, value) in COARSE_FEM_KEYS {
-            if !fem.contains_key(key) {
-                fem.insert(key, toml_edit::value(value));
-            }
-        }
-        std::fs::write(&target, doc.to_string()).expect("copied config");
-    }
 }
 
 /// A scratch folder with `examples/` (copied with coarser tooth meshes, [`copy_examples`]) and
@@ -313,6 +276,14 @@ fn run_all(dir: &Path, cmds: &[Runnable]) -> Vec<String> {
             .expect("bash runs");
         let stderr = String::from_utf8_lossy(&o.stderr);
         eprintln!("{:6.1} s  {}", t.elapsed().as_secs_f64(), c.line);
+        if !c.line.starts_with("facegear ") {
+            if let Some((_, file)) = c.line.rsplit_once('>') {
+                let file = file.trim();
+                if file.ends_with(".toml") {
+                    drop_shadowed_coarse_keys(&dir.join(file));
+                }
+            }
+        }
         match &c.expect_error {
             Some(shown) => {
                 let want = shown.split("...").next().unwrap_or(shown).trim_end();
@@ -451,12 +422,27 @@ fn help_example(cmd: &str, help: &str) -> Vec<String> {
     out
 }
 
+/// The bash lines [`every_readme_command_runs_as_written_on_a_small_case`] runs (its error
+/// examples aside).
+fn readme_lines(ccx: bool) -> std::collections::HashSet<String> {
+    let text = std::fs::read_to_string(root().join("README.md")).expect("README.md");
+    readme_commands(&text)
+        .into_iter()
+        .filter(|(written, _)| !written.starts_with("$ "))
+        .filter_map(|(written, _)| runnable(&written, ccx).ok())
+        .collect()
+}
+
 #[test]
 fn every_help_example_runs_as_written_on_a_small_case() {
     let t0 = Instant::now();
     let cmds = subcommands();
     assert!(cmds.len() >= 15, "subcommands: {cmds:?}");
     let ccx = ccx_enabled();
+    // A subcommand whose every example line the README shows too (reduced alike) is run by the
+    // README's test, in the same kind of scratch folder: not twice (`run`'s example alone is a
+    // minute of CI).
+    let in_readme = readme_lines(ccx);
     let mut failures = Vec::new();
     for cmd in &cmds {
         let o = Command::new(env!("CARGO_BIN_EXE_facegear"))
@@ -474,6 +460,12 @@ fn every_help_example_runs_as_written_on_a_small_case() {
                 }),
                 Err(why) => eprintln!("  (skipped here: `{written}`: {why})"),
             }
+        }
+        if !runs.is_empty() && runs.iter().all(|r| in_readme.contains(&r.line)) {
+            eprintln!(
+                "  (`facegear {cmd}`'s example is a README command: the README's test runs it)"
+            );
+            continue;
         }
         // Each subcommand's example in a folder of its own (two examples write `out/…` alike);
         // `bench` in one without the repository's files, as its help says it runs anywhere.

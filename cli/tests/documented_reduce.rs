@@ -1,5 +1,8 @@
 //! The small case of a README command for `documented_commands` (its module doc says what each
-//! command is reduced to and why): the words after `facegear` with their counts lowered.
+//! command is reduced to and why): the words after `facegear` with their counts lowered, and the
+//! scratch copy of `examples/` with coarser FE meshes.
+
+use std::path::Path;
 
 /// Sets `flag` to `value` (added when missing).
 fn set(args: &mut Vec<String>, flag: &str, value: &str) {
@@ -72,7 +75,13 @@ pub(crate) fn reduce(args: &mut Vec<String>) {
                 }
             }
         }
-        "bench" => set(args, "--steps", "4"),
+        // 4 sweep values and a 3 × 2 map (its 24 × 8 is 20 s of CI); the fixed single-core
+        // timing stays.
+        "bench" => {
+            set(args, "--steps", "4");
+            set(args, "--map-x-steps", "3");
+            set(args, "--map-y-steps", "2");
+        }
         // 2 × 2 cells at 8 positions (the loaded TE's harmonics need more than 6); the FE
         // compliance, computed once, is unchanged.
         "relief-map" => {
@@ -81,5 +90,88 @@ pub(crate) fn reduce(args: &mut Vec<String>) {
             set(args, "--positions", "8");
         }
         _ => {}
+    }
+}
+
+/// The mesh counts the scratch copies of the example configs get (`[fem]` keys; the library's
+/// defaults are 8, 4, 6, 3, 2, 2, 8, 10 and 8). Where an example sets none: about a third of the
+/// FE dofs of the seed's pinion and whole face gear, 2.6 × faster (`stiffness --positions 8` at
+/// three torques: 21.3 s → 8.2 s on the idle 2-core machine, mean k_m at 400 N·m 2.9715e8
+/// against 2.9137e8 N/m). A count an example sets is halved (rounded up), never below these: the
+/// spur validation pair's 10 flank and 6 face-width elements become 5 and 3, 15.1 s → 1.9 s, and
+/// its `validate` against ISO 6336-1 still passes (+1.8 % mean, +15.1 % single pair). So the
+/// README's FE commands fit CI's time; the body models stay as written, and a README block that
+/// inserts one of these keys itself overrides the copy's ([`drop_shadowed_coarse_keys`]).
+const COARSE_FEM_KEYS: [(&str, i64); 9] = [
+    ("flank_elements", 4),
+    ("tooth_half_width_elements", 2),
+    ("rim_elements", 3),
+    ("fillet_elements", 2),
+    ("lower_fillet_elements", 2),
+    ("root_land_elements", 2),
+    ("face_width_elements", 3),
+    ("face_radial_elements", 4),
+    ("face_coarse_teeth", 4),
+];
+
+/// The comment that marks a [`COARSE_FEM_KEYS`] line in a scratch copy.
+const COARSE_MARK: &str = "coarse mesh of the README-commands test";
+
+/// `examples/` copied into `to`: each `.toml` with its `[fem]` counts set as [`COARSE_FEM_KEYS`]
+/// says (comments and order kept, each line set marked), everything else linked.
+pub(crate) fn copy_examples(to: &Path) {
+    std::fs::create_dir(to).expect("examples folder");
+    for entry in std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples"))
+        .expect("examples/")
+    {
+        let path = entry.expect("entry").path();
+        let target = to.join(path.file_name().expect("a name"));
+        if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+            std::os::unix::fs::symlink(&path, &target).expect("link");
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).expect("example config");
+        let mut doc: toml_edit::DocumentMut = text.parse().expect("example TOML");
+        let fem = doc
+            .entry("fem")
+            .or_insert_with(toml_edit::table)
+            .as_table_mut()
+            .expect("[fem] is a table");
+        for (key, coarse) in COARSE_FEM_KEYS {
+            let value = match fem.get(key).and_then(|v| v.as_integer()) {
+                Some(set) if (set + 1) / 2 > coarse => (set + 1) / 2,
+                Some(set) if set <= coarse => continue,
+                _ => coarse,
+            };
+            let mut item = toml_edit::value(value);
+            if let Some(v) = item.as_value_mut() {
+                v.decor_mut().set_suffix(format!("  # {COARSE_MARK}"));
+            }
+            fem.insert(key, item);
+        }
+        std::fs::write(&target, doc.to_string()).expect("copied config");
+    }
+}
+
+/// A config a README `sed`/`printf` line wrote from a scratch copy, with each marked
+/// [`COARSE_FEM_KEYS`] line dropped whose key the README line set itself (the line
+/// `sed '/^\[fem\]$/a face_width_elements = 4' …` inserts beside the copy's own): the README's
+/// value stands, as in the repository, and the file stays valid TOML.
+pub(crate) fn drop_shadowed_coarse_keys(path: &Path) {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return;
+    };
+    let key = |l: &str| l.split('=').next().unwrap_or("").trim().to_string();
+    let set: std::collections::HashSet<String> = text
+        .lines()
+        .filter(|l| l.contains('=') && !l.contains(COARSE_MARK))
+        .map(key)
+        .collect();
+    let kept: Vec<&str> = text
+        .lines()
+        .filter(|l| !(l.contains(COARSE_MARK) && set.contains(&key(l))))
+        .collect();
+    if kept.len() != text.lines().count() {
+        std::fs::write(path, kept.join("\n") + "\n").expect("rewrite the config");
     }
 }

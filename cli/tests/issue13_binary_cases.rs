@@ -161,13 +161,15 @@ fn an_interrupted_float_study_keeps_the_floats_that_finished() {
     use std::time::{Duration, Instant};
     let tmp = tempfile::tempdir().expect("temp dir");
     let out = tmp.path().join("k");
-    // FE, 8 positions per float: each float's contact cycle takes about a second after the
-    // compliance, so the run is killed between the first table and the second.
+    // FE on the seed drive meshed coarse, 8 positions per float: each float's contact cycle
+    // takes about a second after the compliance, so the run is killed between the first table
+    // and the second.
+    let config = crate::coarse_seed::coarse_seed_config(tmp.path(), &[]);
     let mut child = Command::new(env!("CARGO_BIN_EXE_facegear"))
         .args([
             "stiffness",
             "--config",
-            &s(&root().join("examples/seed-helicopter.toml")),
+            &s(&config),
             "--positions",
             "8",
             "--float-mm",

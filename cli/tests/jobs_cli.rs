@@ -106,26 +106,7 @@ fn float_equilibrium_names_the_missing_key() {
 
 #[test]
 fn run_writes_every_stage_and_an_index_that_shows_them() {
-    let tmp = tempfile::tempdir().expect("temp dir");
-    let out = tmp.path().join("run");
-    let o = facegear(&[
-        "run",
-        "--config",
-        &seed(),
-        "--method",
-        "analytic",
-        "--positions",
-        "12",
-        "--steps",
-        "6",
-        "--transient-periods",
-        "40",
-        "--record-periods",
-        "20",
-        "--out",
-        s(&out),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = crate::analytic_run::analytic_run();
     for f in [
         "geometry/report.json",
         "stiffness/k_mesh_float0mm.csv",
@@ -148,7 +129,7 @@ fn run_writes_every_stage_and_an_index_that_shows_them() {
         shown += 1;
     }
     let mut pngs = 0;
-    for dir in std::fs::read_dir(&out).expect("out") {
+    for dir in std::fs::read_dir(out).expect("out") {
         let dir = dir.expect("entry").path();
         if dir.is_dir() {
             pngs += std::fs::read_dir(&dir)
@@ -162,7 +143,7 @@ fn run_writes_every_stage_and_an_index_that_shows_them() {
         }
     }
     assert_eq!(shown, pngs, "every PNG is on the page once");
-    // Six values per sweep: the intervals cover them all.
+    // The intervals cover every value of the sweep.
     let iv = std::fs::read_to_string(out.join("bifurcation-speed-floated/regime_intervals.csv"))
         .expect("intervals");
     let total: usize = iv
@@ -176,5 +157,5 @@ fn run_writes_every_stage_and_an_index_that_shows_them() {
                 .expect("count")
         })
         .sum();
-    assert_eq!(total, 6);
+    assert_eq!(total, crate::analytic_run::SWEEP_VALUES);
 }

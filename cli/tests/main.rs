@@ -3,6 +3,8 @@
 //! quickly after its first command. Run one file's tests with
 //! `cargo test --release --workspace --test cli_tests <file>::`.
 
+mod analytic_run;
+mod coarse_seed;
 mod config_cli;
 mod continue_cli;
 mod crosscheck_cli;

@@ -3,12 +3,7 @@
 //! messages and decodes every image. The browser part is skipped, saying why, where Chromium
 //! is not installed (`.ci/run` installs it).
 
-use std::path::{Path, PathBuf};
 use std::process::Command;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
 
 /// The values of `attr="…"` in the page, in order.
 fn attribute_values(page: &str, attr: &str) -> Vec<String> {
@@ -32,28 +27,7 @@ fn chromium() -> Option<&'static str> {
 #[test]
 fn the_run_page_resolves_every_link_and_renders_every_image_in_chromium() {
     let tmp = tempfile::tempdir().expect("temp dir");
-    let out = tmp.path().join("run");
-    let config = root().join("examples/seed-helicopter.toml");
-    let o = Command::new(env!("CARGO_BIN_EXE_facegear"))
-        .args(["run", "--config"])
-        .arg(&config)
-        .args([
-            "--method",
-            "analytic",
-            "--positions",
-            "12",
-            "--steps",
-            "4",
-            "--transient-periods",
-            "30",
-            "--record-periods",
-            "10",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .expect("facegear runs");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = crate::analytic_run::analytic_run();
     let page = std::fs::read_to_string(out.join("index.html")).expect("index.html");
 
     // Every link and picture resolves to a file of the folder; the data files are linked.

@@ -167,26 +167,7 @@ fn stiffness_vtk_writes_both_meshes_with_fields_at_every_position() {
 #[test]
 fn stiffness_vtk_writes_one_folder_per_float_for_the_face_gear() {
     let tmp = tempfile::tempdir().expect("temp dir");
-    let text =
-        std::fs::read_to_string(root().join("examples/seed-helicopter.toml")).expect("example");
-    let mut value: toml::Value = toml::from_str(&text).expect("example parses");
-    let fem = value
-        .get_mut("fem")
-        .and_then(|v| v.as_table_mut())
-        .expect("[fem]");
-    // Half the default counts: the same code path in seconds.
-    for (k, v) in [
-        ("positions", 2),
-        ("face_width_elements", 4),
-        ("rim_elements", 3),
-        ("tooth_half_width_elements", 2),
-        ("flank_elements", 4),
-        ("face_radial_elements", 5),
-    ] {
-        fem.insert(k.to_string(), v.into());
-    }
-    let cfg = tmp.path().join("coarse-seed.toml");
-    std::fs::write(&cfg, toml::to_string(&value).expect("serializes")).expect("config");
+    let cfg = crate::coarse_seed::coarse_seed_config(tmp.path(), &[("positions", 2)]);
     let vtk = tmp.path().join("vtk");
     let o = facegear(&[
         "stiffness",
