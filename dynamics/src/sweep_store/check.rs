@@ -105,8 +105,9 @@ fn locate(grid: &GridIndex, shard: &BTreeSet<usize>, field: &str) -> Result<usiz
         .trim()
         .parse()
         .map_err(|_| format!("parameter `{field}` is not a number"))?;
-    let i =
-        grid.find(v).ok_or_else(|| format!("parameter {v} is not on the sweep's grid"))?;
+    let i = grid
+        .find(v)
+        .ok_or_else(|| format!("parameter {v} is not on the sweep's grid"))?;
     if !shard.contains(&i) {
         return Err(format!("parameter {v} belongs to another shard"));
     }

@@ -255,7 +255,9 @@ mod tests {
                     .position(|&x| (x - v).abs() <= 1e-12 * x.abs().max(v.abs()))
             })
         };
-        let up: Vec<f64> = (0..301).map(|i| 1000.0 + i as f64 * 11000.0 / 300.0).collect();
+        let up: Vec<f64> = (0..301)
+            .map(|i| 1000.0 + i as f64 * 11000.0 / 300.0)
+            .collect();
         let down: Vec<f64> = up.iter().rev().copied().collect();
         for values in [&up, &down] {
             let grid = GridIndex::new(values);
