@@ -16,8 +16,18 @@ pub(crate) const SWEEP_VALUES: usize = 4;
 pub(crate) fn analytic_run() -> &'static Path {
     static RUN: OnceLock<PathBuf> = OnceLock::new();
     RUN.get_or_init(|| {
-        let out = Path::new(env!("CARGO_TARGET_TMPDIR"))
-            .join(format!("analytic-run-{}", std::process::id()));
+        let scratch = Path::new(env!("CARGO_TARGET_TMPDIR"));
+        // The folders of earlier test processes that are gone (a static is never dropped, so
+        // each test binary leaves its run behind).
+        for entry in std::fs::read_dir(scratch).into_iter().flatten().flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if let Some(pid) = name.strip_prefix("analytic-run-") {
+                if !Path::new("/proc").join(pid).exists() {
+                    let _ = std::fs::remove_dir_all(entry.path());
+                }
+            }
+        }
+        let out = scratch.join(format!("analytic-run-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&out);
         let config = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/seed-helicopter.toml");
         let steps = SWEEP_VALUES.to_string();
