@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-/// `examples/seed-helicopter.toml` with about a third of its FE dofs (`[fem]` keys: 4 flank,
+/// `examples/seed-helicopter.toml` with about a fifth of its FE dofs (`[fem]` keys: 4 flank,
 /// 2 half-width, 3 rim, 3 face-width and 4 radial elements, 4 coarse face-gear teeth a side) and
 /// `extra` on top, written into `dir`; returns its path.
 pub(crate) fn coarse_seed_config(dir: &Path, extra: &[(&str, i64)]) -> PathBuf {

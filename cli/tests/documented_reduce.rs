@@ -94,10 +94,11 @@ pub(crate) fn reduce(args: &mut Vec<String>) {
 }
 
 /// The mesh counts the scratch copies of the example configs get (`[fem]` keys; the library's
-/// defaults are 8, 4, 6, 3, 2, 2, 8, 10 and 8). Where an example sets none: about a third of the
-/// FE dofs of the seed's pinion and whole face gear, 2.6 × faster (`stiffness --positions 8` at
-/// three torques: 21.3 s → 8.2 s on the idle 2-core machine, mean k_m at 400 N·m 2.9715e8
-/// against 2.9137e8 N/m). A count an example sets is halved (rounded up), never below these: the
+/// defaults are 8, 4, 6, 3, 2, 2, 8, 10 and 8). Where an example sets none: the seed's pinion and whole
+/// face gear get 11 k + 54 k dofs, a fifth of their default 75 k + 254 k and a third of this
+/// test's earlier mesh (5 flank, 3 half-width, 4 rim elements), 2.6 × faster than that one
+/// (`stiffness --positions 8` at three torques: 21.3 s → 8.2 s on the idle 2-core machine, mean
+/// k_m at 400 N·m 2.9715e8 against 2.9137e8 N/m). A count an example sets is halved (rounded up), never below these: the
 /// spur validation pair's 10 flank and 6 face-width elements become 5 and 3, 15.1 s → 1.9 s, and
 /// its `validate` against ISO 6336-1 still passes (+1.8 % mean, +15.1 % single pair). So the
 /// README's FE commands fit CI's time; the body models stay as written, and a README block that
