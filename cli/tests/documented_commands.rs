@@ -19,7 +19,7 @@
 //! compliance, which dominates, is unchanged), `float-equilibrium` to 8 positions per float,
 //! `run`'s sweeps to one start, `bench`'s sweep to 4 values and its map to 3 × 2 (its fixed
 //! single-core timing stays), `relief-map` to 2 × 2 cells at 8 positions; the example configs'
-//! FE meshes are coarser where they set no count ([`COARSE_FEM_KEYS`]). A `--help` example that
+//! FE meshes are coarser ([`crate::coarse_seed::COARSE_FEM_KEYS`]). A `--help` example that
 //! the README shows as well runs once, in the README's test. The `$ facegear` lines are the README's
 //! error examples: their `bad.toml` is made from the seed config as the line's comment says
 //! and the printed error must start as the README shows it (up to its `...`). `ccx` steps and the

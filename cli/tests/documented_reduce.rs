@@ -4,6 +4,8 @@
 
 use std::path::Path;
 
+use crate::coarse_seed::COARSE_FEM_KEYS;
+
 /// Sets `flag` to `value` (added when missing).
 fn set(args: &mut Vec<String>, flag: &str, value: &str) {
     match args.iter().position(|a| a == flag) {
@@ -92,28 +94,6 @@ pub(crate) fn reduce(args: &mut Vec<String>) {
         _ => {}
     }
 }
-
-/// The mesh counts the scratch copies of the example configs get (`[fem]` keys; the library's
-/// defaults are 8, 4, 6, 3, 2, 2, 8, 10 and 8). Where an example sets none: the seed's pinion and whole
-/// face gear get 11 k + 54 k dofs, a fifth of their default 75 k + 254 k and a third of this
-/// test's earlier mesh (5 flank, 3 half-width, 4 rim elements), 2.6 × faster than that one
-/// (`stiffness --positions 8` at three torques: 21.3 s → 8.2 s on the idle 2-core machine, mean
-/// k_m at 400 N·m 2.9715e8 against 2.9137e8 N/m). A count an example sets is halved (rounded up), never below these: the
-/// spur validation pair's 10 flank and 6 face-width elements become 5 and 3, 15.1 s → 1.9 s, and
-/// its `validate` against ISO 6336-1 still passes (+1.8 % mean, +15.1 % single pair). So the
-/// README's FE commands fit CI's time; the body models stay as written, and a README block that
-/// inserts one of these keys itself overrides the copy's ([`drop_shadowed_coarse_keys`]).
-const COARSE_FEM_KEYS: [(&str, i64); 9] = [
-    ("flank_elements", 4),
-    ("tooth_half_width_elements", 2),
-    ("rim_elements", 3),
-    ("fillet_elements", 2),
-    ("lower_fillet_elements", 2),
-    ("root_land_elements", 2),
-    ("face_width_elements", 3),
-    ("face_radial_elements", 4),
-    ("face_coarse_teeth", 4),
-];
 
 /// The comment that marks a [`COARSE_FEM_KEYS`] line in a scratch copy.
 const COARSE_MARK: &str = "coarse mesh of the README-commands test";
