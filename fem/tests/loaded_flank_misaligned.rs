@@ -3,15 +3,16 @@
 //! opposite senses on the two flanks, the FE's light-load contact centre lies where the
 //! geometry's TCA of the drive flank puts it, and away from where the coast flank's TCA puts it.
 //!
-//! The seed design at zero float with ΔE and Δγ set, the FE compliance of both bodies at the
-//! default mesh (computed once), 8 positions at 10 N·m (a light load: the contact ellipse is
-//! short, so its load centre is near the TCA point; the bound below says how near).
+//! The seed design at zero float with ΔE and Δγ set, the FE compliance of both bodies with the
+//! default flank mesh on coarser bodies (computed once), 8 positions at 2 N·m (a light load: the
+//! contact ellipse is short, so its load centre is near the TCA point; the bound below says how
+//! near).
 
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
 use fem::cycle::face_gear::{face_gear_mesh_cycle, FaceCycleSettings};
 use fem::fe_bodies::face_gear_fe_compliance;
-use fem::mesh::settings::MeshSettings;
+use fem::mesh::settings::{CoarseTeeth, MeshSettings};
 use geometry::{Design, FaceGearDrive, Flank};
 use std::f64::consts::PI;
 
@@ -61,19 +62,26 @@ fn tca_radius(drive: &FaceGearDrive, flank: Flank, phi1: f64, forces: &[(i32, f6
 
 /// ΔE = 0.15 mm and Δγ = 0.2 mrad put the drive flank's contact at R ≈ 207.4 mm and the coast
 /// flank's at ≈ 199.0 mm (the float-free, aligned contact is at the pitch radius, 200 mm). At 2
-/// N·m the FE's loaded patch is about 4 mm long along R (21–34 loaded points on strips Δz = 1 mm
+/// N·m the FE's loaded patch is about 4 mm long along R (21–32 loaded points on strips Δz = 1 mm
 /// apart). Asserted at every position:
 /// - the geometry's drive-flank TCA radius (weighted by the FE's pair forces) is the FE's own
 ///   TCA radius to 1e-9 m: the FE and the geometry name the same flank;
 /// - the FE's load centre is within a quarter of the patch's half length of that TCA radius (a
 ///   patch about its point of first contact moves its centroid only through the asymmetry of
-///   the gap across it; measured: at most 0.17 mm of a 0.5 mm bound);
+///   the gap across it; measured: at most 0.23 mm of a 0.5 mm bound);
 /// - the coast flank's TCA radius lies outside the loaded patch by more than 2Δz (measured
 ///   ≥ 6.3 mm): loading the coast flank would fail the second check by far.
 #[test]
 fn the_fe_bears_where_the_tca_of_the_drive_flank_puts_the_contact() {
     let drive = misaligned_seed(1.5e-4, 2.0e-4);
-    let (pc, fc, _) = face_gear_fe_compliance(&drive, &MeshSettings::default(), 1).unwrap();
+    // The flanks meshed as by default (the contact grid the patch is read on), the bodies
+    // under them coarser: the check is where the contact lies, not how stiff the bodies are.
+    let mesh = MeshSettings {
+        rim_elements: 3,
+        face_coarse_teeth: CoarseTeeth::PerSide(2),
+        ..MeshSettings::default()
+    };
+    let (pc, fc, _) = face_gear_fe_compliance(&drive, &mesh, 1).unwrap();
     let settings = FaceCycleSettings {
         positions: 8,
         pinion_torque_n_m: 2.0,
