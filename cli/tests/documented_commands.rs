@@ -7,16 +7,18 @@
 //! they use; the `--help` text's closing `Example` lines. Each runs through `bash` in a scratch folder
 //! that holds `examples/` (copied, with coarser tooth meshes where an example sets none) and
 //! `data/` (linked) from the repository, so the paths are the README's own
-//! (`examples/…`, `data/…`, `out/…`) and the outputs never land in the source tree; the
-//! commands of one document run in order, so a later command reads what an earlier one wrote
-//! (`dynamics --table out/float/k_mesh_float0.1mm.csv`).
+//! (`examples/…`, `data/…`, `out/…`) and the outputs never land in the source tree; a command
+//! that reads what an earlier one wrote (`dynamics --table out/float/k_mesh_float0.1mm.csv`)
+//! runs after it, in the README's order, and the groups of commands that share no file run on
+//! two threads ([`crate::documented_groups`]).
 //!
 //! The reduction keeps each command's method and files and shrinks only its counts, to keep the
 //! test's CI cost small (see [`crate::documented_reduce::reduce`]): sweeps to 3 values, maps to
 //! 3 × 2 cells, `run` to 4 mesh positions (a map with `--curves` over more than 1500 rpm also to
 //! its first 500 rpm: the curves continue each row's branch over the whole range) and
-//! `stiffness` to 8 (the loaded-TE study of several torques needs more than 6; the FE
-//! compliance, which dominates, is unchanged), `float-equilibrium` to 8 positions per float,
+//! `stiffness` to 8 (the loaded-TE study of several torques needs more than 6) and a list of
+//! more than two torques to its last two, `continue` to two branches (branch switching still
+//! runs once), `float-equilibrium` to 8 positions per float,
 //! `run`'s sweeps to one start, `bench`'s sweep to 4 values and its map to 3 × 2 (its fixed
 //! single-core timing stays), `relief-map` to 2 × 2 cells at 8 positions; the example configs'
 //! FE meshes are coarser ([`crate::coarse_seed::COARSE_FEM_KEYS`]). A `--help` example that
@@ -32,6 +34,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
+use crate::documented_groups::independent_groups;
 use crate::documented_reduce::{copy_examples, drop_shadowed_coarse_keys, reduce};
 
 fn root() -> PathBuf {
@@ -105,6 +108,7 @@ fn quoted(word: &str) -> String {
 }
 
 /// One document command: its text as written and the bash line that runs it.
+#[derive(Clone)]
 struct Runnable {
     written: String,
     line: String,
@@ -365,10 +369,39 @@ fn every_readme_command_runs_as_written_on_a_small_case() {
         "only {} README commands found: has the README's command layout changed?",
         cmds.len()
     );
-    let failures = run_all(dir.path(), &cmds);
+    // The groups that share no file run on two threads, the longest groups first (by count).
+    // `out/` exists as it does for a reader who ran the README's first command (a `cp … out/x`
+    // of one group must not wait for another group's first output).
+    std::fs::create_dir_all(dir.path().join("out")).expect("out/");
+    let lines: Vec<&str> = cmds.iter().map(|c| c.line.as_str()).collect();
+    let mut groups = independent_groups(&lines);
+    groups.sort_by_key(|g| std::cmp::Reverse(g.len()));
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let failures: Vec<String> = std::thread::scope(|s| {
+        let workers: Vec<_> = (0..2)
+            .map(|_| {
+                s.spawn(|| {
+                    let mut failed = Vec::new();
+                    loop {
+                        let g = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(group) = groups.get(g) else {
+                            return failed;
+                        };
+                        let part: Vec<Runnable> = group.iter().map(|&i| cmds[i].clone()).collect();
+                        failed.extend(run_all(dir.path(), &part));
+                    }
+                })
+            })
+            .collect();
+        workers
+            .into_iter()
+            .flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    });
     eprintln!(
-        "{} README commands in {:.1} s",
+        "{} README commands in {} independent groups in {:.1} s",
         cmds.len(),
+        groups.len(),
         t0.elapsed().as_secs_f64()
     );
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));

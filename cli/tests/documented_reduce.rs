@@ -26,6 +26,18 @@ fn two_values(args: &mut [String], flag: &str) {
     }
 }
 
+/// A comma-separated list flag cut to its last two values where it has more.
+fn last_two(args: &mut [String], flag: &str) {
+    if let Some(i) = args.iter().position(|a| a == flag) {
+        if let Some(v) = args.get(i + 1) {
+            let values: Vec<&str> = v.split(',').collect();
+            if values.len() > 2 {
+                args[i + 1] = values[values.len() - 2..].join(",");
+            }
+        }
+    }
+}
+
 /// Lowers the count `flag` to at most `max` where it is given.
 fn at_most(args: &mut [String], flag: &str, max: usize) {
     if let Some(i) = args.iter().position(|a| a == flag) {
@@ -47,8 +59,22 @@ pub(crate) fn reduce(args: &mut Vec<String>) {
             set(args, "--steps", "3");
             set(args, "--starts", "1");
         }
-        // 8: the loaded-TE study of several torques needs more than 6 positions.
-        "stiffness" => set(args, "--positions", "8"),
+        // 8: the loaded-TE study of several torques needs more than 6 positions. A list of more
+        // than two torques is cut to its last two: still a study over load (the LTE summary,
+        // its plot, the least p-p), and the tables later commands read (400 N·m) are among them.
+        "stiffness" => {
+            set(args, "--positions", "8");
+            last_two(args, "--torque-n-m");
+        }
+        // Two branches: the branch shot at `--from` and the one switched onto at its first
+        // period doubling (branch switching still runs; the default 4 doubles the cost).
+        "continue" => {
+            if args.iter().any(|a| a == "--max-branches") {
+                at_most(args, "--max-branches", 2);
+            } else {
+                set(args, "--max-branches", "2");
+            }
+        }
         "float-equilibrium" => set(args, "--positions", "8"),
         "bifurcation" => at_most(args, "--steps", 3),
         "regime-map" => {

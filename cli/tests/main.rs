@@ -9,6 +9,7 @@ mod config_cli;
 mod continue_cli;
 mod crosscheck_cli;
 mod documented_commands;
+mod documented_groups;
 mod documented_reduce;
 mod dynamic_stress_cli;
 mod dynamic_stress_json;
