@@ -146,7 +146,8 @@ struct Case {
 
 /// Phase 0.75 at float 0.1 mm (the pair −1 entering early at the pinion tip and the pair 1
 /// leaving through the face gear's top edge bear beside the theoretical pair 0) and phase 0 at
-/// float 0 (two pairs): one case per float, the two run side by side on one ccx thread each.
+/// float 0 (two pairs): one case per float (the second only with `FACEGEAR_TEST_CCX=1`, see the
+/// test).
 static CASES: [Case; 2] = [
     Case {
         float_offset_m: 1e-4,
@@ -248,9 +249,17 @@ fn seed_face_gear_k_mesh_matches_calculix() {
         return;
     };
     println!("{version}");
-    // CI time: the two cases in parallel, one ccx thread each, so that both cores work.
+    // CI runs the first case (three pairs bearing: the one the contact window is about) on one
+    // ccx thread, the other core left to the other tests; FACEGEAR_TEST_CCX=1 (as for the
+    // README's ccx steps) runs both cases side by side, one ccx thread each. The second case
+    // cost 75 s of CPU in CI.
+    let both = std::env::var("FACEGEAR_TEST_CCX").as_deref() == Ok("1");
+    let cases = if both { &CASES[..] } else { &CASES[..1] };
+    if !both {
+        println!("case 2 (float 0, phase 0) skipped here: FACEGEAR_TEST_CCX=1 runs it");
+    }
     let reports: Vec<String> = std::thread::scope(|s| {
-        let handles: Vec<_> = CASES.iter().map(|c| s.spawn(move || run_case(c))).collect();
+        let handles: Vec<_> = cases.iter().map(|c| s.spawn(move || run_case(c))).collect();
         handles
             .into_iter()
             .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
