@@ -8,8 +8,13 @@ import time
 
 from conftest import REPO, SEED
 
+# The child installs Python's own SIGINT handler (KeyboardInterrupt) itself: a process started
+# from a background job (`cmd &` in a script, nohup) inherits SIGINT ignored, Python then keeps
+# it ignored, and the signal would never reach the sweep (the test timed out that way when
+# `.ci/run` itself ran in the background).
 CHILD = f"""
-import sys, time
+import signal, sys, time
+signal.signal(signal.SIGINT, signal.default_int_handler)
 import facegear
 design = facegear.Design.from_toml({str(SEED)!r})
 table = {str(SEED.parent / 'seed-helicopter-stiffness-synthetic.csv')!r}
