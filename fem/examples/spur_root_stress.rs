@@ -2,7 +2,8 @@
 //! ISO 6336-3 (σ_F0) and ISO 6336-2 (σ_H0): `cargo run --release -p facegear-fem --example
 //! spur_root_stress -- [config] [positions] [refine]`.
 
-use fem::cycle::spur::{spur_mesh_cycle, MeshCycleSettings};
+use fem::cycle::spur::spur_mesh_cycle;
+use fem::cycle::CycleSettings;
 use fem::mesh::settings::MeshSettings;
 use fem::reference::iso6336_strength::nominal_stresses;
 use fem::stress::cycle::CycleStress;
@@ -25,10 +26,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t0 = Instant::now();
     let bodies = fem::fe_bodies::spur_fe_bodies(&pair, &mesh, [1, 1])?;
     let t1 = Instant::now();
-    let settings = MeshCycleSettings {
+    let settings = CycleSettings {
         positions,
         pinion_torque_n_m: 500.0,
-        ..MeshCycleSettings::default()
+        ..CycleSettings::spur_defaults()
     };
     let res = spur_mesh_cycle(
         &pair,

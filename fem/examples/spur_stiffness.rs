@@ -9,8 +9,9 @@
 //! of the unrefined mesh, or the config's `contact_profile_patches`, `contact_face_patches`);
 //! `group_roll`, `group_z` group that grid's patches further (1 1: as they are).
 
-use fem::cycle::spur::{spur_mesh_cycle, MeshCycleSettings};
+use fem::cycle::spur::spur_mesh_cycle;
 use fem::cycle::table::cycle_table;
+use fem::cycle::CycleSettings;
 use fem::fe_bodies::spur_fe_compliance;
 use fem::mesh::settings::MeshSettings;
 use geometry::Design;
@@ -26,7 +27,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let gr: usize = args.get(3).map(|s| s.parse()).transpose()?.unwrap_or(1);
     let gz: usize = args.get(4).map(|s| s.parse()).transpose()?.unwrap_or(1);
     let positions: usize = args.get(5).map(|s| s.parse()).transpose()?.unwrap_or(20);
-    let defaults = MeshCycleSettings::default();
+    let defaults = CycleSettings::spur_defaults();
     let profile_points: usize = args
         .get(6)
         .map(|s| s.parse())
@@ -61,7 +62,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t0 = Instant::now();
     let (pc, gc, stats) = spur_fe_compliance(&pair, &mesh, [gr, gz])?;
     let t1 = Instant::now();
-    let settings = MeshCycleSettings {
+    let settings = CycleSettings {
         positions,
         profile_points,
         axial_points,

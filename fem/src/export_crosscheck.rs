@@ -23,8 +23,9 @@
 //! flank_elements = max(config, ⌈max(L_flank,1, L_flank,2)/h_max⌉)
 //! ```
 
-use crate::cycle::face_gear::{face_gear_mesh_cycle, FaceCycleSettings, FacePositionResult};
-use crate::cycle::spur::{spur_mesh_cycle_with_progress, MeshCycleSettings};
+use crate::cycle::face_gear::{face_gear_mesh_cycle, FacePositionResult};
+use crate::cycle::spur::spur_mesh_cycle_with_progress;
+use crate::cycle::CycleSettings;
 use crate::cycle::PositionResult;
 use crate::error::FemError;
 use crate::export_contact::{spur_contact_deck, ContactDeck, ContactDeckSettings, ContactPosition};
@@ -99,10 +100,10 @@ pub fn spur_crosscheck_reference(
 ) -> Result<SpurCrosscheck, FemError> {
     let mesh = contact_mesh(pair, mesh, flank_element_m)?;
     let bodies = spur_fe_bodies(pair, &mesh, [1, 1])?;
-    let settings = MeshCycleSettings {
+    let settings = CycleSettings {
         positions,
         pinion_torque_n_m,
-        ..MeshCycleSettings::default()
+        ..CycleSettings::spur_defaults()
     };
     let facegear = spur_mesh_cycle_with_progress(
         pair,
@@ -261,10 +262,10 @@ pub fn face_crosscheck_reference(
 ) -> Result<FaceCrosscheck, FemError> {
     let mesh = face_contact_mesh(drive, mesh, element_m[0], element_m[1])?;
     let bodies = face_gear_fe_bodies(drive, &mesh, FACE_CENTRE_TOOTH)?;
-    let settings = FaceCycleSettings {
+    let settings = CycleSettings {
         positions,
         pinion_torque_n_m,
-        ..FaceCycleSettings::default()
+        ..CycleSettings::face_gear_defaults()
     };
     let facegear = face_gear_mesh_cycle(
         drive,

@@ -44,12 +44,13 @@
 //! Sources: S. L. Harris, Proc. IMechE 172 (1958) 87–112; R. G. Munro, Proc. IMechE 1967;
 //! J. D. Smith, Gear Noise and Vibration, 2nd ed., Marcel Dekker 2003; ISO 21771:2007 §4.5.
 
+use crate::cycle::CycleSettings;
 use rayon::prelude::*;
 
 use crate::contact::FaceFlankCompliance;
 use crate::contact::FlankCompliance;
-use crate::cycle::face_gear::{face_gear_positions, FaceCycleSettings};
-use crate::cycle::spur::{spur_positions, MeshCycleSettings};
+use crate::cycle::face_gear::face_gear_positions;
+use crate::cycle::spur::spur_positions;
 use crate::cycle::PositionResult;
 use crate::error::FemError;
 use crate::loaded_te::{LteRow, HARMONICS};
@@ -270,7 +271,7 @@ pub enum ReliefCase<'a> {
         /// The gear's flank compliance.
         gear: &'a FlankCompliance,
         /// The cycle's settings (the torque is each job's).
-        settings: MeshCycleSettings,
+        settings: CycleSettings,
     },
     /// A face-gear drive ([`crate::cycle::face_gear::face_gear_mesh_cycle`]).
     FaceGear {
@@ -281,7 +282,7 @@ pub enum ReliefCase<'a> {
         /// The face-gear sector's flank compliance.
         face: &'a FaceFlankCompliance,
         /// The cycle's settings (the torque is each job's).
-        settings: FaceCycleSettings,
+        settings: CycleSettings,
     },
 }
 
@@ -364,7 +365,7 @@ impl ReliefCase<'_> {
             } => {
                 let mut p = pair.clone();
                 p.pinion_modification = m;
-                let s = MeshCycleSettings {
+                let s = CycleSettings {
                     pinion_torque_n_m: torque_n_m,
                     positions,
                     ..settings
@@ -380,7 +381,7 @@ impl ReliefCase<'_> {
             } => {
                 let mut d = drive.clone();
                 d.pinion_modification = m;
-                let s = FaceCycleSettings {
+                let s = CycleSettings {
                     pinion_torque_n_m: torque_n_m,
                     positions,
                     ..settings

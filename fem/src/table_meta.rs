@@ -4,10 +4,9 @@
 //! starts from a [`TableMeta`] with what it knows (source, design, positions, the design's
 //! modifications) and these functions add what the FE run knows.
 
+use crate::cycle::CycleSettings;
 use table::{MeshSize, TableMeta, TableMethod};
 
-use crate::cycle::face_gear::FaceCycleSettings;
-use crate::cycle::spur::MeshCycleSettings;
 use crate::fe_bodies::FeRunStats;
 use crate::mesh::settings::MeshSettings;
 use crate::solve::FactorStats;
@@ -28,7 +27,7 @@ pub fn fe_spur(
     base: &TableMeta,
     mesh: &MeshSettings,
     stats: &FeRunStats,
-    settings: &MeshCycleSettings,
+    settings: &CycleSettings,
 ) -> TableMeta {
     TableMeta {
         method: TableMethod::Fe,
@@ -55,7 +54,7 @@ pub fn fe_face_gear(
     base: &TableMeta,
     mesh: &MeshSettings,
     stats: &FeRunStats,
-    settings: &FaceCycleSettings,
+    settings: &CycleSettings,
     float_offset_m: f64,
 ) -> TableMeta {
     TableMeta {

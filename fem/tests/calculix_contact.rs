@@ -3,7 +3,8 @@
 //! (CalculiX 2.20, Debian `calculix-ccx`) is installed, CalculiX's k_m agrees with facegear's on
 //! the spur validation case. Skipped, with the reason printed, without ccx.
 
-use fem::cycle::spur::{spur_mesh_cycle, MeshCycleSettings};
+use fem::cycle::spur::spur_mesh_cycle;
+use fem::cycle::CycleSettings;
 use fem::export_ccx::{ccx_version, run_contact_deck};
 use fem::export_contact::{spur_contact_deck, ContactDeckSettings, ContactPosition};
 use fem::material::Material;
@@ -143,10 +144,10 @@ fn spur_sector_k_mesh_matches_calculix() {
     let material =
         Material::new(pair.material.youngs_modulus_pa, pair.material.poisson_ratio).expect("steel");
     let bodies = fem::fe_bodies::spur_fe_bodies(&pair, &mesh, [1, 1]).expect("FE bodies");
-    let settings = MeshCycleSettings {
+    let settings = CycleSettings {
         positions: POSITIONS,
         pinion_torque_n_m: TORQUE_N_M,
-        ..MeshCycleSettings::default()
+        ..CycleSettings::spur_defaults()
     };
     let res = spur_mesh_cycle(
         &pair,

@@ -9,8 +9,9 @@
 
 use fem::contact::FaceFlankCompliance;
 use fem::contact::FlankCompliance;
-use fem::cycle::face_gear::{face_gear_mesh_cycle, FaceCycleSettings, FacePositionResult};
+use fem::cycle::face_gear::{face_gear_mesh_cycle, FacePositionResult};
 use fem::cycle::table::face_cycle_table;
+use fem::cycle::CycleSettings;
 use fem::fe_bodies::{face_gear_fe_compliance, FACE_GEAR_LOADED_SIDE};
 use fem::mesh::settings::MeshSettings;
 use geometry::{Design, FaceGearDrive};
@@ -51,11 +52,11 @@ fn cycle(
     window_m: f64,
 ) -> Vec<FacePositionResult> {
     let (pc, fc) = bodies();
-    let settings = FaceCycleSettings {
+    let settings = CycleSettings {
         positions,
         pinion_torque_n_m: torque_n_m,
         initial_window_m: window_m,
-        ..FaceCycleSettings::default()
+        ..CycleSettings::face_gear_defaults()
     };
     match face_gear_mesh_cycle(&drive(float_m), pc, fc, &settings, &|| {}) {
         Ok(r) => r,

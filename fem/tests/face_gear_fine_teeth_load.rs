@@ -8,7 +8,8 @@
 //! kept), 8 positions (the phase 0.875 at which the full mesh refuses five fine teeth among
 //! them), both floats.
 
-use fem::cycle::face_gear::{face_gear_mesh_cycle, FaceCycleSettings};
+use fem::cycle::face_gear::face_gear_mesh_cycle;
+use fem::cycle::CycleSettings;
 use fem::fe_bodies::face_gear_fe_compliance;
 use fem::mesh::settings::MeshSettings;
 use geometry::{Design, FaceGearDrive};
@@ -29,10 +30,10 @@ fn drive(float_m: f64) -> FaceGearDrive {
 /// m) over the cycle at each float, or the cycle's error.
 fn margins(mesh: &MeshSettings, torque_n_m: f64) -> Result<Vec<f64>, String> {
     let (pc, fc, _) = face_gear_fe_compliance(&drive(0.0), mesh, 1).map_err(|e| e.to_string())?;
-    let settings = FaceCycleSettings {
+    let settings = CycleSettings {
         positions: 8,
         pinion_torque_n_m: torque_n_m,
-        ..FaceCycleSettings::default()
+        ..CycleSettings::face_gear_defaults()
     };
     [0.0, 1e-4]
         .iter()

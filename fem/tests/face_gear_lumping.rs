@@ -3,7 +3,8 @@
 //! side of the fine ones, the rest of the ring toothless, must give a mean k_m within the
 //! issue's 0.5 % of it.
 
-use fem::cycle::face_gear::{face_gear_mesh_cycle, FaceCycleSettings};
+use fem::cycle::face_gear::face_gear_mesh_cycle;
+use fem::cycle::CycleSettings;
 use fem::fe_bodies::face_gear_fe_compliance;
 use fem::mesh::blank::FaceGearBlank;
 use fem::mesh::face_gear_whole::{face_gear_whole, FaceGearWholeMesh};
@@ -28,10 +29,10 @@ fn mesh(s: &MeshSettings) -> FaceGearWholeMesh {
 fn mean_k_mesh(s: &MeshSettings, positions: usize) -> (f64, usize) {
     let d = drive();
     let (pc, fc, stats) = face_gear_fe_compliance(&d, s, 1).expect("the bodies");
-    let settings = FaceCycleSettings {
+    let settings = CycleSettings {
         positions,
         pinion_torque_n_m: 400.0,
-        ..FaceCycleSettings::default()
+        ..CycleSettings::face_gear_defaults()
     };
     let r = face_gear_mesh_cycle(&d, &pc, &fc, &settings, &|| {}).expect("the cycle");
     let k = r.iter().map(|p| p.base.k_mesh_n_per_m).sum::<f64>() / r.len() as f64;

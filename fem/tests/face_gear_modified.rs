@@ -8,7 +8,8 @@
 
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
-use fem::cycle::face_gear::{face_gear_mesh_cycle, FaceCycleSettings};
+use fem::cycle::face_gear::face_gear_mesh_cycle;
+use fem::cycle::CycleSettings;
 use fem::fe_bodies::{face_gear_fe_compliance, FACE_GEAR_LOADED_SIDE};
 use fem::mesh::settings::MeshSettings;
 use geometry::{Design, FaceGearDrive};
@@ -43,10 +44,10 @@ fn the_fe_unloaded_te_of_the_relieved_seed_is_the_geometrys_least_separation() {
         ..MeshSettings::default()
     };
     let (pc, fc, _) = face_gear_fe_compliance(&nominal, &sector, 1).unwrap();
-    let settings = FaceCycleSettings {
+    let settings = CycleSettings {
         positions: 8,
         pinion_torque_n_m: 40.0,
-        ..FaceCycleSettings::default()
+        ..CycleSettings::face_gear_defaults()
     };
     let fe = face_gear_mesh_cycle(&relieved, &pc, &fc, &settings, &|| {}).unwrap();
     let plain = face_gear_mesh_cycle(&nominal, &pc, &fc, &settings, &|| {}).unwrap();

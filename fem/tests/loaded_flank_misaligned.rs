@@ -10,7 +10,8 @@
 
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
-use fem::cycle::face_gear::{face_gear_mesh_cycle, FaceCycleSettings};
+use fem::cycle::face_gear::face_gear_mesh_cycle;
+use fem::cycle::CycleSettings;
 use fem::fe_bodies::face_gear_fe_compliance;
 use fem::mesh::settings::{CoarseTeeth, MeshSettings};
 use geometry::{Design, FaceGearDrive, Flank};
@@ -82,10 +83,10 @@ fn the_fe_bears_where_the_tca_of_the_drive_flank_puts_the_contact() {
         ..MeshSettings::default()
     };
     let (pc, fc, _) = face_gear_fe_compliance(&drive, &mesh, 1).unwrap();
-    let settings = FaceCycleSettings {
+    let settings = CycleSettings {
         positions: 8,
         pinion_torque_n_m: 2.0,
-        ..FaceCycleSettings::default()
+        ..CycleSettings::face_gear_defaults()
     };
     let fe = face_gear_mesh_cycle(&drive, &pc, &fc, &settings, &|| {}).unwrap();
     for r in &fe {

@@ -8,7 +8,8 @@
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
 use fem::contact::FlankCompliance;
-use fem::cycle::spur::{spur_mesh_cycle, MeshCycleSettings};
+use fem::cycle::spur::spur_mesh_cycle;
+use fem::cycle::CycleSettings;
 use fem::loaded_te::{least_peak_to_peak, LteRow};
 use geometry::spur::{SpurGearDesign, SpurPair};
 use geometry::Design;
@@ -53,10 +54,10 @@ fn study(pair: &SpurPair, torques: &[f64]) -> Vec<LteRow> {
     torques
         .iter()
         .map(|&t| {
-            let settings = MeshCycleSettings {
+            let settings = CycleSettings {
                 positions: 8,
                 pinion_torque_n_m: t,
-                ..MeshCycleSettings::default()
+                ..CycleSettings::spur_defaults()
             };
             let res = spur_mesh_cycle(pair, &pin, &gear, E_PA, NU, &settings).unwrap();
             if pair.pinion_modification.is_none() {

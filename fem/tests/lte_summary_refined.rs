@@ -19,7 +19,7 @@
 
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
-use fem::cycle::spur::MeshCycleSettings;
+use fem::cycle::CycleSettings;
 use fem::job::lte_summary::lte_summary_row;
 use fem::job::stiffness::{run_stiffness, FeBodies, StiffnessMethod, StiffnessRequest};
 use fem::loaded_te::lte_summary_csv;
@@ -140,10 +140,10 @@ fn the_summary_reports_the_refined_peak_to_peak_within_its_bound_of_a_dense_cycl
             pair,
             pinion: &bodies.pinion_flank,
             gear: &bodies.gear_flank,
-            settings: MeshCycleSettings {
+            settings: CycleSettings {
                 positions: 256,
                 pinion_torque_n_m: torque,
-                ..MeshCycleSettings::default()
+                ..CycleSettings::spur_defaults()
             },
         };
         let dense_cycle = dense_case.cycle(pair.pinion_modification, torque).unwrap();

@@ -12,8 +12,9 @@
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
 use fem::contact::FlankCompliance;
-use fem::cycle::spur::{spur_mesh_cycle, MeshCycleSettings};
+use fem::cycle::spur::spur_mesh_cycle;
 use fem::cycle::table::cycle_table;
+use fem::cycle::CycleSettings;
 use fem::cycle::PositionResult;
 use geometry::spur::{SpurGearDesign, SpurPair, ToothSide};
 use geometry::Design;
@@ -57,9 +58,9 @@ fn half_space_flank(g: &SpurGearDesign, teeth: std::ops::RangeInclusive<i32>) ->
 }
 
 fn cycle(pair: &SpurPair) -> Vec<PositionResult> {
-    let settings = MeshCycleSettings {
+    let settings = CycleSettings {
         positions: PER_CYCLE,
-        ..MeshCycleSettings::default()
+        ..CycleSettings::spur_defaults()
     };
     let pin = half_space_flank(&pair.pinion, -3..=3);
     let gear = half_space_flank(&pair.gear, -6..=6);

@@ -12,8 +12,9 @@
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
 use fem::contact::FlankCompliance;
-use fem::cycle::spur::{spur_mesh_cycle, MeshCycleSettings};
+use fem::cycle::spur::spur_mesh_cycle;
 use fem::cycle::table::cycle_table;
+use fem::cycle::CycleSettings;
 use fem::cycle::PositionResult;
 use geometry::spur::{SpurGearDesign, SpurPair};
 use geometry::Design;
@@ -53,7 +54,7 @@ fn half_space_flank(g: &SpurGearDesign, teeth: std::ops::RangeInclusive<i32>) ->
     )
 }
 
-fn cycle(pair: &SpurPair, settings: &MeshCycleSettings) -> Vec<PositionResult> {
+fn cycle(pair: &SpurPair, settings: &CycleSettings) -> Vec<PositionResult> {
     let pin = half_space_flank(&pair.pinion, -3..=3);
     let gear = half_space_flank(&pair.gear, -6..=6);
     spur_mesh_cycle(pair, &pin, &gear, E_PA, NU, settings).unwrap()
@@ -113,9 +114,9 @@ fn tooth_contacts(pair: &SpurPair, r: &PositionResult) -> Vec<(i32, f64)> {
 /// for bit, and the nominal flanks have zero unloaded TE (≤ 1e-12 m) at every position.
 #[test]
 fn a_zero_modification_gives_the_nominal_table_bit_for_bit() {
-    let settings = MeshCycleSettings {
+    let settings = CycleSettings {
         positions: 6,
-        ..MeshCycleSettings::default()
+        ..CycleSettings::spur_defaults()
     };
     let nominal = cycle(&spur(""), &settings);
     let zero = cycle(
@@ -163,9 +164,9 @@ fn the_fe_unloaded_te_is_the_geometrys_unloaded_tca() {
     let pair = spur(&format!(
         "\n[modification.pinion]\ntip_relief_m = {ca:e}\ntip_relief_start_roll_rad = {start}\ncrowning_m = {cb:e}\n"
     ));
-    let settings = MeshCycleSettings {
+    let settings = CycleSettings {
         positions: 16,
-        ..MeshCycleSettings::default()
+        ..CycleSettings::spur_defaults()
     };
     let fe = cycle(&pair, &settings);
     let geo = pair.unloaded_te(settings.positions, 1).unwrap();
@@ -228,10 +229,10 @@ fn a_tip_relief_beyond_the_loaded_approach_takes_the_load_off_the_relieved_zone(
         "\n[modification.pinion]\ntip_relief_m = 2e-5\ntip_relief_start_roll_rad = {}\n",
         roll_at(&base, hpstc)
     ));
-    let settings = MeshCycleSettings {
+    let settings = CycleSettings {
         positions: 16,
         pinion_torque_n_m: 20.0,
-        ..MeshCycleSettings::default()
+        ..CycleSettings::spur_defaults()
     };
     let nominal = cycle(&base, &settings);
     let modified = cycle(&relieved, &settings);
@@ -381,11 +382,11 @@ fn lead_crowning_shrinks_the_contact_to_the_hertz_ellipse() {
     for torque in [5.0, 40.0] {
         // Four positions: phase 0.75 is the pitch point's (x = 0), a single pair; 41 strips make
         // the contact problems large, so no more positions than that.
-        let settings = MeshCycleSettings {
+        let settings = CycleSettings {
             positions: 4,
             pinion_torque_n_m: torque,
             axial_points: 41,
-            ..MeshCycleSettings::default()
+            ..CycleSettings::spur_defaults()
         };
         let plain_cycle = cycle(&plain, &settings);
         // The single-pair position nearest the pitch point.

@@ -4,9 +4,10 @@
 //! default counts) and few positions keep each test to seconds in release mode.
 
 use approx::assert_relative_eq;
-use fem::cycle::face_gear::{face_gear_mesh_cycle, FaceCycleSettings};
+use fem::cycle::face_gear::face_gear_mesh_cycle;
 use fem::cycle::grid_forces::{grid_forces, Member};
-use fem::cycle::spur::{spur_mesh_cycle, MeshCycleSettings};
+use fem::cycle::spur::spur_mesh_cycle;
+use fem::cycle::CycleSettings;
 use fem::cycle::PositionResult;
 use fem::fe_bodies::spur_fe_compliance;
 use fem::fe_bodies::{face_gear_fe_bodies, spur_fe_bodies, FeBody};
@@ -258,10 +259,10 @@ fn spur_fields_are_the_solved_contact_and_parse_back() {
     assert_eq!(gc.compliance_m_per_n, bodies.gear_flank.compliance_m_per_n);
     eprintln!("bodies in {:.1} s", t0.elapsed().as_secs_f64());
     let torque = 500.0;
-    let settings = MeshCycleSettings {
+    let settings = CycleSettings {
         positions: 3,
         pinion_torque_n_m: torque,
-        ..MeshCycleSettings::default()
+        ..CycleSettings::spur_defaults()
     };
     let res = match spur_mesh_cycle(
         &pair,
@@ -407,10 +408,10 @@ fn face_gear_fields_are_the_solved_contact_and_parse_back() {
     };
     eprintln!("bodies in {:.1} s", t0.elapsed().as_secs_f64());
     let torque = 400.0;
-    let settings = FaceCycleSettings {
+    let settings = CycleSettings {
         positions: 2,
         pinion_torque_n_m: torque,
-        ..FaceCycleSettings::default()
+        ..CycleSettings::face_gear_defaults()
     };
     let res = match face_gear_mesh_cycle(
         &drive,

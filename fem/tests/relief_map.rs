@@ -12,7 +12,8 @@
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
 use fem::contact::FlankCompliance;
-use fem::cycle::spur::{spur_mesh_cycle, MeshCycleSettings};
+use fem::cycle::spur::spur_mesh_cycle;
+use fem::cycle::CycleSettings;
 use fem::lte_extrema::{refine_peak_to_peak, ExtremaSettings};
 use fem::mesh::settings::MeshSettings;
 use fem::relief_map::{grid_values, relief_map, ReliefCase, ReliefGrid, ReliefMap};
@@ -72,13 +73,13 @@ fn half_space_flank(g: &SpurGearDesign, teeth: std::ops::RangeInclusive<i32>) ->
     )
 }
 
-fn settings() -> MeshCycleSettings {
-    MeshCycleSettings {
+fn settings() -> CycleSettings {
+    CycleSettings {
         positions: 16,
         pinion_torque_n_m: DESIGN_TORQUE_N_M,
         profile_points: 11,
         axial_points: 4,
-        ..MeshCycleSettings::default()
+        ..CycleSettings::spur_defaults()
     }
 }
 
@@ -308,7 +309,7 @@ fn the_sampled_peak_to_peak_depends_on_the_positions_and_the_refined_one_does_no
         let mut sampled = Vec::new();
         let mut refined = Vec::new();
         for n in [16usize, 32, 64, 128] {
-            let s = MeshCycleSettings {
+            let s = CycleSettings {
                 positions: n,
                 ..settings()
             };

@@ -2,7 +2,8 @@
 //! the tooth-like cantilever against beam theory with ISO 6336-3's Y_S, and the spur
 //! validation case against ISO 6336-3 σ_F0 (root) and ISO 6336-2 σ_H0 (contact).
 
-use fem::cycle::spur::{spur_mesh_cycle, MeshCycleSettings};
+use fem::cycle::spur::spur_mesh_cycle;
+use fem::cycle::CycleSettings;
 use fem::mesh::settings::MeshSettings;
 use fem::reference::iso6336_strength::nominal_stresses;
 use fem::stress::cycle::CycleStress;
@@ -122,10 +123,10 @@ fn spur_validation_case_against_iso_6336() {
     };
     let mesh = MeshSettings::from_toml_str(&text).expect("[fem]");
     let bodies = fem::fe_bodies::spur_fe_bodies(&pair, &mesh, [1, 1]).expect("FE bodies");
-    let settings = MeshCycleSettings {
+    let settings = CycleSettings {
         positions: 20,
         pinion_torque_n_m: 500.0,
-        ..MeshCycleSettings::default()
+        ..CycleSettings::spur_defaults()
     };
     let res = spur_mesh_cycle(
         &pair,

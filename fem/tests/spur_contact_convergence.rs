@@ -18,8 +18,9 @@
 //! only. With the facet grid it changes by −1.61 % at ×2 (the full case: −1.54 %) at an observed
 //! order of 0.48 (the full case: 0.6), so it has the full case's behaviour.
 
-use fem::cycle::spur::{spur_mesh_cycle, MeshCycleSettings};
+use fem::cycle::spur::spur_mesh_cycle;
 use fem::cycle::table::cycle_table;
+use fem::cycle::CycleSettings;
 use fem::fe_bodies::spur_fe_compliance;
 use fem::mesh::settings::MeshSettings;
 use geometry::Design;
@@ -39,11 +40,11 @@ fn mean_k_mesh(text: &str, path: &str, refine: usize) -> f64 {
     mesh.face_width_elements = 1;
     assert_eq!(mesh.contact_patch_group().expect("divides"), [refine, 1]);
     let (pc, gc, _) = spur_fe_compliance(&pair, &mesh, [1, 1]).expect("compliance");
-    let settings = MeshCycleSettings {
+    let settings = CycleSettings {
         positions: 20,
         pinion_torque_n_m: 500.0,
         axial_points: 1,
-        ..MeshCycleSettings::default()
+        ..CycleSettings::spur_defaults()
     };
     let res = spur_mesh_cycle(
         &pair,

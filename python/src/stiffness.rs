@@ -3,11 +3,12 @@
 //! `facegear stiffness` (the job itself lives in the CLI: `cli/src/commands/stiffness.rs`;
 //! what is repeated here is its glue: defaults, the refusals, the metadata lines).
 
+use fem::cycle::CycleSettings;
 use fem::reference::analytic::{face_gear_mesh_stiffness, spur_mesh_stiffness, FaceGearOptions, SpurOptions};
-use fem::cycle::face_gear::{face_gear_mesh_cycle, FaceCycleSettings};
+use fem::cycle::face_gear::{face_gear_mesh_cycle};
 use fem::cycle::table::face_cycle_table;
 use fem::mesh::settings::MeshSettings;
-use fem::cycle::spur::{spur_mesh_cycle_with_progress, MeshCycleSettings};
+use fem::cycle::spur::{spur_mesh_cycle_with_progress};
 use fem::cycle::table::cycle_table;
 use geometry::Design as GDesign;
 use pyo3::prelude::*;
@@ -114,10 +115,10 @@ fn compute(
                 if cancel.is_requested() {
                     break;
                 }
-                let settings = MeshCycleSettings {
+                let settings = CycleSettings {
                     positions,
                     pinion_torque_n_m: c.torque_n_m,
-                    ..MeshCycleSettings::default()
+                    ..CycleSettings::spur_defaults()
                 };
                 let res = spur_mesh_cycle_with_progress(
                     pair,
@@ -157,10 +158,10 @@ fn compute(
                 }
                 let mut dr = drive.clone();
                 dr.misalignment.float_offset_m = c.float_m;
-                let settings = FaceCycleSettings {
+                let settings = CycleSettings {
                     positions,
                     pinion_torque_n_m: c.torque_n_m,
-                    ..FaceCycleSettings::default()
+                    ..CycleSettings::face_gear_defaults()
                 };
                 let res = face_gear_mesh_cycle(
                     &dr,

@@ -3,14 +3,13 @@
 //! (`fem::relief_map`); `relief_map.csv` written as the points come, one contour plot per torque
 //! (and crowning) with its minimum marked, and `--write-config` with the chosen relief.
 
+use fem::cycle::CycleSettings;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use anyhow::{anyhow, bail, Context, Result};
 use clap::{Args, ValueEnum};
-use fem::cycle::face_gear::FaceCycleSettings;
-use fem::cycle::spur::MeshCycleSettings;
 use fem::lte_extrema::ExtremaSettings;
 use fem::relief_map::{
     grid_values, relief_map, relief_map_csv_header, relief_map_csv_row, ReliefCase, ReliefGrid,
@@ -232,18 +231,18 @@ pub fn run(args: ReliefMapArgs) -> Result<()> {
             pair,
             pinion: &b.pinion_flank,
             gear: &b.gear_flank,
-            settings: MeshCycleSettings {
+            settings: CycleSettings {
                 positions,
-                ..MeshCycleSettings::default()
+                ..CycleSettings::spur_defaults()
             },
         },
         (Design::FaceGear(drive), _, Some(b)) => ReliefCase::FaceGear {
             drive,
             pinion: &b.pinion_flank,
             face: &b.face_flank,
-            settings: FaceCycleSettings {
+            settings: CycleSettings {
                 positions,
-                ..FaceCycleSettings::default()
+                ..CycleSettings::face_gear_defaults()
             },
         },
         _ => bail!("the FE bodies computed do not match the design of {cfg_name}"),

@@ -50,50 +50,11 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use super::face_gear_position::{solve_position, PositionInputs, TopEdge};
-use super::{check_cycle_settings, PositionResult};
-use crate::contact::{ContactSettings, FaceFlankCompliance, FlankCompliance};
+use super::{CycleSettings, PositionResult};
+use crate::contact::{FaceFlankCompliance, FlankCompliance};
 use crate::error::FemError;
 use crate::fe_bodies::FACE_GEAR_LOADED_SIDE;
 use geometry::FaceGearDrive;
-
-/// Settings of the face-gear position loop.
-#[derive(Debug, Clone, Copy)]
-pub struct FaceCycleSettings {
-    /// Positions N over one mesh cycle (≥ 2).
-    pub positions: usize,
-    /// Pinion torque T_p [N·m], > 0.
-    pub pinion_torque_n_m: f64,
-    /// Candidate points across the contact in each strip (profile direction, ≥ 3).
-    pub profile_points: usize,
-    /// Axial strip spacing Δz = b / `axial_points` (b the pinion face width).
-    pub axial_points: usize,
-    /// Half-width of the profile window in Hertz half-widths.
-    pub window_half_widths: f64,
-    /// The first candidate window on the clearance along the line of action \[m\]
-    /// ([`crate::contact::candidate_window`]): it widens until nothing left out can touch, so
-    /// the answer does not depend on it; about twice the loaded approach saves a second solve
-    /// (60 µm: the seed's approach is 21–31 µm at 400 N·m).
-    pub initial_window_m: f64,
-    /// Contact-solver settings.
-    pub contact: ContactSettings,
-}
-
-impl Default for FaceCycleSettings {
-    fn default() -> Self {
-        Self {
-            positions: 32,
-            pinion_torque_n_m: 400.0,
-            profile_points: 11,
-            axial_points: 36,
-            window_half_widths: 3.0,
-            initial_window_m: 60e-6,
-            contact: ContactSettings {
-                max_additions_per_step: 64,
-                ..ContactSettings::default()
-            },
-        }
-    }
-}
 
 /// One solved face-gear position.
 #[derive(Debug, Clone)]
@@ -122,7 +83,7 @@ pub fn face_gear_mesh_cycle(
     drive: &FaceGearDrive,
     pinion: &FlankCompliance,
     face: &FaceFlankCompliance,
-    settings: &FaceCycleSettings,
+    settings: &CycleSettings,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<FacePositionResult>, FemError> {
     // A drive with manufacturing errors is solved over one pinion revolution.
@@ -140,17 +101,11 @@ pub fn face_gear_positions(
     drive: &FaceGearDrive,
     pinion: &FlankCompliance,
     face: &FaceFlankCompliance,
-    settings: &FaceCycleSettings,
+    settings: &CycleSettings,
     indices: &[usize],
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<FacePositionResult>, FemError> {
-    check_cycle_settings(
-        settings.positions,
-        settings.pinion_torque_n_m,
-        settings.profile_points,
-        settings.axial_points,
-        2,
-    )?;
+    settings.check(2)?;
     let geo = |e: geometry::GeometryError| FemError::Geometry(e.to_string());
     let (a, b) = drive
         .engagement_interval(FACE_GEAR_LOADED_SIDE)
@@ -246,10 +201,10 @@ mod tests {
         );
         let mut centres = Vec::new();
         for torque in [400.0, 10.0] {
-            let settings = FaceCycleSettings {
+            let settings = CycleSettings {
                 positions: 4,
                 pinion_torque_n_m: torque,
-                ..FaceCycleSettings::default()
+                ..CycleSettings::face_gear_defaults()
             };
             for float in [0.0, 1e-4] {
                 let d = drive(float);
@@ -308,9 +263,9 @@ mod tests {
         // since the entering pair is a candidate before its theoretical start, three pairs;
         // this asserted exactly two while the candidate window left the entering pair out), and
         // they carry a few per cent of the load there, not all of it.
-        let settings = FaceCycleSettings {
+        let settings = CycleSettings {
             pinion_torque_n_m: 400.0,
-            ..FaceCycleSettings::default()
+            ..CycleSettings::face_gear_defaults()
         };
         let d = drive(0.0);
         let res = match face_gear_mesh_cycle(&d, &pc, &fc, &settings, &|| {}) {

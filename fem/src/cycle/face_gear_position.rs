@@ -25,11 +25,12 @@
 //! angle φ₂ of the first pair to touch among the pairs inside the engagement interval
 //! (`geometry`'s rule, as in [`crate::reference::analytic::face_gear`]).
 
+use super::CycleSettings;
 use nalgebra::{DMatrix, Point3, Vector3};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
-use super::face_gear::{FaceCycleSettings, FacePositionResult};
+use super::face_gear::FacePositionResult;
 use super::modified_gaps::{edge_shaper_removal_m, modified_edge_gap, nominal_offset_m};
 use super::{position_result, solve_included, Candidate, CycleGrids, Placement};
 use crate::contact::candidate_window::{clearance_m, solve_in_window, WindowUnit};
@@ -65,7 +66,7 @@ pub(crate) struct PositionInputs<'a> {
     pub(crate) lc_g: &'a DMatrix<f64>,
     pub(crate) engagement: (f64, f64),
     pub(crate) edges: &'a TopEdge<'a>,
-    pub(crate) settings: &'a FaceCycleSettings,
+    pub(crate) settings: &'a CycleSettings,
 }
 
 /// What a unit is: an axial strip through z with its smallest gap at roll t, or a top-edge point.
@@ -298,7 +299,7 @@ pub(crate) fn solve_position(
     let grids = CycleGrids {
         pinion: inp.pinion.on_grid(inp.lc_p),
         gear: inp.face.on_grid(inp.lc_g),
-        near_field: true,
+        near_field: inp.settings.near_field_correction,
     };
     let empty = || {
         fr.bad(format!(

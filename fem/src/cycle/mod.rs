@@ -8,6 +8,7 @@
 //! | [`face_gear`] | the face-gear drive's cycle: axial strips through the TCA point, the pinion's tip edge and the face gear's top edge, gaps from `geometry` |
 //! | [`table`] | the stiffness table of a solved cycle (`docs/dynamics-model.md`) |
 //! | [`grid_forces`] | a solved position's contact forces on a body's compliance-grid loads (for the stresses and the fields) |
+//! | [`settings`] | [`CycleSettings`]: the position loop's settings, the same type for both cycles, each with its defaults |
 //! | [`PositionResult`] | one solved position, the same for both cycles |
 //!
 //! Both cycles solve each position the same way once their candidate points are known (this
@@ -35,9 +36,12 @@ pub mod face_gear;
 mod face_gear_position;
 pub mod grid_forces;
 mod modified_gaps;
+pub mod settings;
 pub mod spur;
 mod spur_gaps;
 pub mod table;
+
+pub use settings::CycleSettings;
 
 /// One loaded contact point of a solved position (for export).
 #[derive(Debug, Clone)]
@@ -89,49 +93,6 @@ pub struct PositionResult {
     pub window: WindowCheck,
     /// The first and last pair (pinion tooth) considered.
     pub pairs_considered: [i32; 2],
-}
-
-/// The checks every mesh-cycle loop makes on its settings (spur and face gear): at least two
-/// positions, a positive finite torque, at least three profile points and `min_axial` axial ones.
-///
-/// # Errors
-/// [`FemError::InvalidSetting`] naming the key, the value and what is valid.
-pub(crate) fn check_cycle_settings(
-    positions: usize,
-    pinion_torque_n_m: f64,
-    profile_points: usize,
-    axial_points: usize,
-    min_axial: usize,
-) -> Result<(), FemError> {
-    if positions < 2 {
-        return Err(FemError::InvalidSetting {
-            key: "fem.positions",
-            value: positions as f64,
-            valid: ">= 2",
-        });
-    }
-    if !(pinion_torque_n_m.is_finite() && pinion_torque_n_m > 0.0) {
-        return Err(FemError::InvalidSetting {
-            key: "operating.pinion_torque_n_m",
-            value: pinion_torque_n_m,
-            valid: "finite and > 0",
-        });
-    }
-    if profile_points < 3 {
-        return Err(FemError::InvalidSetting {
-            key: "fem.contact_profile_points",
-            value: profile_points as f64,
-            valid: ">= 3",
-        });
-    }
-    if axial_points < min_axial {
-        return Err(FemError::InvalidSetting {
-            key: "fem.contact_axial_points",
-            value: axial_points as f64,
-            valid: if min_axial <= 1 { ">= 1" } else { ">= 2" },
-        });
-    }
-    Ok(())
 }
 
 /// One candidate contact point of either cycle: its initial gap, its rigid approach per unit

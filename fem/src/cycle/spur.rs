@@ -42,56 +42,14 @@ use rayon::prelude::*;
 
 use super::spur_gaps::Spur;
 use super::{
-    check_cycle_settings, position_result, solve_included, Candidate, CycleGrids, Placement,
+    position_result, solve_included, Candidate, CycleGrids, CycleSettings, Placement,
     PositionResult,
 };
 use crate::contact::candidate_window::{solve_in_window, WindowUnit};
-use crate::contact::{CandidateOnGrids, ContactSettings, FlankCompliance};
+use crate::contact::{CandidateOnGrids, FlankCompliance};
 use crate::error::FemError;
 use crate::minimum::brent_minimum;
 use geometry::spur::SpurPair;
-
-/// Settings of the mesh-position loop.
-#[derive(Debug, Clone, Copy)]
-pub struct MeshCycleSettings {
-    /// Positions N over one mesh cycle (one pinion pitch).
-    pub positions: usize,
-    /// Pinion torque T_p [N·m], > 0.
-    pub pinion_torque_n_m: f64,
-    /// Fine points across the contact of each pair (profile direction).
-    pub profile_points: usize,
-    /// Fine strips over the face width.
-    pub axial_points: usize,
-    /// Half-width of the fine window in Hertz half-widths (of the whole load on one pair).
-    pub window_half_widths: f64,
-    /// The first candidate window on the clearance along the line of action \[m\]
-    /// ([`crate::contact::candidate_window`]): it widens until nothing left out can touch, so
-    /// the answer does not depend on it.
-    pub initial_window_m: f64,
-    /// Apply the half-space near-field correction (default). `false` uses the interpolated
-    /// coarse compliance alone: the comparison that shows why the correction is needed.
-    pub near_field_correction: bool,
-    /// Contact-solver settings.
-    pub contact: ContactSettings,
-}
-
-impl Default for MeshCycleSettings {
-    fn default() -> Self {
-        Self {
-            positions: 20,
-            pinion_torque_n_m: 500.0,
-            profile_points: 21,
-            axial_points: 16,
-            window_half_widths: 3.0,
-            initial_window_m: 150e-6,
-            near_field_correction: true,
-            contact: ContactSettings {
-                max_additions_per_step: 64,
-                ..ContactSettings::default()
-            },
-        }
-    }
-}
 
 /// A flank faces the point it is measured from when the signed distance along its normal is
 /// above −0.1 module: far beyond any unloaded overlap of conjugate involutes (none), far short of
@@ -143,7 +101,7 @@ pub fn spur_mesh_cycle(
     gear: &FlankCompliance,
     youngs_pa: f64,
     poisson: f64,
-    settings: &MeshCycleSettings,
+    settings: &CycleSettings,
 ) -> Result<Vec<PositionResult>, FemError> {
     spur_mesh_cycle_with_progress(pair, pinion, gear, youngs_pa, poisson, settings, &|| {})
 }
@@ -159,7 +117,7 @@ pub fn spur_mesh_cycle_with_progress(
     gear: &FlankCompliance,
     youngs_pa: f64,
     poisson: f64,
-    settings: &MeshCycleSettings,
+    settings: &CycleSettings,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<PositionResult>, FemError> {
     // A pair with manufacturing errors is solved over one pinion revolution (super::spur_gaps).
@@ -183,17 +141,11 @@ pub fn spur_positions(
     gear: &FlankCompliance,
     youngs_pa: f64,
     poisson: f64,
-    settings: &MeshCycleSettings,
+    settings: &CycleSettings,
     indices: &[usize],
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<PositionResult>, FemError> {
-    check_cycle_settings(
-        settings.positions,
-        settings.pinion_torque_n_m,
-        settings.profile_points,
-        settings.axial_points,
-        1,
-    )?;
+    settings.check(1)?;
     let spur = Spur::new(pair);
     let b = hertz_half_width_estimate(pair, settings.pinion_torque_n_m, youngs_pa, poisson);
     let lc_p = pinion.coarse_half_space();
@@ -216,7 +168,7 @@ fn solve_position(
     lc_p: &nalgebra::DMatrix<f64>,
     lc_g: &nalgebra::DMatrix<f64>,
     hertz_b: f64,
-    settings: &MeshCycleSettings,
+    settings: &CycleSettings,
     m: usize,
 ) -> Result<PositionResult, FemError> {
     let pair = spur.pair;

@@ -95,9 +95,9 @@ fn half_space_spur_cycle() {
     let pair = validation_pair();
     let pin = half_space_flank(&pair.pinion, -3..=3);
     let gear = half_space_flank(&pair.gear, -6..=6);
-    let settings = MeshCycleSettings {
+    let settings = CycleSettings {
         positions: 10,
-        ..MeshCycleSettings::default()
+        ..CycleSettings::spur_defaults()
     };
     let res = match spur_mesh_cycle(&pair, &pin, &gear, 206e9, 0.3, &settings) {
         Ok(r) => r,
@@ -153,9 +153,9 @@ fn fe_spur_cycle_against_iso() {
     };
     // 5 fine teeth × (10 profile × 6 axial) flank facets on each body.
     assert_eq!(stats.patches, [300, 300]);
-    let settings = MeshCycleSettings {
+    let settings = CycleSettings {
         positions: 8,
-        ..MeshCycleSettings::default()
+        ..CycleSettings::spur_defaults()
     };
     let res = match spur_mesh_cycle(&pair, &pc, &gc, 206e9, 0.3, &settings) {
         Ok(r) => r,

@@ -11,10 +11,9 @@
 //! ([`ReliefCase::loaded_te_at`]), so a refined position on the sampled grid is the sampled
 //! position itself.
 
+use crate::cycle::CycleSettings;
 use geometry::Design;
 
-use crate::cycle::face_gear::FaceCycleSettings;
-use crate::cycle::spur::MeshCycleSettings;
 use crate::cycle::PositionResult;
 use crate::error::FemError;
 use crate::job::stiffness::FeBodies;
@@ -50,10 +49,10 @@ pub fn lte_summary_row(
             pair,
             pinion: &b.pinion_flank,
             gear: &b.gear_flank,
-            settings: MeshCycleSettings {
+            settings: CycleSettings {
                 positions,
                 pinion_torque_n_m: torque_n_m,
-                ..MeshCycleSettings::default()
+                ..CycleSettings::spur_defaults()
             },
         })?,
         (FeBodies::FaceGear(b), Design::FaceGear(drive)) => {
@@ -63,10 +62,10 @@ pub fn lte_summary_row(
                 drive: &d,
                 pinion: &b.pinion_flank,
                 face: &b.face_flank,
-                settings: FaceCycleSettings {
+                settings: CycleSettings {
                     positions,
                     pinion_torque_n_m: torque_n_m,
-                    ..FaceCycleSettings::default()
+                    ..CycleSettings::face_gear_defaults()
                 },
             })?
         }

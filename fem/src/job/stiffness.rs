@@ -16,13 +16,14 @@
 //! wall_time_s of case c = time from the start of the job to the end of case c's stresses
 //! ```
 
+use crate::cycle::CycleSettings;
 use std::time::Instant;
 
 use geometry::{Design, FaceGearDrive, SpurPair};
 use table::{DesignSummary, StiffnessTable, TableMeta, TableMethod};
 
-use crate::cycle::face_gear::{face_gear_mesh_cycle, FaceCycleSettings, FacePositionResult};
-use crate::cycle::spur::{spur_mesh_cycle_with_progress, MeshCycleSettings};
+use crate::cycle::face_gear::{face_gear_mesh_cycle, FacePositionResult};
+use crate::cycle::spur::spur_mesh_cycle_with_progress;
 use crate::cycle::table::{cycle_table, face_cycle_table};
 use crate::cycle::PositionResult;
 use crate::error::FemError;
@@ -369,10 +370,10 @@ fn fe_cycle(
     let mesh = request.mesh;
     match (bodies, &request.design) {
         (FeBodies::Spur(b), Design::Spur(pair)) => {
-            let settings = MeshCycleSettings {
+            let settings = CycleSettings {
                 positions: request.positions,
                 pinion_torque_n_m: torque,
-                ..MeshCycleSettings::default()
+                ..CycleSettings::spur_defaults()
             };
             let count = (request.positions * pair.errors.table_cycles()) as u64;
             let stage = StageCounter::new(observer, Stage::Positions, count);
@@ -390,10 +391,10 @@ fn fe_cycle(
             Ok((res, Vec::new(), meta))
         }
         (FeBodies::FaceGear(b), Design::FaceGear(drive)) => {
-            let settings = FaceCycleSettings {
+            let settings = CycleSettings {
                 positions: request.positions,
                 pinion_torque_n_m: torque,
-                ..FaceCycleSettings::default()
+                ..CycleSettings::face_gear_defaults()
             };
             let mut d = drive.clone();
             d.misalignment.float_offset_m = float_m;
