@@ -161,6 +161,13 @@ pub enum FemError {
     /// The geometry crate refused a quantity.
     #[error("geometry: {0}")]
     Design(#[from] geometry::GeometryError),
+    /// The caller's [`crate::progress::Observer::stop_requested`] asked the job to stop; it
+    /// stopped before the case named, with nothing of that case computed.
+    #[error("stopped on request before {before}")]
+    Stopped {
+        /// The unit of work that was not started (`float 1e-4 m, torque 400 N·m`).
+        before: String,
+    },
     /// A stiffness table could not be built.
     #[error("stiffness table: {0}")]
     Table(#[from] table::TableError),

@@ -137,29 +137,38 @@ struct FemOfFile {
     face_gear_blank: Option<crate::mesh::blank::FaceGearBlank>,
 }
 
-/// Reading the mesh settings from a config file lives beside the `[fem]` section it goes
-/// through, so that `mesh` does not depend on the config reader.
-impl MeshSettings {
-    /// Reads the `[fem]` section of a config (TOML text) through
-    /// [`FemSection`] and its `[face_gear_blank]` into
+impl FemSection {
+    /// Reads the `[fem]` section of a config (TOML text), with its `[face_gear_blank]` in
     /// [`MeshSettings::face_gear_blank`]; defaults where absent, unknown keys of the two
     /// refused, other sections left to their owners (the blank is checked against the drive
-    /// where the whole face gear is meshed).
+    /// where the whole face gear is meshed). For library users: the `facegear` CLI reads the
+    /// whole file once, strictly, into its config of every crate's sections.
     ///
     /// # Errors
     /// [`FemError::InvalidConfig`] for a syntax error or an unknown key,
     /// [`FemError::InvalidSetting`] for a value out of range.
     pub fn from_toml_str(text: &str) -> Result<Self, FemError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let s: FemOfFile = toml::from_str(text).map_err(|e| FemError::InvalidConfig {
             message: e.to_string(),
         })?;
         let blank = s.face_gear_blank.unwrap_or_default();
-        let s = s.fem.unwrap_or_default();
+        let mut s = s.fem.unwrap_or_default();
         s.validate()?;
-        Ok(Self {
-            face_gear_blank: blank,
-            ..s.mesh
-        })
+        s.mesh.face_gear_blank = blank;
+        Ok(s)
+    }
+}
+
+/// Reading the mesh settings from a config file lives beside the `[fem]` section it goes
+/// through, so that `mesh` does not depend on the config reader.
+impl MeshSettings {
+    /// The mesh settings of [`FemSection::from_toml_str`].
+    ///
+    /// # Errors
+    /// As [`FemSection::from_toml_str`].
+    pub fn from_toml_str(text: &str) -> Result<Self, FemError> {
+        Ok(FemSection::from_toml_str(text)?.mesh)
     }
 }
 

@@ -2,6 +2,12 @@
 //! stage): an [`Observer`] is told `done` of `total` units of a [`Stage`] as they complete.
 //! The default is to ignore it ([`NoProgress`]). Reports come per body, per block of 64 load
 //! points and per solved position (from rayon's threads), never from an inner loop.
+//!
+//! The observer is also asked, between the job's units of work (before each (float, torque)
+//! case of [`crate::job::stiffness::run_stiffness`]), whether to stop
+//! ([`Observer::stop_requested`]): a Python binding that watches for Ctrl-C, a GUI's Stop
+//! button. The job then returns [`crate::error::FemError::Stopped`]; the work already running
+//! (the FE compliance, one case) finishes first.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -46,6 +52,12 @@ pub trait Observer: Sync {
     /// `done` of `total` units of `stage` are complete.
     fn progress(&self, stage: Stage, done: u64, total: u64) {
         let _ = (stage, done, total);
+    }
+
+    /// Whether the job should stop before its next unit of work (default: never). Asked from
+    /// the job's own thread; it must return quickly.
+    fn stop_requested(&self) -> bool {
+        false
     }
 }
 

@@ -22,4 +22,5 @@ mod rack_tooth_root_stress;
 mod relief_map;
 mod root_stress;
 mod spur_contact_convergence;
+mod stiffness_job_refusals;
 mod thin_ring;

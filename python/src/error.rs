@@ -124,8 +124,10 @@ pub fn from_table(e: table::TableError) -> PyErr {
 pub fn from_fem(e: fem::error::FemError) -> PyErr {
     let message = chain(&e);
     match &e {
-        fem::error::FemError::InvalidConfig { .. }
-        | fem::error::FemError::InvalidSetting { .. } => design_error(message, None),
+        fem::error::FemError::InvalidConfig { .. } => design_error(message, None),
+        fem::error::FemError::InvalidSetting { key, .. } => {
+            design_error(message, Some((*key).to_string()))
+        }
         _ => FacegearError::new_err(message),
     }
 }

@@ -83,15 +83,30 @@ pub fn geometry<'py>(
                 .map_err(from_geometry)?;
             let path_points = 41;
             let drive = d
-                .tca(Flank::Drive.face_gear_side(), positions, cycles, path_points)
+                .tca(
+                    Flank::Drive.face_gear_side(),
+                    positions,
+                    cycles,
+                    path_points,
+                )
                 .map_err(from_geometry)?;
             let coast = d
-                .tca(Flank::Coast.face_gear_side(), positions, cycles, path_points)
+                .tca(
+                    Flank::Coast.face_gear_side(),
+                    positions,
+                    cycles,
+                    path_points,
+                )
                 .map_err(from_geometry)?;
             let mut standard = d.clone();
             standard.misalignment = Misalignment::default();
             let std_drive = standard
-                .tca(Flank::Drive.face_gear_side(), positions, cycles, path_points)
+                .tca(
+                    Flank::Drive.face_gear_side(),
+                    positions,
+                    cycles,
+                    path_points,
+                )
                 .map_err(from_geometry)?;
             let drive_mod = d
                 .unloaded_te(Flank::Drive.face_gear_side(), positions, cycles)

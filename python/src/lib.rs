@@ -5,7 +5,7 @@
 //! |---|---|
 //! | `Design.from_toml`, `Design.from_dict` | `geometry::Design::from_toml_str` (the CLI's validation) |
 //! | `geometry(design)` | limits, TCA, unloaded TE, tooth surfaces |
-//! | `stiffness(design, …)` → `[Table]` | `fem::reference::analytic`, `fem::fe_bodies` + the contact cycles |
+//! | `stiffness(design, …)` → `[Table]` | `fem::job::stiffness::run_stiffness` (the job `facegear stiffness` runs) |
 //! | `Table` | `table::StiffnessTable` (the table file, NumPy columns, typed metadata) |
 //! | `dynamics(design, table, …)` | `dynamics::run_checked_regime`, `amplitude_spectrum` |
 //! | `sweep(design, table, …)` | `dynamics::run_sweep_cancellable` |

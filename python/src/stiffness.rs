@@ -1,198 +1,103 @@
 //! `facegear.stiffness(design, …)`: k_m(t) tables by FE contact or the analytic
-//! potential-energy model, one per (float, torque), through the same library calls as
-//! `facegear stiffness` (the job itself lives in the CLI: `cli/src/commands/stiffness.rs`;
-//! what is repeated here is its glue: defaults, the refusals, the metadata lines).
+//! potential-energy model, one per (float, torque), by the library's stiffness job
+//! ([`fem::job::stiffness::run_stiffness`]), the one `facegear stiffness` runs. What is here is
+//! the binding's part: the Python arguments and their refusals, the config's `[fem]` and
+//! `[operating]` through their owners' readers, the metadata lines that say who wrote the
+//! table, and Ctrl-C as the job's stop request.
 
-use fem::cycle::CycleSettings;
-use fem::reference::analytic::{face_gear_mesh_stiffness, spur_mesh_stiffness, FaceGearOptions, SpurOptions};
-use fem::cycle::face_gear::{face_gear_mesh_cycle};
-use fem::cycle::table::face_cycle_table;
-use fem::mesh::settings::MeshSettings;
-use fem::cycle::spur::{spur_mesh_cycle_with_progress};
-use fem::cycle::table::cycle_table;
+use fem::job::stiffness::{run_stiffness, StiffnessMethod, StiffnessRequest};
+use fem::lte_extrema::ExtremaSettings;
+use fem::params::FemSection;
+use fem::progress::Observer;
 use geometry::Design as GDesign;
 use pyo3::prelude::*;
 
 use crate::design::Design;
-use crate::error::{design_error, from_fem, FacegearError};
+use crate::error::{design_error, from_dynamics, from_fem, FacegearError};
 use crate::table::Table;
 
-use fem::stress::cycle::{append_stress_columns, CycleStress};
-use table::{DesignSummary, TableMeta, TableMethod};
+use table::{TableMeta, TableMethod};
 
-/// One table to compute.
-#[derive(Clone, Copy)]
-struct Case {
-    float_m: f64,
-    torque_n_m: f64,
+/// The job's observer: no progress shown, a stop asked once Ctrl-C requested `cancel`.
+struct StopOnCancel<'a>(&'a dynamics::Cancel);
+
+impl Observer for StopOnCancel<'_> {
+    fn stop_requested(&self) -> bool {
+        self.0.is_requested()
+    }
 }
 
-/// What every table of `stiffness()` states before its method adds its own fields.
-fn meta(d: &Design, method: &str, case: Case, positions: usize) -> TableMeta {
+/// What every table of `stiffness()` states about who wrote it; the job adds the design
+/// summary, the torque, the positions and what the method knows.
+fn meta(d: &Design, method: StiffnessMethod) -> TableMeta {
     let version = env!("CARGO_PKG_VERSION");
+    let name = match method {
+        StiffnessMethod::Fe => "fe",
+        StiffnessMethod::Analytic => "analytic",
+    };
     TableMeta {
         source: Some(format!(
-            "facegear-python {version} stiffness(method=\"{method}\")"
+            "facegear-python {version} stiffness(method=\"{name}\")"
         )),
         tool_version: Some(version.into()),
         design_file: Some(d.name.clone()),
-        design: Some(DesignSummary::of_design(&d.design)),
-        pinion_torque_n_m: Some(case.torque_n_m),
-        positions: Some(positions),
-        ..TableMeta::new(if method == "analytic" {
-            TableMethod::Analytic
-        } else {
-            TableMethod::Fe
-        })
+        ..TableMeta::new(TableMethod::Fe)
     }
 }
 
-/// The tables, one per float × torque (floats outer), computed on the calling thread.
+/// The tables, one per float × torque (floats outer), computed on the calling thread. The FE
+/// job takes every torque at once (one compliance for all); the analytic method has no
+/// compliance to reuse and runs one job per torque.
 fn compute(
     d: &Design,
-    method: &str,
-    cases: &[Case],
+    method: StiffnessMethod,
+    fem_section: &FemSection,
+    floats_m: &[f64],
+    torques_n_m: &[f64],
     positions: usize,
     cancel: &dynamics::Cancel,
 ) -> PyResult<Vec<table::StiffnessTable>> {
-    let mut out = Vec::with_capacity(cases.len());
-    let fem_err = |what: String| move |e: fem::error::FemError| from_fem_in(e, &what);
-    match (&d.design, method) {
-        (GDesign::Spur(pair), "analytic") => {
-            let bore = d.number("fem", "bore_radius_ratio")?.unwrap_or(0.5);
-            for &c in cases {
-                if cancel.is_requested() {
-                    break;
-                }
-                let opts = SpurOptions {
-                    pinion_bore_ratio: bore,
-                    gear_bore_ratio: bore,
-                    positions,
-                    pinion_torque_n_m: c.torque_n_m,
-                    ..SpurOptions::default()
-                };
-                let m = spur_mesh_stiffness(pair, &opts)
-                    .map_err(fem_err(format!("analytic stiffness of {}", d.name)))?;
-                let md = TableMeta {
-                    float_offset_m: Some(0.0),
-                    ..meta(d, method, c, positions)
-                };
-                out.push(m.to_table(md).map_err(from_fem)?);
+    let request = |torques: Vec<f64>| StiffnessRequest {
+        design: d.design.clone(),
+        mesh: fem_section.mesh,
+        positions,
+        floats_m: match d.design {
+            GDesign::Spur(_) => Vec::new(),
+            GDesign::FaceGear(_) => floats_m.to_vec(),
+        },
+        torques_n_m: torques,
+        method,
+        meta: meta(d, method),
+        keep_bodies: false,
+        lte_peak_to_peak: ExtremaSettings::default(),
+    };
+    let observer = StopOnCancel(cancel);
+    let job = |torques: Vec<f64>| {
+        run_stiffness(&request(torques), &observer)
+            .map_err(|e| from_fem_in(e, &format!("stiffness of {}", d.name)))
+    };
+    match method {
+        StiffnessMethod::Fe => Ok(job(torques_n_m.to_vec())?
+            .cases
+            .into_iter()
+            .map(|c| c.table)
+            .collect()),
+        StiffnessMethod::Analytic => {
+            // One job per torque gives torques outer; the tables are floats outer.
+            let mut per_torque = Vec::with_capacity(torques_n_m.len());
+            for &t in torques_n_m {
+                per_torque.push(job(vec![t])?.cases);
             }
-        }
-        (GDesign::FaceGear(drive), "analytic") => {
-            for &c in cases {
-                if cancel.is_requested() {
-                    break;
+            let floats = per_torque.first().map_or(0, Vec::len);
+            let mut out = Vec::with_capacity(floats * torques_n_m.len());
+            for f in 0..floats {
+                for cases in &per_torque {
+                    out.push(cases[f].table.clone());
                 }
-                let mut dr = drive.clone();
-                dr.misalignment.float_offset_m = c.float_m;
-                let opts = FaceGearOptions {
-                    positions,
-                    pinion_torque_n_m: c.torque_n_m,
-                    ..FaceGearOptions::default()
-                };
-                let m = face_gear_mesh_stiffness(&dr, &opts).map_err(fem_err(format!(
-                    "analytic face-gear stiffness of {}, float {:e} m",
-                    d.name, c.float_m
-                )))?;
-                out.push(
-                    m.to_table(meta(d, method, c, positions))
-                        .map_err(from_fem)?,
-                );
             }
-        }
-        (GDesign::Spur(pair), _) => {
-            let mesh = MeshSettings::from_toml_str(&d.text)
-                .map_err(fem_err(format!("[fem] of {}", d.name)))?;
-            let bodies = fem::fe_bodies::spur_fe_bodies(pair, &mesh, [1, 1])
-                .map_err(fem_err(format!("FE compliance of {}", d.name)))?;
-            let stats = bodies.stats;
-            // The fillets' stress operators once for every table (as `facegear stiffness`).
-            let fillets = CycleStress::new(&bodies.pinion, &bodies.gear)
-                .map_err(fem_err(format!("root-stress operators of {}", d.name)))?;
-            for &c in cases {
-                if cancel.is_requested() {
-                    break;
-                }
-                let settings = CycleSettings {
-                    positions,
-                    pinion_torque_n_m: c.torque_n_m,
-                    ..CycleSettings::spur_defaults()
-                };
-                let res = spur_mesh_cycle_with_progress(
-                    pair,
-                    &bodies.pinion_flank,
-                    &bodies.gear_flank,
-                    pair.material.youngs_modulus_pa,
-                    pair.material.poisson_ratio,
-                    &settings,
-                    &|| {},
-                )
-                .map_err(fem_err(format!("contact cycle of {}", d.name)))?;
-                let md = fem::table_meta::fe_spur(
-                    &meta(d, method, c, positions),
-                    &mesh,
-                    &stats,
-                    &settings,
-                );
-                let stresses = fillets
-                    .positions(&bodies.pinion, &bodies.gear, &res)
-                    .map_err(fem_err(format!("root stresses of {}", d.name)))?;
-                let mut table = cycle_table(&res, md).map_err(from_fem)?;
-                append_stress_columns(&mut table, &stresses).map_err(from_fem)?;
-                out.push(table);
-            }
-        }
-        (GDesign::FaceGear(drive), _) => {
-            let mesh = MeshSettings::from_toml_str(&d.text)
-                .map_err(fem_err(format!("[fem] of {}", d.name)))?;
-            let bodies = fem::fe_bodies::face_gear_fe_bodies(drive, &mesh, 1)
-                .map_err(fem_err(format!("FE compliance of {}", d.name)))?;
-            let stats = bodies.stats;
-            let fillets = CycleStress::new(&bodies.pinion, &bodies.face_gear)
-                .map_err(fem_err(format!("root-stress operators of {}", d.name)))?;
-            for &c in cases {
-                if cancel.is_requested() {
-                    break;
-                }
-                let mut dr = drive.clone();
-                dr.misalignment.float_offset_m = c.float_m;
-                let settings = CycleSettings {
-                    positions,
-                    pinion_torque_n_m: c.torque_n_m,
-                    ..CycleSettings::face_gear_defaults()
-                };
-                let res = face_gear_mesh_cycle(
-                    &dr,
-                    &bodies.pinion_flank,
-                    &bodies.face_flank,
-                    &settings,
-                    &|| {},
-                )
-                .map_err(fem_err(format!(
-                    "FE face-gear contact cycle of {}, float {:e} m",
-                    d.name, c.float_m
-                )))?;
-                let md = fem::table_meta::fe_face_gear(
-                    &meta(d, method, c, positions),
-                    &mesh,
-                    &stats,
-                    &settings,
-                    c.float_m,
-                );
-                let base: Vec<fem::cycle::PositionResult> =
-                    res.iter().map(|r| r.base.clone()).collect();
-                let stresses = fillets
-                    .positions(&bodies.pinion, &bodies.face_gear, &base)
-                    .map_err(fem_err(format!("root stresses of {}", d.name)))?;
-                let mut table = face_cycle_table(&res, md).map_err(from_fem)?;
-                append_stress_columns(&mut table, &stresses).map_err(from_fem)?;
-                out.push(table);
-            }
+            Ok(out)
         }
     }
-    Ok(out)
 }
 
 /// A fem error with what was being computed in front.
@@ -229,24 +134,30 @@ pub fn stiffness(
     method: &str,
     positions: Option<i64>,
 ) -> PyResult<Vec<Table>> {
-    if method != "fe" && method != "analytic" {
-        return Err(design_error(
-            format!("method = {method:?}: valid \"fe\" or \"analytic\""),
-            Some("method".into()),
-        ));
-    }
+    let method = match method {
+        "fe" => StiffnessMethod::Fe,
+        "analytic" => StiffnessMethod::Analytic,
+        _ => {
+            return Err(design_error(
+                format!("method = {method:?}: valid \"fe\" or \"analytic\""),
+                Some("method".into()),
+            ))
+        }
+    };
     let has_modification = match &design.design {
         GDesign::FaceGear(dr) => {
             !(dr.pinion_modification.is_none() && dr.shaper_modification.is_none())
         }
         GDesign::Spur(p) => !p.pinion_modification.is_none(),
     };
-    if has_modification {
+    if has_modification && method == StiffnessMethod::Analytic {
         return Err(design_error(
-            format!("{}: [modification] is not applied by the Python stiffness() yet (the CLI's `facegear stiffness --method fe` applies it; the analytic models never do); geometry() gives the unloaded TE of the modified flanks; remove the section to compute the nominal stiffness", design.name),
+            format!("{}: [modification] is applied by the FE contact's initial gaps (method=\"fe\"), not by method=\"analytic\" (a potential-energy model of nominal teeth); use method=\"fe\", or remove the section for the nominal analytic stiffness", design.name),
             Some("modification".into()),
         ));
     }
+    let fem_section = FemSection::from_toml_str(&design.text)
+        .map_err(|e| from_fem_in(e, &format!("[fem] of {}", design.name)))?;
     let positions = match positions {
         Some(p) if p < 2 => {
             return Err(design_error(
@@ -255,28 +166,21 @@ pub fn stiffness(
             ))
         }
         Some(p) => p as usize,
-        None => match design.number("fem", "positions")? {
-            None => 20,
-            Some(p) if p >= 2.0 && p.fract() == 0.0 => p as usize,
-            Some(p) => {
-                return Err(design_error(
-                    format!(
-                        "{}: [fem] positions = {p} must be a whole number >= 2",
-                        design.name
-                    ),
-                    Some("fem.positions".into()),
-                ))
-            }
-        },
+        None => fem_section.positions,
     };
     let torques = match torques_n_m {
         Some(t) => t,
-        None => vec![design.number("operating", "pinion_torque_n_m")?.ok_or_else(|| {
-            design_error(
-                format!("{}: [operating] pinion_torque_n_m is missing (a positive number is required), or pass torques_n_m", design.name),
-                Some("operating.pinion_torque_n_m".into()),
-            )
-        })?],
+        None => match dynamics::OperatingSection::from_toml_str(&design.text, &design.name)
+            .map_err(from_dynamics)?
+        {
+            Some(o) => vec![o.pinion_torque_n_m],
+            None => {
+                return Err(design_error(
+                    format!("{}: [operating] pinion_torque_n_m is missing (a positive number is required), or pass torques_n_m", design.name),
+                    Some("operating.pinion_torque_n_m".into()),
+                ))
+            }
+        },
     };
     if torques.is_empty() {
         return Err(design_error(
@@ -313,18 +217,24 @@ pub fn stiffness(
             Some("floats_m".into()),
         ));
     }
-    let cases: Vec<Case> = floats
-        .iter()
-        .flat_map(|&float_m| {
-            torques.iter().map(move |&torque_n_m| Case {
-                float_m,
-                torque_n_m,
-            })
-        })
-        .collect();
-    let source = format!("stiffness of {} ({method})", design.name);
+    let source = format!(
+        "stiffness of {} ({})",
+        design.name,
+        match method {
+            StiffnessMethod::Fe => "fe",
+            StiffnessMethod::Analytic => "analytic",
+        }
+    );
     let tables = crate::interrupt::run(py, |cancel| {
-        compute(design, method, &cases, positions, cancel)
+        compute(
+            design,
+            method,
+            &fem_section,
+            &floats,
+            &torques,
+            positions,
+            cancel,
+        )
     })?;
     Ok(tables
         .into_iter()

@@ -141,3 +141,21 @@ def test_spur_fe_table_equals_the_clis_file(tmp_path):
     compare(t, want)
     for key in ("method", "element", "mesh_pinion", "mesh_gear", "k_mesh_definition"):
         assert t.metadata[key] == want.metadata[key], key
+
+
+def test_a_modified_spur_fe_table_equals_the_clis_file(tmp_path):
+    # The FE job applies [modification.pinion] to the contact's initial gaps in both callers:
+    # a tip relief on the coarse case gives the CLI's table, with a non-zero unloaded TE.
+    config = coarse_spur(tmp_path)
+    text = config.read_text()
+    cut = text.index("[fem]")
+    relief = ("[modification.pinion]\ntip_relief_m = 20e-6\n"
+              "tip_relief_start_diameter_m = 98.57e-3\n\n")
+    config.write_text(text[:cut] + relief + text[cut:])
+    out = tmp_path / "fe-relieved"
+    cli = run_cli("stiffness", "--config", config, "--method", "fe", "--positions", 6,
+                  "--out", out)
+    assert cli.returncode == 0, cli.stderr
+    [t] = facegear.stiffness(facegear.Design.from_toml(config), method="fe", positions=6)
+    compare(t, facegear.Table.from_csv(out / "k_mesh.csv"))
+    assert np.max(np.abs(t.columns["unloaded_te_m"])) > 1e-7

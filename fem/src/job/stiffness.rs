@@ -188,9 +188,10 @@ pub fn modification_metadata(design: &Design) -> Vec<(String, String)> {
 /// Runs the stiffness job, telling `observer` the progress of each stage.
 ///
 /// # Errors
-/// [`FemError::InvalidSetting`] for no torque, several torques with the analytic method, a
-/// peak-to-peak refinement setting out of range, or floats for a spur pair; the FE, contact,
-/// stress and analytic errors of each case.
+/// [`FemError::InvalidSetting`] for no torque, several torques with the analytic method or
+/// with 6 positions or fewer, a peak-to-peak refinement setting out of range, or floats for a
+/// spur pair; the FE, contact, stress and analytic errors of each case; [`FemError::Stopped`]
+/// when the observer asks to stop ([`Observer::stop_requested`], asked before each case).
 pub fn run_stiffness(
     request: &StiffnessRequest,
     observer: &dyn Observer,
@@ -209,6 +210,23 @@ pub fn run_stiffness(
             key: "pinion torques",
             value: torques.len() as f64,
             valid: "one torque with the analytic method (it has no compliance to reuse)",
+        });
+    }
+    // The loaded TE over several torques resolves the first HARMONICS mesh harmonics
+    // (Nyquist: more than 2·HARMONICS positions): refused before the FE compliance's minutes.
+    const _: () = assert!(
+        crate::loaded_te::HARMONICS == 3,
+        "the refusal below says 6 positions"
+    );
+    let harmonics = crate::loaded_te::HARMONICS;
+    if torques.len() > 1
+        && request.method == StiffnessMethod::Fe
+        && request.positions <= 2 * harmonics
+    {
+        return Err(FemError::InvalidSetting {
+            key: "positions",
+            value: request.positions as f64,
+            valid: "more than 6 positions per mesh cycle with several torques (the loaded-TE summary resolves 3 mesh harmonics)",
         });
     }
     // Checked before any work whether or not several torques use it, so a bad value is an
@@ -239,7 +257,7 @@ pub fn run_stiffness(
         }
         (Design::FaceGear(_), StiffnessMethod::Fe) => run_fe(request, &meta, t0, observer)?,
         (Design::FaceGear(drive), StiffnessMethod::Analytic) => {
-            face_gear_analytic(drive, request, &meta)?
+            face_gear_analytic(drive, request, &meta, observer)?
         }
     };
     run.total_s = t0.elapsed().as_secs_f64();
@@ -253,6 +271,16 @@ fn floats_of(drive: &FaceGearDrive, request: &StiffnessRequest) -> Vec<f64> {
     } else {
         request.floats_m.clone()
     }
+}
+
+/// [`FemError::Stopped`] before the case (`float_m`, `torque`) when the observer asks to stop.
+fn stop_point(observer: &dyn Observer, float_m: f64, torque: f64) -> Result<(), FemError> {
+    if observer.stop_requested() {
+        return Err(FemError::Stopped {
+            before: format!("float {float_m:e} m, torque {torque} N·m"),
+        });
+    }
+    Ok(())
 }
 
 /// The wall time of a case for the table, rounded to 10 ms.
@@ -308,6 +336,7 @@ fn run_fe(
     let mut lte = Vec::new();
     for &float_m in &floats {
         for &torque in &request.torques_n_m {
+            stop_point(observer, float_m, torque)?;
             let (positions, face_positions, meta_case) =
                 fe_cycle(&bodies, request, meta, float_m, torque, observer)?;
             let ts = Instant::now();
@@ -456,10 +485,12 @@ fn face_gear_analytic(
     drive: &FaceGearDrive,
     request: &StiffnessRequest,
     meta: &TableMeta,
+    observer: &dyn Observer,
 ) -> Result<StiffnessRun, FemError> {
     let torque = request.torques_n_m[0];
     let mut cases = Vec::new();
     for float_m in floats_of(drive, request) {
+        stop_point(observer, float_m, torque)?;
         let mut d = drive.clone();
         d.misalignment.float_offset_m = float_m;
         let opts = FaceGearOptions {
