@@ -12,22 +12,22 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use dynamics::map_store::{map_file_text, map_header, map_row_line, read_map_rows, MapGrid};
+use dynamics::map_store::merge::untrusted_list;
+use dynamics::map_store::{
+    map_file_text, map_header, map_row_line, merge_shards, read_map_rows, MapGrid, ShardRows,
+};
 use dynamics::MapCell;
 
-use crate::commands::regime_map::{axis_label, ColourBy, MapRecord};
+use crate::commands::regime_map::{axis_label, MapColouring, MapRecord};
 use crate::plot_regime_map::{
     bin_label, binned_legend, class_legend, save_heat_map, stress_edges_mpa, CurveOverlay, HeatCell,
 };
 
 /// The record of a map folder.
-pub const MAP: &str = "map.json";
+pub const MAP: &str = dynamics::map_store::MAP_JSON;
 pub use dynamics::map_store::MAP_CSV;
 /// The rows of a map folder that check, by cell, and those that do not (line number, why).
 pub type ReadCells = dynamics::map_store::MapRows;
-
-/// How many untrusted rows a message lists.
-const SHOWN: usize = 10;
 
 /// The CSV line of a cell (newline-terminated; [`dynamics::map_store::map_row_line`]).
 pub fn row_line(c: &MapCell) -> String {
@@ -143,7 +143,7 @@ pub fn write_cells(
     )?;
     type Pick = fn(&dynamics::DynamicStressMax) -> Option<f64>;
     let stress_maps: Vec<(&str, &str, Pick)> = match record.colour_by {
-        Some(ColourBy::DynamicRootStress) => vec![
+        Some(MapColouring::DynamicRootStress) => vec![
             (
                 "regime_map_dynamic_root_stress_pinion",
                 "Dynamic root stress of the pinion",
@@ -155,7 +155,7 @@ pub fn write_cells(
                 |d| d.root_stress_gear_pa,
             ),
         ],
-        Some(ColourBy::DynamicContactPressure) => vec![(
+        Some(MapColouring::DynamicContactPressure) => vec![(
             "regime_map_dynamic_contact_pressure",
             "Dynamic contact pressure",
             |d| d.contact_pressure_pa,
@@ -267,18 +267,6 @@ fn read_record(dir: &Path) -> Result<MapRecord> {
     serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))
 }
 
-fn list(untrusted: &[(usize, String)]) -> String {
-    let mut s: Vec<String> = untrusted
-        .iter()
-        .take(SHOWN)
-        .map(|(line, why)| format!("line {line}: {why}"))
-        .collect();
-    if untrusted.len() > SHOWN {
-        s.push(format!("… and {} more", untrusted.len() - SHOWN));
-    }
-    s.join("; ")
-}
-
 /// Takes `dir` for `record` and returns the cells it keeps: a folder holding nothing is taken;
 /// one holding this map only with `--resume` (its rows checked, the untrusted ones named and
 /// run again); one holding another map or a sweep only with `--force` (which removes it).
@@ -332,7 +320,7 @@ pub fn claim(
             "warning: {}: {} row(s) cannot be trusted and their cells run again: {}",
             dir.join(MAP_CSV).display(),
             untrusted.len(),
-            list(&untrusted)
+            untrusted_list(&untrusted)
         );
     }
     Ok(kept)
@@ -349,49 +337,19 @@ pub fn merge(
     allow_partial: bool,
     force: bool,
 ) -> Result<()> {
-    let first = read_record(&dirs[0])?;
-    let mut all: BTreeMap<usize, MapCell> = BTreeMap::new();
+    let mut shards = Vec::with_capacity(dirs.len());
     for dir in dirs {
-        let rec = read_record(dir)?;
-        if !rec.same_map(&first) {
-            bail!(
-                "{}: a different regime map than {} (axes, tables or settings differ)",
-                dir.display(),
-                dirs[0].display()
-            );
-        }
-        let (kept, untrusted) = read_cells(dir, &rec)?;
-        if !untrusted.is_empty() {
-            bail!(
-                "{}: {} row(s) cannot be trusted ({}); run `facegear regime-map … --resume` on that shard first",
-                dir.display(),
-                untrusted.len(),
-                list(&untrusted)
-            );
-        }
-        for (c, cell) in kept {
-            if all.insert(c, cell).is_some() {
-                bail!("{}: cell {c} is also in another shard", dir.display());
-            }
-        }
+        let record = read_record(dir)?;
+        let rows = read_cells(dir, &record)?;
+        shards.push(ShardRows {
+            name: dir.display().to_string(),
+            record,
+            rows,
+        });
     }
-    let (xs, ys) = first.grid()?;
-    let missing: Vec<usize> = (0..xs.len() * ys.len())
-        .filter(|c| !all.contains_key(c))
-        .collect();
-    if !missing.is_empty() && !allow_partial {
-        let shown: Vec<String> = missing.iter().take(SHOWN).map(usize::to_string).collect();
-        bail!(
-            "{} of {} cells are in none of the shards (cells {}{}); run or resume the missing shards, or pass --allow-partial",
-            missing.len(),
-            xs.len() * ys.len(),
-            shown.join(", "),
-            if missing.len() > SHOWN { ", …" } else { "" }
-        );
-    }
+    let merged = merge_shards(shards, allow_partial)?;
+    let (rec, all, missing) = (merged.record, merged.cells, merged.missing);
     let _lock = crate::out_dir::OutDirLock::acquire(out)?;
-    let mut rec = first.clone();
-    rec.shard = None;
     claim(out, &rec, false, force)?;
     crate::io::write_json_atomic(&out.join(MAP), &rec)?;
     write_cells(out, &rec, &all, None)?;
@@ -399,7 +357,7 @@ pub fn merge(
         eprintln!(
             "warning: --allow-partial: {} of {} cells are in none of the shards",
             missing.len(),
-            xs.len() * ys.len()
+            merged.grid_cells
         );
     }
     println!(

@@ -205,6 +205,15 @@ pub enum DynamicsError {
         expected: String,
     },
 
+    /// The shards of a regime map cannot be merged.
+    #[error("{shard}: {reason}")]
+    MapMerge {
+        /// The shard folder (or `merge` for the shards as a whole).
+        shard: String,
+        /// Why not.
+        reason: String,
+    },
+
     /// A sweep shard specification is invalid.
     #[error("invalid shard `{spec}`: {reason}")]
     Shard {

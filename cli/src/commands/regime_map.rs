@@ -15,10 +15,7 @@ use std::sync::Mutex;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use dynamics::{
-    run_map, IntegratorSettings, MapAxis, MapCell, MapSpec, MapTable, MapY, ModelParam,
-    RegimeSettings, Shard,
-};
+use dynamics::{run_map, MapAxis, MapCell, MapSpec, MapTable, MapY, ModelParam, Shard};
 use serde::{Deserialize, Serialize};
 use table::StiffnessTable;
 
@@ -26,6 +23,7 @@ use super::dynamics::IntegrationArgs;
 pub use super::regime_map_tables::MapInputs;
 use crate::param_arg::ParamArg;
 use crate::regime_map_store::{read_cells, write_cells, MAP, MAP_CSV};
+pub use dynamics::map_store::{column, MapColouring, MapRecord, MapTableFile};
 
 /// Arguments of `facegear regime-map`.
 #[derive(Debug, Clone, Args)]
@@ -115,99 +113,24 @@ pub enum ColourBy {
 impl ColourBy {
     /// Whether the colouring needs a table's stress columns.
     pub fn needs_stress(self) -> bool {
-        matches!(self, Self::DynamicRootStress | Self::DynamicContactPressure)
+        MapColouring::from(self).needs_stress()
+    }
+}
+
+/// The flag's value as the map's record keeps it.
+impl From<ColourBy> for MapColouring {
+    fn from(c: ColourBy) -> Self {
+        match c {
+            ColourBy::Class => MapColouring::Class,
+            ColourBy::DynamicFactor => MapColouring::DynamicFactor,
+            ColourBy::DynamicRootStress => MapColouring::DynamicRootStress,
+            ColourBy::DynamicContactPressure => MapColouring::DynamicContactPressure,
+        }
     }
 }
 
 /// The file of the located bifurcation curves (`--curves`).
 pub const CURVES_CSV: &str = "bifurcation_curves.csv";
-
-/// A table of a float axis, as `map.json` records it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct TableEntry {
-    /// The file as given.
-    pub path: String,
-    /// Its `float_offset_m`, m.
-    pub float_offset_m: f64,
-}
-
-/// What a map folder holds (`map.json`): everything that must agree to resume or merge.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct MapRecord {
-    /// The x parameter's command-line name.
-    pub x_param: String,
-    /// The x axis.
-    pub x: MapAxis,
-    /// The y parameter's name, or `float-offset` for a table axis.
-    pub y_param: String,
-    /// The y axis of a parameter (null for tables).
-    pub y: Option<MapAxis>,
-    /// The tables of a float axis (empty for a parameter axis).
-    pub tables: Vec<TableEntry>,
-    /// The table of a parameter axis (null for tables).
-    pub table: Option<String>,
-    /// The shard, `I/N`, or null for a whole map.
-    pub shard: Option<String>,
-    /// The integration settings.
-    pub settings: IntegratorSettings,
-    /// How labels were checked.
-    pub regime: RegimeSettings,
-    /// The stress pictures drawn besides the classes and the dynamic factor (`--colour-by`);
-    /// absent for none. Not a part of what must agree to resume or merge.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub colour_by: Option<ColourBy>,
-}
-
-impl MapRecord {
-    /// Whether two records describe the same map (any shard).
-    pub fn same_map(&self, other: &MapRecord) -> bool {
-        let strip = |r: &MapRecord| MapRecord {
-            shard: None,
-            colour_by: None,
-            ..r.clone()
-        };
-        strip(self) == strip(other)
-    }
-
-    /// (x values, y values).
-    ///
-    /// # Errors
-    /// An axis with no values or non-finite ends.
-    pub fn grid(&self) -> Result<(Vec<f64>, Vec<f64>)> {
-        let xs = self.x.values("x axis")?;
-        let ys = match &self.y {
-            Some(axis) => axis.values("y axis")?,
-            None => self.tables.iter().map(|t| t.float_offset_m).collect(),
-        };
-        Ok((xs, ys))
-    }
-
-    /// The cells of the record's shard.
-    ///
-    /// # Errors
-    /// As [`MapRecord::grid`]; a shard that does not parse.
-    pub fn shard_cells(&self) -> Result<BTreeSet<usize>> {
-        let (xs, ys) = self.grid()?;
-        let shard: Option<Shard> = self.shard.as_deref().map(str::parse).transpose()?;
-        let (i0, n) = shard.map_or((0, 1), |s| (s.index, s.count));
-        Ok((i0..xs.len() * ys.len()).step_by(n).collect())
-    }
-
-    /// The CSV column names of x and y, with their units.
-    pub fn columns(&self) -> (String, String) {
-        (column(&self.x_param), column(&self.y_param))
-    }
-}
-
-/// The CSV column of a parameter, with its unit.
-pub fn column(name: &str) -> String {
-    match name {
-        "speed-rpm" => "speed_rpm".into(),
-        "pinion-support-stiffness" => "pinion_support_stiffness_n_per_m".into(),
-        "float-offset" => "float_offset_m".into(),
-        other => other.replace('-', "_"),
-    }
-}
 
 /// The axis label of a parameter name.
 pub fn axis_label(name: &str) -> &'static str {
@@ -312,7 +235,7 @@ pub fn run_with(args: RegimeMapArgs, inputs: MapInputs) -> Result<BTreeMap<usize
         y: record_y.1,
         tables: tables
             .iter()
-            .map(|t| TableEntry {
+            .map(|t| MapTableFile {
                 path: t.path.display().to_string(),
                 float_offset_m: t.float_offset_m,
             })
@@ -321,7 +244,10 @@ pub fn run_with(args: RegimeMapArgs, inputs: MapInputs) -> Result<BTreeMap<usize
         shard: args.shard.clone(),
         settings: settings.clone(),
         regime,
-        colour_by: args.colour_by.needs_stress().then_some(args.colour_by),
+        colour_by: args
+            .colour_by
+            .needs_stress()
+            .then_some(args.colour_by.into()),
     };
     let sources: Vec<String> = tables
         .iter()

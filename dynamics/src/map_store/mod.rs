@@ -1,8 +1,9 @@
 //! The map store: the rows of a regime-map folder's `regime_map.csv` as data, beside the sweep
 //! store ([`crate::sweep_store`]). A cell's line as written (appended as cells finish, rewritten
 //! sorted by the cell index at the end), the file's text, and its text read back with every
-//! row checked before it is trusted (`--resume`, `merge`). The CLI places the files, writes them
-//! atomically and draws the heat maps.
+//! row checked before it is trusted (`--resume`, `merge`); the folder's record ([`record`],
+//! `map.json`) and the merge of a map's shards ([`merge`]). The CLI places the files, writes
+//! them atomically and draws the heat maps.
 //!
 //! A row is trusted when it parses, its cell is in the shard, its x and y are the grid's values
 //! at that cell (written with Rust's round-trip format `{:?}`, so they compare exactly), its
@@ -22,6 +23,14 @@ use crate::cycle_stresses::DynamicStressMax;
 use crate::error::{DynamicsError, Result};
 use crate::regime_map::MapCell;
 
+pub mod merge;
+pub mod record;
+
+pub use merge::{merge_shards, MergedMap, ShardRows};
+pub use record::{column, MapColouring, MapRecord, MapTableFile};
+
+/// The record of a map folder ([`MapRecord`]).
+pub const MAP_JSON: &str = "map.json";
 /// The rows of a map folder.
 pub const MAP_CSV: &str = "regime_map.csv";
 /// The columns after the cell and its x and y.
