@@ -3,7 +3,6 @@
 mod axis_ticks;
 mod bifurcation_diagram;
 mod commands;
-mod config;
 mod design_check;
 mod float_study;
 mod folder_outputs;
@@ -29,6 +28,8 @@ mod sweep_check;
 mod sweep_folder;
 
 use clap::{Parser, Subcommand};
+// The config file's reader, `crate::config` to the commands.
+use ::config;
 
 /// facegear: design, mesh stiffness and nonlinear dynamics of face-gear drives.
 #[derive(Parser, Debug)]
@@ -105,33 +106,7 @@ fn main() {
 /// cause's leading `PATH: ` left out when the message already names that path (a context
 /// "reading the stiffness table k.csv" over the library's "k.csv: line 3 …" names k.csv once).
 fn error_chain(err: &anyhow::Error) -> String {
-    let mut msg = String::new();
-    for cause in err.chain() {
-        let text = cause.to_string();
-        if msg.is_empty() {
-            msg = text;
-        } else if !msg.contains(&text) {
-            let rest = match text.split_once(": ") {
-                Some((head, rest))
-                    if !head.is_empty() && !head.contains(' ') && names(&msg, head) =>
-                {
-                    rest
-                }
-                _ => text.as_str(),
-            };
-            msg.push_str(": ");
-            msg.push_str(rest);
-        }
-    }
-    msg
-}
-
-/// Whether `msg` names `word` as a whole word (a path, a flag), not as a part of a longer one.
-fn names(msg: &str, word: &str) -> bool {
-    let boundary = |c: Option<char>| c.is_none_or(|c| c.is_whitespace() || "`'\"([:,".contains(c));
-    msg.match_indices(word).any(|(i, _)| {
-        boundary(msg[..i].chars().next_back()) && boundary(msg[i + word.len()..].chars().next())
-    })
+    config::error::chain_message(err.as_ref())
 }
 
 #[cfg(test)]

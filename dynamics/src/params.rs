@@ -59,30 +59,6 @@ impl OperatingSection {
         }
         Ok(())
     }
-
-    /// `[operating]` of a config (TOML text), validated, or `None` when the file has no such
-    /// section; other sections left to their owners; `file` names the text in errors (for
-    /// library users: the CLI reads the whole file once into its config of every section).
-    ///
-    /// # Errors
-    /// [`DynamicsError::ConfigSyntax`] (not TOML, a missing key, an unknown key, a wrong type),
-    /// else the range errors of [`OperatingSection::validate`].
-    pub fn from_toml_str(text: &str, file: &str) -> Result<Option<Self>> {
-        #[derive(Deserialize)]
-        struct Of {
-            #[serde(default)]
-            operating: Option<OperatingSection>,
-        }
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let of: Of = toml::from_str(text).map_err(|e| DynamicsError::ConfigSyntax {
-            file: file.into(),
-            message: e.to_string(),
-        })?;
-        if let Some(o) = &of.operating {
-            o.validate(file)?;
-        }
-        Ok(of.operating)
-    }
 }
 
 /// `[dynamics]`: the lumped parameters of the 6-DOF model that the design does not fix.

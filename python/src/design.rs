@@ -4,10 +4,12 @@
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
-use crate::error::{design_error, from_geometry};
+use crate::error::{design_error, from_config};
 
-/// A validated facegear design: a face-gear drive or a spur pair, with the whole config text
-/// (its `[operating]`, `[fem]` and `[dynamics]` sections are read by the calls that need them).
+/// A validated facegear config: a face-gear drive or a spur pair with every other section of
+/// the file (`[operating]`, `[fem]`, `[dynamics]`, …), read once and strictly by the CLI's reader
+/// ([`config::ConfigFile`]): an unknown section or key is refused with the nearest valid name,
+/// and every section is validated by its owner before any call uses it.
 #[pyclass(module = "facegear", frozen)]
 pub struct Design {
     /// The config as TOML text.
@@ -16,65 +18,21 @@ pub struct Design {
     pub name: String,
     /// The validated design.
     pub design: geometry::Design,
+    /// Every section, typed and validated.
+    pub config: config::ConfigFile,
 }
 
 impl Design {
     fn parse(text: String, name: String) -> PyResult<Self> {
-        let design = geometry::Design::from_toml_str(&text, &name).map_err(|e| match &e {
-            // The TOML parser names the key and the line, not the section: add the section
-            // of that line, so `.key` reads `pinion.tethe` as the other errors' keys do.
-            geometry::GeometryError::Parse { message, .. } => {
-                let key =
-                    crate::error::geometry_key(&e).map(|k| match section_at(&text, message) {
-                        Some(sec) if !k.contains('.') => format!("{sec}.{k}"),
-                        _ => k,
-                    });
-                design_error(crate::error::chain(&e), key)
-            }
-            _ => from_geometry(e),
-        })?;
-        Ok(Self { text, name, design })
-    }
-
-    /// `[section] key` as a number, if present.
-    pub fn number(&self, section: &str, key: &str) -> PyResult<Option<f64>> {
-        let root: toml::Table = self
-            .text
-            .trim_start_matches('\u{feff}')
-            .parse()
-            .map_err(|e: toml::de::Error| design_error(format!("{}: {e}", self.name), None))?;
-        match root.get(section).and_then(|s| s.get(key)) {
-            None => Ok(None),
-            Some(toml::Value::Float(x)) if x.is_finite() => Ok(Some(*x)),
-            Some(toml::Value::Integer(i)) => Ok(Some(*i as f64)),
-            Some(v) => Err(design_error(
-                format!(
-                    "{}: [{section}] {key} = {v} is not a finite number",
-                    self.name
-                ),
-                Some(format!("{section}.{key}")),
-            )),
-        }
-    }
-}
-
-/// The `[section]` (or `[a.b]`) that holds line N of `text`, where a parser `message` says
-/// `at line N`.
-fn section_at(text: &str, message: &str) -> Option<String> {
-    let rest = &message[message.find("at line ")? + "at line ".len()..];
-    let line: usize = rest
-        .split(|c: char| !c.is_ascii_digit())
-        .next()?
-        .parse()
-        .ok()?;
-    text.lines()
-        .take(line)
-        .filter_map(|l| {
-            let t = l.trim();
-            (t.starts_with('[') && t.ends_with(']') && !t.starts_with("[["))
-                .then(|| t[1..t.len() - 1].trim().to_string())
+        let config = config::ConfigFile::from_text(&text, std::path::Path::new(&name))
+            .map_err(from_config)?;
+        Ok(Self {
+            text: config.text().to_string(),
+            name,
+            design: config.design().clone(),
+            config,
         })
-        .last()
+    }
 }
 
 /// A Python value as TOML; `path` names it in errors (`pinion.teeth`).

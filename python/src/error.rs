@@ -31,54 +31,17 @@ pub fn design_error(message: String, key: Option<String>) -> PyErr {
     })
 }
 
-/// The message with its sources (`a: b: c`), as the CLI prints an error chain.
-pub fn chain(e: &dyn std::error::Error) -> String {
-    let mut s = e.to_string();
-    let mut src = e.source();
-    while let Some(inner) = src {
-        let t = inner.to_string();
-        if !s.contains(&t) {
-            s.push_str(": ");
-            s.push_str(&t);
-        }
-        src = inner.source();
-    }
-    s
+/// The message with its sources (`a: b: c`), as the CLI prints an error chain
+/// ([`config::error::chain_message`]).
+pub fn chain(e: &(dyn std::error::Error + 'static)) -> String {
+    config::error::chain_message(e)
 }
 
-/// The table a TOML parser message quotes as its source line (`1 | [dynamics]`), if it does.
-fn section_in_parse_message(message: &str) -> Option<String> {
-    let start = message.find("| [")? + 3;
-    let rest = &message[start..];
-    let name = &rest[..rest.find(']')?];
-    (!name.is_empty() && !name.contains(['[', '\n'])).then(|| name.to_string())
-}
+pub use config::error::geometry_key;
 
-/// The key a TOML parser message names (`unknown field `modul``, `missing field `teeth``).
-fn key_in_parse_message(message: &str) -> Option<String> {
-    ["unknown field `", "missing field `", "invalid type"]
-        .iter()
-        .find_map(|lead| {
-            let start = message.find(lead)? + lead.len();
-            let rest = &message[start..];
-            rest.find('`').map(|end| rest[..end].to_string())
-        })
-        .filter(|k| !k.is_empty())
-}
-
-/// The key of a geometry error, looking through `InFile`.
-pub fn geometry_key(e: &geometry::GeometryError) -> Option<String> {
-    use geometry::GeometryError as G;
-    match e {
-        G::OutOfRange { key, .. }
-        | G::MissingKey { key, .. }
-        | G::Unsupported { key, .. }
-        | G::DesignLimit { key, .. } => Some(key.clone()),
-        G::MissingSection { section, .. } => Some(section.clone()),
-        G::InFile { source, .. } => geometry_key(source),
-        G::Parse { message, .. } => key_in_parse_message(message),
-        _ => None,
-    }
+/// A config error (the file, a section or a key refused) as a `DesignError` with its key.
+pub fn from_config(e: config::ConfigError) -> PyErr {
+    design_error(chain(&e), e.key())
 }
 
 /// A geometry error as a Python exception (`DesignError` for the design's inputs).
@@ -95,23 +58,10 @@ pub fn from_geometry(e: geometry::GeometryError) -> PyErr {
 
 /// A dynamics error as a Python exception (`DesignError` for the config's keys).
 pub fn from_dynamics(e: dynamics::DynamicsError) -> PyErr {
-    use dynamics::DynamicsError as D;
     let message = chain(&e);
-    match &e {
-        D::ConfigMissing { key, .. }
-        | D::ConfigNotANumber { key, .. }
-        | D::ConfigOutOfRange { key, .. } => design_error(message, Some(key.clone())),
-        // The TOML parser names the field and quotes the table's header line (`1 | [dynamics]`):
-        // the key is `section.field`, as for the other config errors.
-        D::ConfigSyntax { message: m, .. } => {
-            let key = key_in_parse_message(m).map(|field| match section_in_parse_message(m) {
-                Some(section) => format!("{section}.{field}"),
-                None => field,
-            });
-            design_error(message, key)
-        }
-        D::Setting { name, .. } => design_error(message, Some((*name).to_string())),
-        _ => FacegearError::new_err(message),
+    match config::error::dynamics_key(&e) {
+        Some(key) => design_error(message, Some(key)),
+        None => FacegearError::new_err(message),
     }
 }
 

@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::design::Design;
-use crate::error::{design_error, from_dynamics, from_table, FacegearError};
+use crate::error::{design_error, from_config, from_dynamics, from_table, FacegearError};
 use crate::table::Table;
 use ::table::StiffnessTable;
 
@@ -108,27 +108,14 @@ pub(crate) fn params_of(
     source: &str,
     speed_rpm: Option<f64>,
 ) -> PyResult<DynamicsParams> {
-    let sections = ::dynamics::params::DynamicsSections::from_toml_str(&design.text, &design.name)
+    let cfg = &design.config;
+    cfg.require_dynamics().map_err(from_config)?;
+    let operating = cfg.operating().map_err(from_config)?;
+    let dynamics = cfg.dynamics().map_err(from_config)?;
+    let (rg, _) =
+        ::dynamics::gear_radius(table, source, dynamics, &design.name).map_err(from_dynamics)?;
+    let p = DynamicsParams::new(&cfg.mesh_geometry(), operating, dynamics, rg, &design.name)
         .map_err(from_dynamics)?;
-    let pinion = match &design.design {
-        geometry::Design::FaceGear(d) => &d.pinion,
-        geometry::Design::Spur(p) => &p.pinion,
-    };
-    let mesh = ::dynamics::params::MeshGeometry {
-        pinion_teeth: pinion.teeth,
-        pinion_pitch_radius_m: pinion.pitch_radius_m(),
-        mesh_angle_rad: pinion.pressure_angle_rad,
-    };
-    let (rg, _) = ::dynamics::gear_radius(table, source, &sections.dynamics, &design.name)
-        .map_err(from_dynamics)?;
-    let p = DynamicsParams::new(
-        &mesh,
-        &sections.operating,
-        &sections.dynamics,
-        rg,
-        &design.name,
-    )
-    .map_err(from_dynamics)?;
     match speed_rpm {
         Some(n) => p.with_speed_rpm(n, "speed_rpm").map_err(from_dynamics),
         None => Ok(p),

@@ -2,8 +2,8 @@
 //! potential-energy model, one per (float, torque), by the library's stiffness job
 //! ([`fem::job::stiffness::run_stiffness`]), the one `facegear stiffness` runs. What is here is
 //! the binding's part: the Python arguments and their refusals, the config's `[fem]` and
-//! `[operating]` through their owners' readers, the metadata lines that say who wrote the
-//! table, and Ctrl-C as the job's stop request.
+//! `[operating]` as the design's config read them ([`config::ConfigFile`]), the metadata lines
+//! that say who wrote the table, and Ctrl-C as the job's stop request.
 
 use fem::job::stiffness::{run_stiffness, StiffnessMethod, StiffnessRequest};
 use fem::lte_extrema::ExtremaSettings;
@@ -13,7 +13,7 @@ use geometry::Design as GDesign;
 use pyo3::prelude::*;
 
 use crate::design::Design;
-use crate::error::{design_error, from_dynamics, from_fem, FacegearError};
+use crate::error::{design_error, from_fem, FacegearError};
 use crate::table::Table;
 
 use table::{TableMeta, TableMethod};
@@ -156,8 +156,7 @@ pub fn stiffness(
             Some("modification".into()),
         ));
     }
-    let fem_section = FemSection::from_toml_str(&design.text)
-        .map_err(|e| from_fem_in(e, &format!("[fem] of {}", design.name)))?;
+    let fem_section = &design.config.fem;
     let positions = match positions {
         Some(p) if p < 2 => {
             return Err(design_error(
@@ -170,9 +169,7 @@ pub fn stiffness(
     };
     let torques = match torques_n_m {
         Some(t) => t,
-        None => match dynamics::OperatingSection::from_toml_str(&design.text, &design.name)
-            .map_err(from_dynamics)?
-        {
+        None => match &design.config.operating {
             Some(o) => vec![o.pinion_torque_n_m],
             None => {
                 return Err(design_error(
@@ -229,7 +226,7 @@ pub fn stiffness(
         compute(
             design,
             method,
-            &fem_section,
+            fem_section,
             &floats,
             &torques,
             positions,

@@ -56,14 +56,34 @@ def test_the_error_is_the_clis(tmp_path):
     assert str(e.value).split(": ", 1)[1] in cli.stderr, (str(e.value), cli.stderr)
 
 
-def test_a_missing_dynamics_key_is_named_when_the_dynamics_need_it():
+def test_a_missing_dynamics_key_is_refused_when_the_design_is_read():
+    # The whole file is validated before any call, as the CLI's reader does: a [dynamics]
+    # section without a required key is refused at once, not at the first dynamics call.
     d = seed_dict()
     del d["dynamics"]["pinion_mass_kg"]
-    design = facegear.Design.from_dict(d)  # the geometry does not need it
-    table = facegear.Table.from_csv(SEED.parent / "seed-helicopter-stiffness-synthetic.csv")
     with pytest.raises(facegear.DesignError) as e:
-        facegear.dynamics(design, table, speed_rpm=6000)
+        facegear.Design.from_dict(d)
     assert e.value.key == "dynamics.pinion_mass_kg", str(e.value)
+    assert "pinion_mass_kg is missing" in str(e.value)
+
+
+@pytest.mark.parametrize(
+    "section, key, value, expect_key, hint",
+    [
+        ("misalignement", "float_offset_m", 1e-4, "misalignement", "did you mean [misalignment]?"),
+        ("fem", "position", 8, "fem.position", "did you mean `positions`?"),
+        ("torque_split", "max_float", 1e-4, "torque_split.max_float", "did you mean `max_float_m`?"),
+    ],
+)
+def test_an_unknown_section_or_key_is_refused_with_the_nearest_name(section, key, value,
+                                                                     expect_key, hint):
+    # The silent cases: a misspelled section or key of any section is an error.
+    d = seed_dict()
+    d.setdefault(section, {})[key] = value
+    with pytest.raises(facegear.DesignError) as e:
+        facegear.Design.from_dict(d)
+    assert e.value.key == expect_key, str(e.value)
+    assert hint in str(e.value), str(e.value)
 
 
 def test_values_python_cannot_write_as_toml_are_refused_with_their_key():

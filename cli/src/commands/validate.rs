@@ -554,7 +554,8 @@ mod tests {
         std::fs::create_dir_all(&dir).expect("dir");
         let path = dir.join("bad.toml");
         let spur = include_str!("../../../examples/spur-validation.toml");
-        let read = |path: &Path| ConfigFile::read(path).and_then(|c| extras(&c));
+        let read =
+            |path: &Path| -> anyhow::Result<ConfigExtras> { extras(&ConfigFile::read(path)?) };
         std::fs::write(
             &path,
             spur.replace("bore_radius_ratio = 0.5", "bore_radius_ratio = 1.5"),

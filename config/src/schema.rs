@@ -8,7 +8,7 @@
 //! plain serde struct; its owner lists its keys ([`fem::params::FemSection::keys`]) and checks
 //! them against a serialized default.
 
-use anyhow::{bail, Result};
+use crate::Result;
 use serde::de::{self, DeserializeOwned, Visitor};
 use serde::Serialize;
 
@@ -186,6 +186,15 @@ pub fn nearest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) ->
         .map(|(_, c)| c)
 }
 
+/// The refusal of `key` (a section, or `section.key`) with its message.
+fn refused(key: &str, message: String) -> crate::ConfigError {
+    crate::SchemaError {
+        key: key.to_string(),
+        message,
+    }
+    .into()
+}
+
 fn did_you_mean(found: Option<&str>, open: &str, close: &str) -> String {
     match found {
         Some(s) => format!("; did you mean {open}{s}{close}?"),
@@ -209,14 +218,20 @@ pub fn check(root: &toml::Table, text: &str, file: &str) -> Result<()> {
                     Some(s) => format!("; it belongs in a section: [{}] {name}", s.name),
                     None => String::new(),
                 };
-                bail!("{file}: key `{name}` outside every section{hint}");
+                return Err(refused(
+                    name,
+                    format!("{file}: key `{name}` outside every section{hint}"),
+                ));
             }
             let hint = did_you_mean(nearest(name, schema.iter().map(|s| s.name)), "[", "]");
             let all: Vec<String> = schema.iter().map(|s| format!("[{}]", s.name)).collect();
-            bail!(
-                "{file}: unknown section [{name}]{hint} (the sections are {})",
-                all.join(", ")
-            );
+            return Err(refused(
+                name,
+                format!(
+                    "{file}: unknown section [{name}]{hint} (the sections are {})",
+                    all.join(", ")
+                ),
+            ));
         };
         check_section(sec, value, name, file)?;
         if let Err(e) = (sec.normalize)(value) {
@@ -227,7 +242,14 @@ pub fn check(root: &toml::Table, text: &str, file: &str) -> Result<()> {
             } else {
                 (sec.located)(text, sec.name).unwrap_or(e)
             };
-            bail!("{file}: [{name}] {}", super::key_message(&msg));
+            let key = match crate::error::key_in_parse_message(&msg) {
+                Some(field) => format!("{name}.{field}"),
+                None => name.clone(),
+            };
+            return Err(refused(
+                &key,
+                format!("{file}: [{name}] {}", super::key_message(&msg)),
+            ));
         }
     }
     Ok(())
@@ -235,7 +257,10 @@ pub fn check(root: &toml::Table, text: &str, file: &str) -> Result<()> {
 
 fn check_section(sec: &SectionSchema, value: &toml::Value, path: &str, file: &str) -> Result<()> {
     let Some(table) = value.as_table() else {
-        bail!("{file}: [{path}] must be a table of keys (a section), found `{value}`");
+        return Err(refused(
+            path,
+            format!("{file}: [{path}] must be a table of keys (a section), found `{value}`"),
+        ));
     };
     for (key, v) in table {
         if let Some(sub) = sec.subsections.iter().find(|s| s.name == key) {
@@ -246,7 +271,10 @@ fn check_section(sec: &SectionSchema, value: &toml::Value, path: &str, file: &st
             continue;
         }
         if let Some((_, why)) = sec.retired.iter().find(|(k, _)| k == key) {
-            bail!("{file}: [{path}] {key} is no longer read: {why}");
+            return Err(refused(
+                &format!("{path}.{key}"),
+                format!("{file}: [{path}] {key} is no longer read: {why}"),
+            ));
         }
         let names = sec
             .keys
@@ -260,11 +288,14 @@ fn check_section(sec: &SectionSchema, value: &toml::Value, path: &str, file: &st
             .copied()
             .chain(sec.subsections.iter().map(|s| s.name))
             .collect();
-        bail!(
-            "{file}: unknown key `{key}` in [{path}]{hint} (the keys of [{path}], read by {}, are {})",
-            sec.owner,
-            valid.join(", ")
-        );
+        return Err(refused(
+            &format!("{path}.{key}"),
+            format!(
+                "{file}: unknown key `{key}` in [{path}]{hint} (the keys of [{path}], read by {}, are {})",
+                sec.owner,
+                valid.join(", ")
+            ),
+        ));
     }
     Ok(())
 }

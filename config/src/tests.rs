@@ -4,7 +4,7 @@
 use super::schema::sections;
 use super::*;
 
-const SEED: &str = include_str!("../../../examples/seed-helicopter.toml");
+const SEED: &str = include_str!("../../examples/seed-helicopter.toml");
 
 fn read(text: &str) -> Result<ConfigFile> {
     ConfigFile::from_text(text, Path::new("c.toml"))
@@ -136,7 +136,7 @@ fn an_unknown_section_is_refused_with_the_nearest_name() {
 
 #[test]
 fn the_issues_cases_are_refused() {
-    let relieved = include_str!("../../../examples/seed-helicopter-relieved.toml");
+    let relieved = include_str!("../../examples/seed-helicopter-relieved.toml");
     for text in [SEED, relieved] {
         let e = err(&text.replace("positions = 32", "position = 8"));
         assert!(
@@ -256,4 +256,34 @@ fn the_face_gear_blank_refuses_an_unknown_key_and_a_hub_outside_the_ring() {
     let cfg = read(SEED).expect("seed");
     assert_eq!(cfg.fem.mesh.face_gear_blank.web_hub_radius_m, 0.170);
     assert_eq!(cfg.fem.mesh.face_gear_blank.held_radius_m, 0.160);
+}
+
+#[test]
+fn the_error_names_the_key_it_is_about() {
+    let key = |t: &str| read(t).expect_err("refused").key();
+    assert_eq!(
+        key(&with_line(SEED, "fem", "position = 8")).as_deref(),
+        Some("fem.position")
+    );
+    assert_eq!(
+        key(&format!("{SEED}\n[misalignement]\nfloat_offset_m = 1e-4\n")).as_deref(),
+        Some("misalignement")
+    );
+    assert_eq!(
+        key(&SEED.replacen("teeth = 25", "teeth = 0", 1)).as_deref(),
+        Some("pinion.teeth")
+    );
+    let no_mass: String = SEED
+        .lines()
+        .filter(|l| !l.starts_with("pinion_mass_kg"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert_eq!(key(&no_mass).as_deref(), Some("dynamics.pinion_mass_kg"));
+    // The message is the chain the CLI prints, naming the file.
+    let e = read(&with_line(SEED, "fem", "position = 8")).expect_err("refused");
+    let line = crate::error::chain_message(&e);
+    assert!(
+        line.starts_with("c.toml: unknown key `position` in [fem]; did you mean `positions`?"),
+        "{line}"
+    );
 }

@@ -1,6 +1,8 @@
 //! `[run]`: the sweeps of `facegear run`, owned by the CLI (the command that uses them).
 
-use anyhow::{bail, Result};
+use anyhow::anyhow;
+
+use crate::Result;
 use serde::{Deserialize, Serialize};
 
 /// `[run]`: the bifurcation sweeps, the continuation and the regime maps of `facegear run`
@@ -52,17 +54,18 @@ impl RunSection {
     /// The first key out of range, with `file`, its value and what is valid.
     pub fn validate(&self, file: &str) -> Result<()> {
         if self.sweep_steps < 2 {
-            bail!(
+            return Err(anyhow!(
                 "{file}: [run] sweep_steps = {} must be a whole number >= 2",
                 self.sweep_steps
-            );
+            )
+            .into());
         }
         if self.map_speed_steps == 1 || (self.map_speed_steps > 0 && self.map_support_steps < 2) {
-            bail!(
+            return Err(anyhow!(
                 "{file}: [run] map_speed_steps = {} and map_support_steps = {} must be whole numbers >= 2 (map_speed_steps = 0: no maps)",
                 self.map_speed_steps,
                 self.map_support_steps
-            );
+            ).into());
         }
         for (key, v) in [
             ("speed_from_rpm", self.speed_from_rpm),
@@ -78,22 +81,25 @@ impl RunSection {
             ("support_sweep_speed_rpm", self.support_sweep_speed_rpm),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                bail!("{file}: [run] {key} = {v} must be a finite number > 0");
+                return Err(
+                    anyhow!("{file}: [run] {key} = {v} must be a finite number > 0").into(),
+                );
             }
         }
         if self.speed_from_rpm >= self.speed_to_rpm {
-            bail!(
+            return Err(anyhow!(
                 "{file}: [run] speed_from_rpm = {} must be below speed_to_rpm = {}",
                 self.speed_from_rpm,
                 self.speed_to_rpm
-            );
+            )
+            .into());
         }
         if self.support_stiffness_from_n_per_m >= self.support_stiffness_to_n_per_m {
-            bail!(
+            return Err(anyhow!(
                 "{file}: [run] support_stiffness_from_n_per_m = {:e} must be below support_stiffness_to_n_per_m = {:e}",
                 self.support_stiffness_from_n_per_m,
                 self.support_stiffness_to_n_per_m
-            );
+            ).into());
         }
         Ok(())
     }

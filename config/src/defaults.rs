@@ -8,11 +8,13 @@
 
 use std::fmt::Write as _;
 
-use anyhow::{anyhow, Result};
+use anyhow::anyhow;
+
+use crate::Result;
 
 use super::schema::{sections, SectionSchema};
 
-const SEED: &str = include_str!("../../../examples/seed-helicopter.toml");
+const SEED: &str = include_str!("../../examples/seed-helicopter.toml");
 
 /// The full commented default config.
 ///
@@ -104,12 +106,12 @@ mod tests {
     #[test]
     fn the_defaults_are_a_valid_config_with_every_key() {
         let text = defaults_toml().expect("defaults");
-        let c = crate::config::ConfigFile::from_text(&text, std::path::Path::new("defaults.toml"))
+        let c = crate::ConfigFile::from_text(&text, std::path::Path::new("defaults.toml"))
             .expect("the defaults are a valid config");
         assert!(matches!(c.design(), geometry::Design::FaceGear(_)));
         // The defaults are those of the structs.
         assert_eq!(c.fem, fem::params::FemSection::default());
-        assert_eq!(c.run, crate::config::RunSection::default());
+        assert_eq!(c.run, crate::RunSection::default());
         // Every key of every section is shown (set or commented out).
         for sec in sections() {
             if sec.name == "gear" {

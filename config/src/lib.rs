@@ -23,17 +23,22 @@
 
 pub mod defaults;
 pub mod edit;
+pub mod error;
 pub mod run_section;
 pub mod schema;
 
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{anyhow, Context};
 use serde::de::DeserializeOwned;
 use std::path::{Path, PathBuf};
 
 use dynamics::{DynamicsSection, MeshGeometry, OperatingSection};
+pub use error::{ConfigError, SchemaError};
 use fem::params::{FemSection, TorqueSplitSection};
 use geometry::{Design, DesignFile};
 pub use run_section::RunSection;
+
+/// The result of the config crate's calls.
+pub type Result<T, E = ConfigError> = std::result::Result<T, E>;
 
 /// A config file, every section typed and validated.
 #[derive(Debug, Clone)]
@@ -64,7 +69,8 @@ impl ConfigFile {
     /// valid name); a missing required section or key; a value of the wrong type or out of
     /// its owner's range; an invalid design. Every message names the file.
     pub fn read(path: &Path) -> Result<Self> {
-        let text = crate::io::read_text(path)?;
+        let text =
+            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
         Self::from_text(&text, path)
     }
 
@@ -212,10 +218,10 @@ impl ConfigFile {
     pub fn require_dynamics(&self) -> Result<()> {
         self.dynamics()?;
         if self.operating()?.pinion_speed_rpm.is_none() {
-            bail!(
+            return Err(anyhow!(
                 "{}: [operating] pinion_speed_rpm is missing (the dynamics needs the pinion speed, rpm, > 0)",
                 self.file()
-            );
+            ).into());
         }
         Ok(())
     }
@@ -253,7 +259,7 @@ impl ConfigFile {
         }
         let mut t = match toml::Value::try_from(&self.design_file).context("writing the design")? {
             toml::Value::Table(t) => t,
-            other => bail!("the design wrote as {other}, not a table"),
+            other => return Err(anyhow!("the design wrote as {other}, not a table").into()),
         };
         if let Some(o) = &self.operating {
             put(&mut t, "operating", o)?;
@@ -272,11 +278,15 @@ impl ConfigFile {
         Ok(t)
     }
 
-    fn missing(&self, section: &str, what: &str) -> anyhow::Error {
-        anyhow!(
-            "{}: the section [{section}] is missing (this command needs it: {what})",
-            self.file()
-        )
+    fn missing(&self, section: &str, what: &str) -> ConfigError {
+        SchemaError {
+            key: section.to_string(),
+            message: format!(
+                "{}: the section [{section}] is missing (this command needs it: {what})",
+                self.file()
+            ),
+        }
+        .into()
     }
 }
 
@@ -288,7 +298,9 @@ fn section<T: DeserializeOwned>(root: &toml::Table, name: &str, file: &str) -> R
     v.clone()
         .try_into()
         .map(Some)
-        .map_err(|e: toml::de::Error| anyhow!("{file}: [{name}] {}", key_message(&e.to_string())))
+        .map_err(|e: toml::de::Error| {
+            anyhow!("{file}: [{name}] {}", key_message(&e.to_string())).into()
+        })
 }
 
 /// serde's "missing field `k`" in the words of a config file.

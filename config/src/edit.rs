@@ -1,7 +1,8 @@
 //! `--write-config`: a copy of the user's file with one key set, everything else kept
 //! (comments, key order, formatting) by editing the text with `toml_edit`.
 
-use anyhow::{anyhow, Context, Result};
+use crate::Result;
+use anyhow::{anyhow, Context};
 
 use super::ConfigFile;
 
@@ -62,7 +63,7 @@ mod tests {
 
     fn seed() -> ConfigFile {
         ConfigFile::from_text(
-            include_str!("../../../examples/seed-helicopter.toml"),
+            include_str!("../../examples/seed-helicopter.toml"),
             std::path::Path::new("seed.toml"),
         )
         .expect("the bundled example")
