@@ -59,12 +59,14 @@ pub struct BodyGridCompliance<'a> {
 /// touches at most four grid points, and a fixed length lets the inner loops unroll.
 type Weights4 = [(usize, f64); 4];
 
-/// W·C·Wᵀ for the candidates' `weights`, with the grid index mapped by `map` before it reads C.
-fn sandwich(
+/// out += W·C·Wᵀ for the candidates' `weights`, with the grid index mapped by `map` before it
+/// reads C (`out` is n × n for n candidates; summed into, so both bodies share one matrix).
+fn add_sandwich(
+    out: &mut DMatrix<f64>,
     c: &DMatrix<f64>,
     weights: &[&[(usize, f64)]],
     map: impl Fn(usize) -> usize,
-) -> DMatrix<f64> {
+) {
     let n = weights.len();
     let mut used: Vec<usize> = weights
         .iter()
@@ -103,13 +105,12 @@ fn sandwich(
         }
     }
     // (W·T)[i, j] = Σ_a w_ia T[a, j].
-    let mut out = DMatrix::zeros(n, n);
     for (j, col) in out.as_mut_slice().chunks_exact_mut(n).enumerate() {
         let tj = &t[j * m..(j + 1) * m];
         match &four {
             Some(four) => {
                 for (v, w) in col.iter_mut().zip(four) {
-                    *v = w[0].1 * tj[w[0].0]
+                    *v += w[0].1 * tj[w[0].0]
                         + w[1].1 * tj[w[1].0]
                         + w[2].1 * tj[w[2].0]
                         + w[3].1 * tj[w[3].0];
@@ -117,12 +118,11 @@ fn sandwich(
             }
             None => {
                 for (v, w) in col.iter_mut().zip(&compressed) {
-                    *v = w.iter().map(|&(a, x)| x * tj[a]).sum();
+                    *v += w.iter().map(|&(a, x)| x * tj[a]).sum::<f64>();
                 }
             }
         }
     }
-    out
 }
 
 /// The profile rows of one group's members: for two members on rows (a, b) with indices
@@ -200,8 +200,9 @@ pub fn candidate_compliance(
         .iter()
         .map(|c| c.gear_weights.as_slice())
         .collect();
-    let mut c = sandwich(pinion.compliance_m_per_n, &wp, |a| a)
-        + sandwich(gear.compliance_m_per_n, &wg, |a| a);
+    let mut c = DMatrix::zeros(n, n);
+    add_sandwich(&mut c, pinion.compliance_m_per_n, &wp, |a| a);
+    add_sandwich(&mut c, gear.compliance_m_per_n, &wg, |a| a);
     if near_field {
         let f = pinion.half_space_factor_per_pa + gear.half_space_factor_per_pa;
         let mut groups: Vec<usize> = candidates.iter().map(|c| c.group).collect();
@@ -212,8 +213,11 @@ pub fn candidate_compliance(
             let mp: Vec<&[(usize, f64)]> = members.iter().map(|&i| wp[i]).collect();
             let mg: Vec<&[(usize, f64)]> = members.iter().map(|&i| wg[i]).collect();
             let (pp, pg) = (pinion.points_per_tooth, gear.points_per_tooth);
-            let coarse = sandwich(pinion.coarse_half_space_m_per_n, &mp, |a| a % pp)
-                + sandwich(gear.coarse_half_space_m_per_n, &mg, |a| a % pg);
+            let mut coarse = DMatrix::zeros(members.len(), members.len());
+            add_sandwich(&mut coarse, pinion.coarse_half_space_m_per_n, &mp, |a| {
+                a % pp
+            });
+            add_sandwich(&mut coarse, gear.coarse_half_space_m_per_n, &mg, |a| a % pg);
             let lattice = RowLattice::new(candidates, &members);
             let mut memo = vec![f64::NAN; lattice.memo_len()];
             for (ii, &i) in members.iter().enumerate() {
@@ -249,15 +253,36 @@ pub fn candidate_compliance(
                     } else {
                         (love(cj.patch_m), love(ci.patch_m))
                     };
-                    c[(i, j)] += fine_ij - coarse[(ii, jj)];
+                    // The group's correction, fine − coarse, in place of its coarse part
+                    // (added to C column by column below: one of each pair's two entries
+                    // lies across the columns, and this buffer is a group's, not all of C).
+                    coarse[(ii, jj)] = fine_ij - coarse[(ii, jj)];
                     if i != j {
-                        c[(j, i)] += fine_ji - coarse[(jj, ii)];
+                        coarse[(jj, ii)] = fine_ji - coarse[(jj, ii)];
                     }
+                }
+            }
+            for (jj, &j) in members.iter().enumerate() {
+                for (ii, &i) in members.iter().enumerate() {
+                    c[(i, j)] += coarse[(ii, jj)];
                 }
             }
         }
     }
-    (&c + c.transpose()) * 0.5
+    // C ← ½ (C + Cᵀ) in place, by tiles of 64 × 64 (an entry and its transpose both in cache).
+    const TILE: usize = 64;
+    for j0 in (0..n).step_by(TILE) {
+        for i0 in (0..=j0).step_by(TILE) {
+            for j in j0..(j0 + TILE).min(n) {
+                for i in i0..(i0 + TILE).min(j) {
+                    let v = (c[(i, j)] + c[(j, i)]) * 0.5;
+                    c[(i, j)] = v;
+                    c[(j, i)] = v;
+                }
+            }
+        }
+    }
+    c
 }
 
 #[cfg(test)]
