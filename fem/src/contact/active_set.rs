@@ -1,5 +1,6 @@
 //! Exact solution of the contact problem by a primal active-set method (Lawson–Hanson type,
-//! extended with the balance constraint), with a dense Cholesky factorisation of the active block.
+//! extended with the balance constraint), with a dense Cholesky factorisation of the active block
+//! kept up to date as points join and leave ([`super::active_factor`]).
 //!
 //! ```text
 //! on an active set A (points in contact, g_A = 0):
@@ -16,8 +17,9 @@
 //! Optimization*, 2nd ed., §16.5). At the end every condition is re-evaluated with the full
 //! matrix ([`ContactProblem::residuals`]).
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
+use super::active_factor::ActiveFactor;
 use super::problem::{ContactProblem, ContactSolution};
 use crate::error::FemError;
 
@@ -48,22 +50,27 @@ impl Default for ContactSettings {
     }
 }
 
-/// Optimum (p_A, δ) on the face A, or `None` if C_AA is not positive definite.
-fn face_optimum(problem: &ContactProblem, active: &[usize]) -> Option<(DVector<f64>, f64)> {
-    let m = active.len();
-    let c = &problem.compliance_m_per_n;
-    let c_aa = DMatrix::from_fn(m, m, |i, j| c[(active[i], active[j])]);
-    let a_a = DVector::from_fn(m, |i, _| problem.approach_per_unit[active[i]]);
-    let h_a = DVector::from_fn(m, |i, _| problem.initial_gap_m[active[i]]);
-    let chol = c_aa.cholesky()?;
-    let u = chol.solve(&a_a);
-    let v = chol.solve(&h_a);
-    let au = a_a.dot(&u);
+/// Optimum (p_A, δ) on the face A of `factor` (C_AA = L·Lᵀ), or `None` if aᵀ·C_AA⁻¹·a is not
+/// positive.
+fn face_optimum(problem: &ContactProblem, factor: &ActiveFactor) -> Option<(DVector<f64>, f64)> {
+    let active = &factor.active;
+    let a_a: Vec<f64> = active
+        .iter()
+        .map(|&i| problem.approach_per_unit[i])
+        .collect();
+    let h_a: Vec<f64> = active.iter().map(|&i| problem.initial_gap_m[i]).collect();
+    let u = factor.solve(&a_a);
+    let v = factor.solve(&h_a);
+    let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
+    let au = dot(&a_a, &u);
     if au.is_nan() || au <= 0.0 {
         return None;
     }
-    let delta = (problem.load + a_a.dot(&v)) / au;
-    Some((u * delta - v, delta))
+    let delta = (problem.load + dot(&a_a, &v)) / au;
+    Some((
+        DVector::from_iterator(u.len(), u.iter().zip(&v).map(|(u, v)| u * delta - v)),
+        delta,
+    ))
 }
 
 fn validate(problem: &ContactProblem, position: usize) -> Result<(), FemError> {
@@ -129,7 +136,16 @@ pub fn solve_contact(
             position,
             reason: "no candidate point has a positive approach weight".into(),
         })?;
-    let mut active = vec![first];
+    let not_pd = |factor: &ActiveFactor| FemError::ContactNotPositiveDefinite {
+        position,
+        active_points: factor.active.len() + 1,
+    };
+    // The active set A, in the order of its Cholesky factor (kept up to date as points join
+    // and leave: super::active_factor).
+    let mut factor = ActiveFactor::default();
+    if !factor.join(c, first) {
+        return Err(not_pd(&factor));
+    }
     let mut force = DVector::zeros(n);
     force[first] = problem.load / a[first];
     let mut in_set = vec![false; n];
@@ -140,7 +156,7 @@ pub fn solve_contact(
     loop {
         // Gaps with the full matrix (C p only over the active columns).
         let mut cp = DVector::zeros(n);
-        for &j in &active {
+        for &j in &factor.active {
             cp.axpy(force[j], &c.column(j), 1.0);
         }
         let gap = h + &cp - a * approach;
@@ -152,11 +168,13 @@ pub fn solve_contact(
         violators.sort_by(|&i, &j| gap[i].total_cmp(&gap[j]));
         let mut batch = settings.max_additions_per_step.max(1).min(violators.len());
         loop {
-            let old_active = active.clone();
+            let old_factor = factor.clone();
             let old_force = force.clone();
             let old_approach = approach;
+            if !factor.join_many(c, &violators[..batch]) {
+                return Err(not_pd(&factor));
+            }
             for &j in &violators[..batch] {
-                active.push(j);
                 in_set[j] = true;
             }
             // Inner loop: move toward the face optimum, dropping forces that reach zero.
@@ -171,12 +189,12 @@ pub fn solve_contact(
                     });
                 }
                 let (z, delta) =
-                    face_optimum(problem, &active).ok_or(FemError::ContactNotPositiveDefinite {
+                    face_optimum(problem, &factor).ok_or(FemError::ContactNotPositiveDefinite {
                         position,
-                        active_points: active.len(),
+                        active_points: factor.active.len(),
                     })?;
                 if z.iter().all(|&zi| zi > 0.0) {
-                    for (k, &i) in active.iter().enumerate() {
+                    for (k, &i) in factor.active.iter().enumerate() {
                         force[i] = z[k];
                     }
                     approach = delta;
@@ -184,7 +202,7 @@ pub fn solve_contact(
                 }
                 // Step length to the first force that reaches zero.
                 let mut alpha = 1.0f64;
-                for (k, &i) in active.iter().enumerate() {
+                for (k, &i) in factor.active.iter().enumerate() {
                     if z[k] <= 0.0 {
                         let pi = force[i];
                         let t = if pi - z[k] > 0.0 {
@@ -195,35 +213,37 @@ pub fn solve_contact(
                         alpha = alpha.min(t);
                     }
                 }
-                for (k, &i) in active.iter().enumerate() {
+                for (k, &i) in factor.active.iter().enumerate() {
                     force[i] += alpha * (z[k] - force[i]);
                 }
                 approach += alpha * (delta - approach);
-                // Leave: every point whose force reached zero (within round-off of the step).
+                // Leave: every point whose force reached zero (within round-off of the step),
+                // the last first so that the positions of the others stay valid.
                 let p_scale = force.amax();
-                active.retain(|&i| {
+                for k in (0..factor.active.len()).rev() {
+                    let i = factor.active[k];
                     let keep = force[i] > 1e-14 * p_scale;
                     if !keep {
                         force[i] = 0.0;
                         in_set[i] = false;
+                        factor.leave(k);
                     }
-                    keep
-                });
+                }
             }
-            let mut sorted_new = active.clone();
+            let mut sorted_new = factor.active.clone();
             sorted_new.sort_unstable();
-            let mut sorted_old = old_active.clone();
+            let mut sorted_old = old_factor.active.clone();
             sorted_old.sort_unstable();
             if sorted_new != sorted_old || batch == 1 {
                 break;
             }
             // The batch made no progress (every new point left at once): restore and add only
             // the most penetrated point, which Lawson–Hanson guarantees to enter.
-            active = old_active;
+            factor = old_factor;
             force = old_force;
             approach = old_approach;
             in_set.iter_mut().for_each(|x| *x = false);
-            for &i in &active {
+            for &i in &factor.active {
                 in_set[i] = true;
             }
             batch = 1;
@@ -238,6 +258,7 @@ pub fn solve_contact(
             residual: residuals.max(),
         });
     }
+    let mut active = factor.active;
     active.sort_unstable();
     Ok(ContactSolution {
         force_n: force,
