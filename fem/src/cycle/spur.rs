@@ -85,10 +85,13 @@ impl Default for MeshCycleSettings {
             window_half_widths: 3.0,
             initial_window_m: 150e-6,
             near_field_correction: true,
-            contact: ContactSettings {
-                max_additions_per_step: 64,
-                ..ContactSettings::default()
-            },
+            // The solver's own 16 points joining per step: with the active block's factor
+            // updated as points join and leave (crate::contact::solve_contact), a join costs
+            // O(m²) each, and the 64 this cycle took when every step refactorized joined
+            // ~50 points per step that left at once (51 000 joins for the 130–160 active
+            // points of 20 positions of the spur validation pair, against 3 900 with 16; the
+            // solution is unique, the tables agree to 1e-14).
+            contact: ContactSettings::default(),
         }
     }
 }
@@ -370,17 +373,21 @@ fn solve_position(
         let s_star = 0.5 * rb1 * tstar * tstar;
         let s_tip = 0.5 * rb1 * ta1 * ta1;
         let s_form = 0.5 * rb1 * tf1 * tf1;
-        let mut svals: Vec<f64> = (0..settings.profile_points)
-            .map(|i| s_star - w + i as f64 * du)
-            .filter(|&s| s >= s_form && s < s_tip - 0.25 * du)
+        // Each point of the fine grid keeps its index i on the profile (s = s_star − w + i·du):
+        // the strips are rows of one lattice, whose near-field terms are evaluated once per
+        // row pair and index difference (crate::contact::candidate_compliance). The tip edge is
+        // off the lattice.
+        let mut svals: Vec<(f64, Option<i64>)> = (0..settings.profile_points)
+            .map(|i| (s_star - w + i as f64 * du, Some(i as i64)))
+            .filter(|&(s, _)| s >= s_form && s < s_tip - 0.25 * du)
             .collect();
         if s_star + w >= s_tip - 0.25 * du {
-            svals.push(s_tip); // the tip edge
+            svals.push((s_tip, None)); // the tip edge
         }
-        for &s in &svals {
+        for &(s, lattice_index) in &svals {
             let t = (2.0 * s / rb1).sqrt();
             // Each strip's own modified point (super::spur_gaps): its gap, foot and rate.
-            for &z in &zs {
+            for (row, &z) in zs.iter().enumerate() {
                 let Some((h, t2)) = spur.pinion_gap(at, k, t, z, j)? else {
                     continue;
                 };
@@ -402,7 +409,7 @@ fn solve_position(
                         group,
                         local_m: [s, z],
                         patch_m: [du, dz],
-                        profile_row: None,
+                        profile_row: lattice_index.map(|i| (row, i)),
                     },
                     point_m: spur.pinion_point(&f, k, t, z),
                     pinion_tooth: k,
