@@ -3,7 +3,7 @@
 //!
 //! | Python | library calls |
 //! |---|---|
-//! | `Design.from_toml`, `Design.from_dict` | `geometry::Design::from_toml_str` (the CLI's validation) |
+//! | `Design.from_toml`, `Design.from_dict` | `config::ConfigFile::from_text` (the CLI's reader: every section, strictly) |
 //! | `geometry(design)` | limits, TCA, unloaded TE, tooth surfaces |
 //! | `stiffness(design, …)` → `[Table]` | `fem::job::stiffness::run_stiffness` (the job `facegear stiffness` runs) |
 //! | `Table` | `table::StiffnessTable` (the table file, NumPy columns, typed metadata) |

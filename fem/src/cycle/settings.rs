@@ -37,7 +37,7 @@ pub struct CycleSettings {
 
 impl CycleSettings {
     /// The spur cycle's defaults: 20 positions at 500 N·m, 21 profile points in 16 strips, a
-    /// first window of 150 µm.
+    /// first window of 150 µm, the contact solver's own 16 points joining per step.
     pub fn spur_defaults() -> Self {
         Self {
             positions: 20,
@@ -47,15 +47,19 @@ impl CycleSettings {
             window_half_widths: 3.0,
             initial_window_m: 150e-6,
             near_field_correction: true,
-            contact: ContactSettings {
-                max_additions_per_step: 64,
-                ..ContactSettings::default()
-            },
+            // With the active block's factor updated as points join and leave
+            // (crate::contact::solve_contact), a join costs O(m²) each, and the 64 this cycle
+            // took when every step refactorized joined ~50 points per step that left at once
+            // (51 000 joins for the 130–160 active points of 20 positions of the spur
+            // validation pair, against 3 900 with 16; the solution is unique, the tables agree
+            // to 1e-14).
+            contact: ContactSettings::default(),
         }
     }
 
     /// The face-gear cycle's defaults: 32 positions at 400 N·m, 11 profile points in 36 strips,
-    /// a first window of 60 µm (the seed's loaded approach is 21–31 µm at 400 N·m).
+    /// a first window of 60 µm (the seed's loaded approach is 21–31 µm at 400 N·m), 64 points
+    /// joining per contact step.
     pub fn face_gear_defaults() -> Self {
         Self {
             positions: 32,
@@ -63,6 +67,10 @@ impl CycleSettings {
             profile_points: 11,
             axial_points: 36,
             initial_window_m: 60e-6,
+            contact: ContactSettings {
+                max_additions_per_step: 64,
+                ..ContactSettings::default()
+            },
             ..Self::spur_defaults()
         }
     }
