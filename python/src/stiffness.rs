@@ -27,14 +27,19 @@ impl Observer for StopOnCancel<'_> {
     }
 }
 
+/// The method as the Python argument names it.
+fn method_name(method: StiffnessMethod) -> &'static str {
+    match method {
+        StiffnessMethod::Fe => "fe",
+        StiffnessMethod::Analytic => "analytic",
+    }
+}
+
 /// What every table of `stiffness()` states about who wrote it; the job adds the design
 /// summary, the torque, the positions and what the method knows.
 fn meta(d: &Design, method: StiffnessMethod) -> TableMeta {
     let version = env!("CARGO_PKG_VERSION");
-    let name = match method {
-        StiffnessMethod::Fe => "fe",
-        StiffnessMethod::Analytic => "analytic",
-    };
+    let name = method_name(method);
     TableMeta {
         source: Some(format!(
             "facegear-python {version} stiffness(method=\"{name}\")"
@@ -214,14 +219,7 @@ pub fn stiffness(
             Some("floats_m".into()),
         ));
     }
-    let source = format!(
-        "stiffness of {} ({})",
-        design.name,
-        match method {
-            StiffnessMethod::Fe => "fe",
-            StiffnessMethod::Analytic => "analytic",
-        }
-    );
+    let source = format!("stiffness of {} ({})", design.name, method_name(method));
     let tables = crate::interrupt::run(py, |cancel| {
         compute(
             design,
