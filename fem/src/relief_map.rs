@@ -44,13 +44,13 @@
 //! Sources: S. L. Harris, Proc. IMechE 172 (1958) 87–112; R. G. Munro, Proc. IMechE 1967;
 //! J. D. Smith, Gear Noise and Vibration, 2nd ed., Marcel Dekker 2003; ISO 21771:2007 §4.5.
 
-use crate::cycle::CycleSettings;
 use rayon::prelude::*;
 
 use crate::contact::FaceFlankCompliance;
 use crate::contact::FlankCompliance;
 use crate::cycle::face_gear::face_gear_positions;
 use crate::cycle::spur::spur_positions;
+use crate::cycle::CycleSettings;
 use crate::cycle::PositionResult;
 use crate::error::FemError;
 use crate::loaded_te::{LteRow, HARMONICS};

@@ -4,9 +4,9 @@
 //! starts from a [`TableMeta`] with what it knows (source, design, positions, the design's
 //! modifications) and these functions add what the FE run knows.
 
-use crate::cycle::CycleSettings;
 use table::{MeshSize, TableMeta, TableMethod};
 
+use crate::cycle::CycleSettings;
 use crate::fe_bodies::FeRunStats;
 use crate::mesh::settings::MeshSettings;
 use crate::solve::FactorStats;

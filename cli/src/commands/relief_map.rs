@@ -3,13 +3,13 @@
 //! (`fem::relief_map`); `relief_map.csv` written as the points come, one contour plot per torque
 //! (and crowning) with its minimum marked, and `--write-config` with the chosen relief.
 
-use fem::cycle::CycleSettings;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use anyhow::{anyhow, bail, Context, Result};
 use clap::{Args, ValueEnum};
+use fem::cycle::CycleSettings;
 use fem::lte_extrema::ExtremaSettings;
 use fem::relief_map::{
     grid_values, relief_map, relief_map_csv_header, relief_map_csv_row, ReliefCase, ReliefGrid,

@@ -25,13 +25,13 @@
 //! angle φ₂ of the first pair to touch among the pairs inside the engagement interval
 //! (`geometry`'s rule, as in [`crate::reference::analytic::face_gear`]).
 
-use super::CycleSettings;
 use nalgebra::{DMatrix, Point3, Vector3};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 use super::face_gear::FacePositionResult;
 use super::modified_gaps::{edge_shaper_removal_m, modified_edge_gap, nominal_offset_m};
+use super::CycleSettings;
 use super::{position_result, solve_included, Candidate, CycleGrids, Placement};
 use crate::contact::candidate_window::{clearance_m, solve_in_window, WindowUnit};
 use crate::contact::{CandidateOnGrids, FaceFlankCompliance, FlankCompliance};

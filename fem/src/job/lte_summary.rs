@@ -11,9 +11,9 @@
 //! ([`ReliefCase::loaded_te_at`]), so a refined position on the sampled grid is the sampled
 //! position itself.
 
-use crate::cycle::CycleSettings;
 use geometry::Design;
 
+use crate::cycle::CycleSettings;
 use crate::cycle::PositionResult;
 use crate::error::FemError;
 use crate::job::stiffness::FeBodies;

@@ -16,7 +16,6 @@
 //! wall_time_s of case c = time from the start of the job to the end of case c's stresses
 //! ```
 
-use crate::cycle::CycleSettings;
 use std::time::Instant;
 
 use geometry::{Design, FaceGearDrive, SpurPair};
@@ -25,6 +24,7 @@ use table::{DesignSummary, StiffnessTable, TableMeta, TableMethod};
 use crate::cycle::face_gear::{face_gear_mesh_cycle, FacePositionResult};
 use crate::cycle::spur::spur_mesh_cycle_with_progress;
 use crate::cycle::table::{cycle_table, face_cycle_table};
+use crate::cycle::CycleSettings;
 use crate::cycle::PositionResult;
 use crate::error::FemError;
 use crate::fe_bodies::{
