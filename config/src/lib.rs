@@ -11,15 +11,18 @@
 //! [fem]                       fem        fem::params::FemSection
 //! [face_gear_blank]           fem        fem::mesh::blank::FaceGearBlank (into fem.mesh)
 //! [torque_split]              fem        fem::params::TorqueSplitSection
-//! [run]                       cli        RunSection
+//! [run]                       config     RunSection (the sweeps of `facegear run`)
 //! ```
 //!
 //! [`ConfigFile::read`] parses the file, refuses an unknown section or key with the nearest
 //! valid name ([`schema`]), deserializes every section into its struct and validates each with
 //! its owner's checks, the design included: a command that has its `ConfigFile` has a whole
-//! valid file, before it does any work. Errors name the file. The defaults live in the section
-//! structs' `Default` impls and `#[serde(default)]`s; `facegear config --defaults` prints them
-//! ([`defaults`]).
+//! valid file, before it does any work. Errors ([`ConfigError`]) name the file, and the key
+//! they are about ([`ConfigError::key`]). The defaults live in the section structs' `Default`
+//! impls and `#[serde(default)]`s; `facegear config --defaults` prints them ([`defaults`]).
+//!
+//! The `facegear` CLI and the Python package (`facegear.Design`) read a file through this one
+//! reader, so both refuse and accept the same files with the same messages.
 
 pub mod defaults;
 pub mod edit;
@@ -218,10 +221,14 @@ impl ConfigFile {
     pub fn require_dynamics(&self) -> Result<()> {
         self.dynamics()?;
         if self.operating()?.pinion_speed_rpm.is_none() {
-            return Err(anyhow!(
-                "{}: [operating] pinion_speed_rpm is missing (the dynamics needs the pinion speed, rpm, > 0)",
-                self.file()
-            ).into());
+            return Err(SchemaError {
+                key: "operating.pinion_speed_rpm".into(),
+                message: format!(
+                    "{}: [operating] pinion_speed_rpm is missing (the dynamics needs the pinion speed, rpm, > 0)",
+                    self.file()
+                ),
+            }
+            .into());
         }
         Ok(())
     }
