@@ -109,7 +109,6 @@ pub(crate) fn params_of(
     speed_rpm: Option<f64>,
 ) -> PyResult<DynamicsParams> {
     let cfg = &design.config;
-    cfg.require_dynamics().map_err(from_config)?;
     let operating = cfg.operating().map_err(from_config)?;
     let dynamics = cfg.dynamics().map_err(from_config)?;
     let (rg, _) =
