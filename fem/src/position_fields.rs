@@ -290,6 +290,61 @@ pub fn write_vtk_series(path: &Path, files: &[(String, f64)]) -> Result<(), FemE
     Ok(geometry::write_atomic(path, s.as_bytes())?)
 }
 
+/// The loaded contact points of one position as VTK polydata (legacy ASCII): one vertex per
+/// point in the pair's frame (m), with its mean patch pressure `contact_pressure_pa` and its
+/// normal force `contact_force_n` as point data.
+pub fn contact_points_vtk(points: &[crate::cycle::ContactPointResult]) -> String {
+    let n = points.len();
+    let mut s = String::from(
+        "# vtk DataFile Version 3.0\nfacegear contact points\nASCII\nDATASET POLYDATA\n",
+    );
+    let _ = writeln!(s, "POINTS {n} double");
+    for p in points {
+        let _ = writeln!(
+            s,
+            "{:.9e} {:.9e} {:.9e}",
+            p.point_m.x, p.point_m.y, p.point_m.z
+        );
+    }
+    let _ = writeln!(s, "VERTICES {n} {}", 2 * n);
+    for i in 0..n {
+        let _ = writeln!(s, "1 {i}");
+    }
+    let _ = writeln!(
+        s,
+        "POINT_DATA {n}\nSCALARS contact_pressure_pa double 1\nLOOKUP_TABLE default"
+    );
+    for p in points {
+        let _ = writeln!(s, "{:.6e}", p.pressure_pa);
+    }
+    s.push_str("SCALARS contact_force_n double 1\nLOOKUP_TABLE default\n");
+    for p in points {
+        let _ = writeln!(s, "{:.6e}", p.force_n);
+    }
+    s
+}
+
+/// Writes the loaded contact points of every position into `dir` (`contact_MMM.vtk`,
+/// [`contact_points_vtk`]) and their ParaView series over the mesh phase
+/// (`contact.vtk.series`).
+///
+/// # Errors
+/// [`FemError::Io`] for a folder or file that cannot be written, [`FemError::NonFinite`] for a
+/// non-finite mesh phase.
+pub fn write_contact_points_vtk(dir: &Path, results: &[PositionResult]) -> Result<(), FemError> {
+    std::fs::create_dir_all(dir).map_err(|e| FemError::Io {
+        path: dir.display().to_string(),
+        source: e,
+    })?;
+    let mut series = Vec::with_capacity(results.len());
+    for r in results {
+        let name = format!("contact_{:03}.vtk", r.position);
+        geometry::write_atomic(&dir.join(&name), contact_points_vtk(&r.points).as_bytes())?;
+        series.push((name, r.mesh_phase));
+    }
+    write_vtk_series(&dir.join("contact.vtk.series"), &series)
+}
+
 /// What one position's fields carry, for checks and the summary line.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PositionFieldSummary {

@@ -547,3 +547,46 @@ fn uniform_patch_pressure_reads_back_exactly_at_the_nodes() {
         }
     }
 }
+
+/// The contact points' VTK file: one vertex per loaded point with its pressure and force, in
+/// the order given (what `facegear stiffness --vtk` writes as `contact_MMM.vtk`).
+#[test]
+fn contact_points_vtk_holds_each_point_with_its_pressure_and_force() {
+    use fem::contact::CandidateOnGrids;
+    use fem::cycle::ContactPointResult;
+    let point = |x: f64, force_n: f64, pressure_pa: f64| ContactPointResult {
+        point_m: nalgebra::Point3::new(x, 0.02, -0.001),
+        force_n,
+        pressure_pa,
+        pinion_tooth: 0,
+        grid: CandidateOnGrids {
+            pinion_weights: Vec::new(),
+            gear_weights: Vec::new(),
+            group: 0,
+            local_m: [0.0; 2],
+            patch_m: [1e-4; 2],
+            profile_row: None,
+        },
+    };
+    let s = fem::position_fields::contact_points_vtk(&[
+        point(0.01, 12.5, 8.0e8),
+        point(0.011, 3.0, 2.5e8),
+    ]);
+    let lines: Vec<&str> = s.lines().collect();
+    assert_eq!(lines[3], "DATASET POLYDATA");
+    assert_eq!(lines[4], "POINTS 2 double");
+    assert_eq!(lines[5], "1.000000000e-2 2.000000000e-2 -1.000000000e-3");
+    assert_eq!(lines[7], "VERTICES 2 4");
+    assert_eq!(&lines[8..10], ["1 0", "1 1"]);
+    let at = |name: &str| {
+        lines
+            .iter()
+            .position(|l| l.contains(name))
+            .expect("the array is in the file")
+    };
+    let p = at("contact_pressure_pa");
+    assert_eq!(&lines[p + 2..p + 4], ["8.000000e8", "2.500000e8"]);
+    let f = at("contact_force_n");
+    assert_eq!(&lines[f + 2..f + 4], ["1.250000e1", "3.000000e0"]);
+    assert_eq!(lines.len(), f + 4);
+}

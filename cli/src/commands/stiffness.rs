@@ -173,50 +173,11 @@ pub(crate) fn plot_table(
     Ok(())
 }
 
+/// The loaded contact points of every position as VTK files in `dir`
+/// ([`fem::position_fields::write_contact_points_vtk`]).
 pub(crate) fn write_points_vtk(dir: &Path, results: &[PositionResult]) -> Result<()> {
-    crate::io::ensure_dir(dir)?;
-    for r in results {
-        let mut s = String::new();
-        s.push_str(
-            "# vtk DataFile Version 3.0\nfacegear contact points\nASCII\nDATASET POLYDATA\n",
-        );
-        s.push_str(&format!("POINTS {} double\n", r.points.len()));
-        for p in &r.points {
-            s.push_str(&format!(
-                "{:.9e} {:.9e} {:.9e}\n",
-                p.point_m.x, p.point_m.y, p.point_m.z
-            ));
-        }
-        s.push_str(&format!(
-            "VERTICES {} {}\n",
-            r.points.len(),
-            2 * r.points.len()
-        ));
-        for i in 0..r.points.len() {
-            s.push_str(&format!("1 {i}\n"));
-        }
-        s.push_str(&format!(
-            "POINT_DATA {}\nSCALARS contact_pressure_pa double 1\nLOOKUP_TABLE default\n",
-            r.points.len()
-        ));
-        for p in &r.points {
-            s.push_str(&format!("{:.6e}\n", p.pressure_pa));
-        }
-        s.push_str("SCALARS contact_force_n double 1\nLOOKUP_TABLE default\n");
-        for p in &r.points {
-            s.push_str(&format!("{:.6e}\n", p.force_n));
-        }
-        crate::io::write_atomic(
-            &dir.join(format!("contact_{:03}.vtk", r.position)),
-            s.as_bytes(),
-        )?;
-    }
-    let series: Vec<(String, f64)> = results
-        .iter()
-        .map(|r| (format!("contact_{:03}.vtk", r.position), r.mesh_phase))
-        .collect();
-    fem::position_fields::write_vtk_series(&dir.join("contact.vtk.series"), &series)?;
-    Ok(())
+    fem::position_fields::write_contact_points_vtk(dir, results)
+        .with_context(|| format!("writing the contact points into {}", dir.display()))
 }
 
 /// Prints what `--vtk` wrote: file count, total size, time, and the largest nodal pressure and
