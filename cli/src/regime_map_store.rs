@@ -347,8 +347,12 @@ pub fn merge(
             rows,
         });
     }
-    let merged = merge_shards(shards, allow_partial)?;
-    let (rec, all, missing) = (merged.record, merged.cells, merged.missing);
+    let dynamics::map_store::MergedMap {
+        record: rec,
+        cells: all,
+        missing,
+        grid_cells,
+    } = merge_shards(shards, allow_partial)?;
     let _lock = crate::out_dir::OutDirLock::acquire(out)?;
     claim(out, &rec, false, force)?;
     crate::io::write_json_atomic(&out.join(MAP), &rec)?;
@@ -357,7 +361,7 @@ pub fn merge(
         eprintln!(
             "warning: --allow-partial: {} of {} cells are in none of the shards",
             missing.len(),
-            merged.grid_cells
+            grid_cells
         );
     }
     println!(

@@ -310,27 +310,27 @@ fn section<T: DeserializeOwned>(root: &toml::Table, name: &str, file: &str) -> R
         })
 }
 
-/// serde's "missing field `k`" in the words of a config file.
-pub(crate) fn key_message(message: &str) -> String {
-    let m = message.trim();
-    match m
+/// The field of serde's "missing field `k`", if the message is that.
+fn missing_field(message: &str) -> Option<&str> {
+    message
+        .trim()
         .strip_prefix("missing field `")
         .and_then(|r| r.strip_suffix('`'))
-    {
+}
+
+/// serde's "missing field `k`" in the words of a config file.
+pub(crate) fn key_message(message: &str) -> String {
+    match missing_field(message) {
         Some(key) => format!("{key} is missing (a required key, no default)"),
-        None => m.to_string(),
+        None => message.trim().to_string(),
     }
 }
 
 /// As [`key_message`], for a field of the whole file (a section).
 fn sections_message(message: &str) -> String {
-    let m = message.trim();
-    match m
-        .strip_prefix("missing field `")
-        .and_then(|r| r.strip_suffix('`'))
-    {
+    match missing_field(message) {
         Some(sec) => format!("the section [{sec}] is missing (a required section of the design)"),
-        None => m.to_string(),
+        None => message.trim().to_string(),
     }
 }
 

@@ -12,13 +12,9 @@ use crate::error::{design_error, from_config};
 /// and every section is validated by its owner before any call uses it.
 #[pyclass(module = "facegear", frozen)]
 pub struct Design {
-    /// The config as TOML text.
-    pub text: String,
     /// Where it came from (the path, or `<dict>`), named in every error.
     pub name: String,
-    /// The validated design.
-    pub design: geometry::Design,
-    /// Every section, typed and validated.
+    /// Every section, typed and validated: the design, its text and the other sections.
     pub config: config::ConfigFile,
 }
 
@@ -26,12 +22,12 @@ impl Design {
     fn parse(text: String, name: String) -> PyResult<Self> {
         let config = config::ConfigFile::from_text(&text, std::path::Path::new(&name))
             .map_err(from_config)?;
-        Ok(Self {
-            text: config.text().to_string(),
-            name,
-            design: config.design().clone(),
-            config,
-        })
+        Ok(Self { name, config })
+    }
+
+    /// The validated design.
+    pub fn design(&self) -> &geometry::Design {
+        self.config.design()
     }
 }
 
@@ -135,7 +131,7 @@ impl Design {
     /// `"face_gear"` or `"spur"`.
     #[getter]
     fn kind(&self) -> &'static str {
-        match self.design {
+        match self.design() {
             geometry::Design::FaceGear(_) => "face_gear",
             geometry::Design::Spur(_) => "spur",
         }
@@ -149,7 +145,7 @@ impl Design {
 
     /// The config as TOML text.
     fn to_toml_str(&self) -> &str {
-        &self.text
+        self.config.text()
     }
 
     fn __repr__(&self) -> String {

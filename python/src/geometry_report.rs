@@ -72,7 +72,7 @@ pub fn geometry<'py>(
     cycles: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let name = design.name.clone();
-    let computed = crate::interrupt::run(py, |_cancel| match &design.design {
+    let computed = crate::interrupt::run(py, |_cancel| match design.design() {
         GDesign::FaceGear(d) => {
             let limits = d.limits().map_err(from_geometry)?;
             let face = d

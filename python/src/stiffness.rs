@@ -63,10 +63,10 @@ fn compute(
     cancel: &dynamics::Cancel,
 ) -> PyResult<Vec<table::StiffnessTable>> {
     let request = |torques: Vec<f64>| StiffnessRequest {
-        design: d.design.clone(),
+        design: d.design().clone(),
         mesh: fem_section.mesh,
         positions,
-        floats_m: match d.design {
+        floats_m: match d.design() {
             GDesign::Spur(_) => Vec::new(),
             GDesign::FaceGear(_) => floats_m.to_vec(),
         },
@@ -94,11 +94,15 @@ fn compute(
                 per_torque.push(job(vec![t])?.cases);
             }
             let floats = per_torque.first().map_or(0, Vec::len);
+            let mut per_torque: Vec<_> = per_torque.into_iter().map(Vec::into_iter).collect();
             let mut out = Vec::with_capacity(floats * torques_n_m.len());
-            for f in 0..floats {
-                for cases in &per_torque {
-                    out.push(cases[f].table.clone());
-                }
+            for _ in 0..floats {
+                out.extend(
+                    per_torque
+                        .iter_mut()
+                        .filter_map(|cases| cases.next())
+                        .map(|c| c.table),
+                );
             }
             Ok(out)
         }
@@ -149,7 +153,7 @@ pub fn stiffness(
             ))
         }
     };
-    let has_modification = match &design.design {
+    let has_modification = match design.design() {
         GDesign::FaceGear(dr) => {
             !(dr.pinion_modification.is_none() && dr.shaper_modification.is_none())
         }
@@ -196,7 +200,7 @@ pub fn stiffness(
             Some("torques_n_m".into()),
         ));
     }
-    let floats = match (&design.design, floats_m) {
+    let floats = match (design.design(), floats_m) {
         (GDesign::Spur(_), Some(f)) if !f.is_empty() => {
             return Err(design_error(
                 format!("floats_m applies to face-gear designs; {} is a spur pair, which has no pinion float", design.name),

@@ -262,16 +262,19 @@ pub fn run_with(cfg: &crate::config::ConfigFile, args: StiffnessArgs) -> Result<
         Some(p) => p,
         None => cfg.fem.positions,
     };
-    // The loaded-TE study of several torques resolves 3 mesh harmonics (Nyquist: more than 6
-    // positions); refused here rather than after minutes of FE compliance.
-    let harmonics = fem::loaded_te::HARMONICS;
-    if torques.len() > 1 && args.method == StiffnessMethod::Fe && positions <= 2 * harmonics {
-        bail!(
-            "--positions {positions} with {} torques: the loaded-TE study (lte_summary.csv) resolves the first {harmonics} mesh harmonics and needs more than {} positions per mesh cycle (e.g. 8)",
-            torques.len(),
-            2 * harmonics
-        );
-    }
+    // Refused here rather than after minutes of FE compliance.
+    let method = match args.method {
+        StiffnessMethod::Fe => JobMethod::Fe,
+        StiffnessMethod::Analytic => JobMethod::Analytic,
+    };
+    fem::job::stiffness::check_loaded_te_positions(method, positions, torques.len()).with_context(
+        || {
+            format!(
+                "--positions {positions} with {} torques (the loaded-TE study, lte_summary.csv)",
+                torques.len()
+            )
+        },
+    )?;
     let lte_peak_to_peak = fem::lte_extrema::ExtremaSettings {
         tolerance_m: args.pp_tolerance_m,
         max_levels: args.pp_max_levels,
@@ -334,10 +337,6 @@ pub fn run_with(cfg: &crate::config::ConfigFile, args: StiffnessArgs) -> Result<
     let mut args = args;
     args.out = folder.join(TABLE_FILE);
     let version = env!("CARGO_PKG_VERSION");
-    let method = match args.method {
-        StiffnessMethod::Fe => JobMethod::Fe,
-        StiffnessMethod::Analytic => JobMethod::Analytic,
-    };
     let mut meta = TableMeta::new(TableMethod::Fe);
     meta.source =
         Some(format!("facegear {version} stiffness --method {:?}", args.method).to_lowercase());

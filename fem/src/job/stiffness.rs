@@ -212,23 +212,7 @@ pub fn run_stiffness(
             valid: "one torque with the analytic method (it has no compliance to reuse)",
         });
     }
-    // The loaded TE over several torques resolves the first HARMONICS mesh harmonics
-    // (Nyquist: more than 2·HARMONICS positions): refused before the FE compliance's minutes.
-    const _: () = assert!(
-        crate::loaded_te::HARMONICS == 3,
-        "the refusal below says 6 positions"
-    );
-    let harmonics = crate::loaded_te::HARMONICS;
-    if torques.len() > 1
-        && request.method == StiffnessMethod::Fe
-        && request.positions <= 2 * harmonics
-    {
-        return Err(FemError::InvalidSetting {
-            key: "positions",
-            value: request.positions as f64,
-            valid: "more than 6 positions per mesh cycle with several torques (the loaded-TE summary resolves 3 mesh harmonics)",
-        });
-    }
+    check_loaded_te_positions(request.method, request.positions, torques.len())?;
     // Checked before any work whether or not several torques use it, so a bad value is an
     // error, not an ignored input.
     request.lte_peak_to_peak.check()?;
@@ -271,6 +255,32 @@ fn floats_of(drive: &FaceGearDrive, request: &StiffnessRequest) -> Vec<f64> {
     } else {
         request.floats_m.clone()
     }
+}
+
+/// The loaded TE over several FE torques resolves the first [`crate::loaded_te::HARMONICS`]
+/// mesh harmonics (Nyquist: more than 2·HARMONICS positions per mesh cycle): checked by the job
+/// and by its callers before any work (the CLI before it makes its output folder).
+///
+/// # Errors
+/// [`FemError::InvalidSetting`] for `positions` ≤ 6 with several torques and the FE method.
+pub fn check_loaded_te_positions(
+    method: StiffnessMethod,
+    positions: usize,
+    torques: usize,
+) -> Result<(), FemError> {
+    const _: () = assert!(
+        crate::loaded_te::HARMONICS == 3,
+        "the refusal below says 6 positions"
+    );
+    if torques > 1 && method == StiffnessMethod::Fe && positions <= 2 * crate::loaded_te::HARMONICS
+    {
+        return Err(FemError::InvalidSetting {
+            key: "positions",
+            value: positions as f64,
+            valid: ">= 7 positions per mesh cycle with several torques (more than 6: the loaded-TE summary resolves 3 mesh harmonics; e.g. 8)",
+        });
+    }
+    Ok(())
 }
 
 /// [`FemError::Stopped`] before the case (`float_m`, `torque`) when the observer asks to stop.
