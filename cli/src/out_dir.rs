@@ -29,10 +29,14 @@ pub struct OutDirLock {
 
 /// What a lock file says about its owner.
 #[derive(Debug, Clone, PartialEq, Eq)]
-struct Owner {
-    pid: u32,
-    start_ticks: Option<u64>,
-    command: String,
+pub struct Owner {
+    /// The owner's process id.
+    pub pid: u32,
+    /// Its start time in clock ticks after boot (`/proc/PID/stat` field 22), which tells a
+    /// recycled pid from the owner; `None` where /proc cannot say.
+    pub start_ticks: Option<u64>,
+    /// Its command line.
+    pub command: String,
 }
 
 impl Owner {
@@ -45,7 +49,8 @@ impl Owner {
         }
     }
 
-    fn to_text(&self) -> String {
+    /// The lock file's text: `pid`, `start` and `command` lines.
+    pub fn to_text(&self) -> String {
         format!(
             "pid {}\nstart {}\ncommand {}\n",
             self.pid,
@@ -55,7 +60,7 @@ impl Owner {
     }
 
     /// Parses a lock file; `None` when it is not one (empty, cut, or foreign).
-    fn parse(text: &str) -> Option<Owner> {
+    pub fn parse(text: &str) -> Option<Owner> {
         let mut pid = None;
         let mut start_ticks = None;
         let mut command = String::new();
@@ -91,7 +96,7 @@ impl Owner {
 }
 
 /// Field 22 (`starttime`) of `/proc/<pid>/stat`: the process's start, in clock ticks since boot.
-fn start_ticks(pid: u32) -> Option<u64> {
+pub fn start_ticks(pid: u32) -> Option<u64> {
     let stat = fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
     // The command name (field 2) is in parentheses and may hold spaces: count after the last ')'.
     let rest = &stat[stat.rfind(')')? + 1..];
@@ -182,7 +187,7 @@ impl OutDirLock {
 /// The pid in the name of a hidden temporary file that facegear's atomic writers leave when
 /// killed between write and rename: `.NAME.tmp-PID.EXT` (cli), `.NAME.PID.tmp` (geometry,
 /// dynamics), `.NAME.tmpPID` (fem).
-fn temporary_pid(name: &str) -> Option<u32> {
+pub fn temporary_pid(name: &str) -> Option<u32> {
     let rest = name.strip_prefix('.')?;
     if let Some(i) = rest.rfind(".tmp-") {
         let digits: String = rest[i + 5..]
@@ -258,60 +263,5 @@ impl Drop for OutDirLock {
         if fs::read_to_string(&self.path).is_ok_and(|t| t == self.text) {
             let _ = fs::remove_file(&self.path);
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_second_lock_is_refused_and_a_dropped_lock_frees_the_folder() {
-        let tmp = tempfile::tempdir().expect("temp dir");
-        let lock = OutDirLock::acquire(tmp.path()).expect("first lock");
-        let err = OutDirLock::acquire(tmp.path()).expect_err("second lock refused");
-        let msg = format!("{err:#}");
-        assert!(
-            msg.contains(&format!("pid {}", std::process::id())) && msg.contains("in use"),
-            "{msg}"
-        );
-        drop(lock);
-        assert!(!tmp.path().join(LOCK_FILE).exists());
-        OutDirLock::acquire(tmp.path()).expect("free again");
-    }
-
-    #[test]
-    fn the_temporaries_of_every_writer_are_recognised() {
-        assert_eq!(temporary_pid(".bifurcation.csv.tmp-4242.csv"), Some(4242));
-        assert_eq!(temporary_pid(".a.png.tmp-17.png"), Some(17));
-        assert_eq!(temporary_pid(".k_out.csv.4242.tmp"), Some(4242));
-        assert_eq!(temporary_pid(".mesh.vtk.tmp4242"), Some(4242));
-        assert_eq!(temporary_pid(LOCK_FILE), None);
-        assert_eq!(temporary_pid("bifurcation.csv"), None);
-        assert_eq!(temporary_pid(".notes.tmp"), None);
-    }
-
-    #[test]
-    fn the_lock_of_a_dead_process_is_taken_over() {
-        let tmp = tempfile::tempdir().expect("temp dir");
-        // A pid above the kernel's pid_max (at most 2^22) never runs.
-        let dead = Owner {
-            pid: 99_999_999,
-            start_ticks: Some(1),
-            command: "facegear bifurcation (killed)".into(),
-        };
-        fs::write(tmp.path().join(LOCK_FILE), dead.to_text()).expect("stale lock");
-        let lock = OutDirLock::acquire(tmp.path()).expect("stale lock taken over");
-        let text = fs::read_to_string(tmp.path().join(LOCK_FILE)).expect("lock");
-        assert_eq!(Owner::parse(&text).map(|o| o.pid), Some(std::process::id()));
-        drop(lock);
-        // A recycled pid (alive, but started at another tick) is stale too.
-        let recycled = Owner {
-            pid: std::process::id(),
-            start_ticks: start_ticks(std::process::id()).map(|t| t + 1),
-            command: "an earlier facegear".into(),
-        };
-        fs::write(tmp.path().join(LOCK_FILE), recycled.to_text()).expect("stale lock");
-        OutDirLock::acquire(tmp.path()).expect("recycled pid's lock taken over");
     }
 }

@@ -12,7 +12,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
 
 /// What a figure file holds: a drawing on any plotters backend.
-pub(crate) trait Picture {
+pub trait Picture {
     /// Draws the whole picture on `root` (its background included).
     ///
     /// # Errors
@@ -27,7 +27,7 @@ pub(crate) trait Picture {
 ///
 /// # Errors
 /// A drawing or file error, naming the file.
-pub(crate) fn save_png_svg(
+pub fn save_png_svg(
     stem: &Path,
     size_px: (u32, u32),
     png_picture: &impl Picture,
@@ -69,7 +69,7 @@ pub(crate) fn save_png_svg(
 }
 
 /// Side margin of a title line (px): the title never reaches the picture's edges.
-const TITLE_SIDE_PX: u32 = 12;
+pub const TITLE_SIDE_PX: u32 = 12;
 /// Top of the first title line (px).
 const TITLE_TOP_PX: u32 = 8;
 
@@ -80,7 +80,7 @@ const TITLE_TOP_PX: u32 = 8;
 ///
 /// # Errors
 /// The backend's drawing error, as text.
-pub(crate) fn draw_title<DB: DrawingBackend>(
+pub fn draw_title<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     font_px: u32,
@@ -119,7 +119,7 @@ pub(crate) fn draw_title<DB: DrawingBackend>(
 /// `title` broken into lines that `fits` accepts, greedily: each line ends at the last `": "`,
 /// then `", "`, then space whose prefix fits (the break's punctuation stays on the line); a
 /// remainder with no such break is one line, fitting or not.
-fn title_lines(title: &str, fits: &dyn Fn(&str) -> bool) -> Vec<String> {
+pub fn title_lines(title: &str, fits: &dyn Fn(&str) -> bool) -> Vec<String> {
     let mut lines = Vec::new();
     let mut rest = title.trim();
     while !rest.is_empty() {
@@ -145,71 +145,4 @@ fn title_lines(title: &str, fits: &dyn Fn(&str) -> bool) -> Vec<String> {
         }
     }
     lines
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_long_title_breaks_after_its_colon_and_nothing_is_lost() {
-        // 1 px per character: a line fits at 40 characters or fewer.
-        let fits = |s: &str| s.chars().count() <= 40;
-        let t = "bifurcation diagram over the pinion support stiffness: k_mesh_float0.1mm.csv, FE, float 0.1 mm";
-        let lines = title_lines(t, &fits);
-        assert!(lines.iter().all(|l| fits(l)), "{lines:?}");
-        assert_eq!(lines.join(" "), t);
-        assert!(lines[0].ends_with("stiffness:") || lines[0].len() <= 40);
-        assert_eq!(title_lines("short", &fits), vec!["short".to_string()]);
-    }
-
-    #[test]
-    fn the_svg_title_of_a_narrow_figure_stays_inside_it() {
-        struct Titled;
-        impl Picture for Titled {
-            fn draw_on<DB: DrawingBackend>(
-                &self,
-                root: &DrawingArea<DB, Shift>,
-            ) -> Result<(), String> {
-                root.fill(&WHITE).map_err(|e| format!("{e:?}"))?;
-                let top = draw_title(
-                    root,
-                    "bifurcation diagram over the pinion support stiffness k_py = k_pz: \
-                     k_mesh_float0.1mm.csv, FE, float 0.1 mm",
-                    22,
-                )?;
-                assert!(
-                    top > 40,
-                    "two lines need more than one line's margin: {top}"
-                );
-                Ok(())
-            }
-        }
-        let dir = tempfile::tempdir().expect("temp dir");
-        let [png, svg] =
-            save_png_svg(&dir.path().join("t"), (500, 300), &Titled, &Titled).expect("saved");
-        assert!(png.exists());
-        let text = std::fs::read_to_string(svg).expect("svg");
-        // Every title line is narrower than the picture at the largest font the title may
-        // use (the fitting only ever shrinks it).
-        let lines: Vec<&str> = text
-            .split("<text")
-            .skip(1)
-            .filter_map(|s| s.split('>').nth(1)?.split('<').next())
-            .collect();
-        assert!(lines.len() >= 2, "{lines:?}");
-        let font = ("sans-serif", 22).into_font();
-        let whole = lines.join(" ");
-        assert!(
-            font.box_size(&whole).expect("text size").0 > 500,
-            "the title must need a break"
-        );
-        for l in &lines {
-            let (w, _) = font.box_size(l).expect("text size");
-            assert!(
-                w <= 500 - 2 * TITLE_SIDE_PX,
-                "title line `{l}` is {w} px wide"
-            );
-        }
-    }
 }

@@ -10,11 +10,11 @@ use super::regime_map::RegimeMapArgs;
 use crate::config::ConfigFile;
 
 /// A table of a float axis with the model parameters on it (R_g from its load centre).
-pub(crate) struct FloatTable {
-    pub(crate) path: PathBuf,
-    pub(crate) table: StiffnessTable,
-    pub(crate) float_offset_m: f64,
-    pub(crate) params: dynamics::DynamicsParams,
+pub struct FloatTable {
+    pub path: PathBuf,
+    pub table: StiffnessTable,
+    pub float_offset_m: f64,
+    pub params: dynamics::DynamicsParams,
 }
 
 /// The tables of a map with the model parameters on each: one table for a parameter y axis, or

@@ -123,7 +123,7 @@ pub fn float_tag(float_mm: f64) -> String {
     format!("{sign}{}", float_mm.abs())
 }
 
-pub(crate) fn plot_table(
+pub fn plot_table(
     table: &StiffnessTable,
     out: &Path,
     title: &str,
@@ -175,18 +175,14 @@ pub(crate) fn plot_table(
 
 /// The loaded contact points of every position as VTK files in `dir`
 /// ([`fem::position_fields::write_contact_points_vtk`]).
-pub(crate) fn write_points_vtk(dir: &Path, results: &[PositionResult]) -> Result<()> {
+pub fn write_points_vtk(dir: &Path, results: &[PositionResult]) -> Result<()> {
     fem::position_fields::write_contact_points_vtk(dir, results)
         .with_context(|| format!("writing the contact points into {}", dir.display()))
 }
 
 /// Prints what `--vtk` wrote: file count, total size, time, and the largest nodal pressure and
 /// displacement over the cycle.
-pub(crate) fn report_fields(
-    dir: &Path,
-    written: &fem::position_fields::WrittenFields,
-    seconds: f64,
-) {
+pub fn report_fields(dir: &Path, written: &fem::position_fields::WrittenFields, seconds: f64) {
     let bytes: u64 = written
         .files
         .iter()
@@ -449,32 +445,4 @@ pub fn run_with(cfg: &crate::config::ConfigFile, args: StiffnessArgs) -> Result<
         }
     };
     Ok(written)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn float_tags_are_the_float_exactly_and_never_collide() {
-        assert_eq!(float_tag(0.0), "0");
-        assert_eq!(float_tag(-0.0), "0");
-        assert_eq!(float_tag(0.1), "0.1");
-        assert_eq!(float_tag(-0.05), "m0.05");
-        assert_eq!(float_tag(0.0042), "0.0042");
-        assert_eq!(float_tag(1e-4 * 1e3), "0.1");
-        // A float below 5 µm was once named float0.00mm and overwrote the standard table.
-        assert_eq!(float_tag(0.003), "0.003");
-        assert_ne!(float_tag(0.003), float_tag(0.0));
-        assert_ne!(float_tag(0.0421), float_tag(0.04));
-        // Floats 1e-12 mm apart still get two names, and each name reads back to its float.
-        for f in [0.1, 0.1 + 1e-12, 1e-10, 0.123456789012345] {
-            assert_eq!(float_tag(f).parse::<f64>().expect("a number"), f);
-        }
-        assert_ne!(float_tag(0.1), float_tag(0.1 + 1e-12));
-        assert_eq!(
-            float_path(Path::new("out/k.csv"), 0.003),
-            PathBuf::from("out/k_float0.003mm.csv")
-        );
-    }
 }

@@ -1,5 +1,5 @@
-//! The readers of a sweep folder (`--resume` and `merge`: [`crate::sweep_check::check_folder`],
-//! [`crate::commands::bifurcation::read_sweep`] and `read_record`) fuzzed (issue 13): arbitrary
+//! The readers of a sweep folder (`--resume` and `merge`: [`cli::sweep_check::check_folder`],
+//! [`cli::commands::bifurcation::read_sweep`] and `read_record`) fuzzed (issue 13): arbitrary
 //! bytes and mutated copies of a real sweep folder give a verdict or an error naming the file —
 //! never a panic or a hang — and whatever `check_folder` keeps is consistent: every kept value
 //! on the grid, its one regimes row, `record_periods` points for a successful value.
@@ -23,26 +23,20 @@ fn cases(default: u32) -> ProptestConfig {
     ProptestConfig::with_cases(n)
 }
 
-use crate::commands::bifurcation::{read_record, read_sweep};
-use crate::sweep_check::check_folder;
+use cli::commands::bifurcation::{read_record, read_sweep};
+use cli::sweep_check::check_folder;
 
 const FILES: [(&str, &str); 4] = [
-    (
-        "regimes.csv",
-        include_str!("../tests/data/sweep3/regimes.csv"),
-    ),
+    ("regimes.csv", include_str!("data/sweep3/regimes.csv")),
     (
         "bifurcation.csv",
-        include_str!("../tests/data/sweep3/bifurcation.csv"),
+        include_str!("data/sweep3/bifurcation.csv"),
     ),
     (
         "final_states.csv",
-        include_str!("../tests/data/sweep3/final_states.csv"),
+        include_str!("data/sweep3/final_states.csv"),
     ),
-    (
-        "sweep.json",
-        include_str!("../tests/data/sweep3/sweep.json"),
-    ),
+    ("sweep.json", include_str!("data/sweep3/sweep.json")),
 ];
 const GRID: [f64; 3] = [5000.0, 8000.0, 11000.0];
 const RECORD_PERIODS: usize = 4;
@@ -141,7 +135,7 @@ proptest! {
 proptest! {
     #![proptest_config(cases(300))]
 
-    /// The config file's entry point ([`crate::config::ConfigFile::read`]) on arbitrary bytes
+    /// The config file's entry point ([`config::ConfigFile::read`]) on arbitrary bytes
     /// and on mutated bundled configs: a config or an error naming the file.
     #[test]
     fn config_files_never_panic(
@@ -157,7 +151,7 @@ proptest! {
             mutate(include_str!("../../examples/seed-helicopter.toml"), &edits)
         };
         std::fs::write(&path, content).expect("write the fuzzed config");
-        if let Err(e) = crate::config::ConfigFile::read(&path) {
+        if let Err(e) = config::ConfigFile::read(&path) {
             prop_assert!(format!("{e:#}").contains("fuzz.toml"), "{:#}", e);
         }
     }
