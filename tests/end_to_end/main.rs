@@ -174,3 +174,4 @@ fn labelled_run_from_rest(model: &Model, speed_rpm: f64) -> (RunOutput, dynamics
 mod face_gear_chain;
 mod float_equilibrium;
 mod spur_chain;
+mod unit_tests_moved_out;
