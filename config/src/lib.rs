@@ -333,6 +333,3 @@ fn sections_message(message: &str) -> String {
         None => message.trim().to_string(),
     }
 }
-
-#[cfg(test)]
-mod tests;

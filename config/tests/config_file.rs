@@ -1,8 +1,9 @@
 //! The config reader's tests, driven from the schema: every section, whatever it is, refuses a
 //! misspelled key with the real one suggested.
 
-use super::schema::sections;
-use super::*;
+use config::schema::sections;
+use config::{ConfigFile, Result};
+use std::path::Path;
 
 const SEED: &str = include_str!("../../examples/seed-helicopter.toml");
 
@@ -281,7 +282,7 @@ fn the_error_names_the_key_it_is_about() {
     assert_eq!(key(&no_mass).as_deref(), Some("dynamics.pinion_mass_kg"));
     // The message is the chain the CLI prints, naming the file.
     let e = read(&with_line(SEED, "fem", "position = 8")).expect_err("refused");
-    let line = crate::error::chain_message(&e);
+    let line = config::error::chain_message(&e);
     assert!(
         line.starts_with("c.toml: unknown key `position` in [fem]; did you mean `positions`?"),
         "{line}"
