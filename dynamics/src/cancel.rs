@@ -36,20 +36,3 @@ impl Cancel {
         self.requested.load(Ordering::Relaxed)
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_request_is_seen_from_another_thread_and_stays() {
-        let c = Cancel::new();
-        assert!(!c.is_requested());
-        std::thread::scope(|s| {
-            s.spawn(|| c.request());
-        });
-        assert!(c.is_requested());
-        c.request();
-        assert!(c.is_requested());
-    }
-}

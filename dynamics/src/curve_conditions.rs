@@ -156,16 +156,27 @@ impl CurveCondition {
     }
 }
 
-/// The bordering vectors β (left) and γ (right) of the minimally augmented g.
+/// The bordering of the minimally augmented test function g(A) of the module doc (Govaerts
+/// §3.4): β (left) and γ (right) are the singular vectors of the smallest singular value of a
+/// reference matrix A₀ ([`Border::of`]), and for any A near A₀ [`Border::g`] solves
+///
+/// ```text
+/// ⎡ A   β ⎤ ⎡ v ⎤   ⎡ 0 ⎤
+/// ⎣ γᵀ  0 ⎦ ⎣ g ⎦ = ⎣ 1 ⎦
+/// ```
+///
+/// for g, which vanishes exactly where A is singular and changes sign through a simple zero
+/// singular value. A is the weighted Φ ± I (dimensionless), so g is dimensionless too.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Border {
+pub struct Border {
     beta: SVector<f64, NREL>,
     gamma: SVector<f64, NREL>,
 }
 
 impl Border {
-    /// β, γ: the singular vectors of A's smallest singular value; `None` if the SVD fails.
-    pub(crate) fn of(a: &RelMatrix) -> Option<Self> {
+    /// β, γ: the left and right singular vectors of A's smallest singular value (A = U Σ Vᵀ,
+    /// β = U's and γ = V's column of the least σ); `None` if the SVD fails.
+    pub fn of(a: &RelMatrix) -> Option<Self> {
         let svd = nalgebra::SVD::try_new(*a, true, true, f64::EPSILON, 10_000)?;
         let k = svd.singular_values.imin();
         let beta = svd.u?.column(k).into_owned();
@@ -173,8 +184,9 @@ impl Border {
         Some(Self { beta, gamma })
     }
 
-    /// g(A) of the module doc; `None` if the bordered matrix is singular.
-    pub(crate) fn g(&self, a: &RelMatrix) -> Option<f64> {
+    /// g(A) of the module doc, the last unknown of the bordered system above (solved by LU);
+    /// `None` if the bordered matrix is singular.
+    pub fn g(&self, a: &RelMatrix) -> Option<f64> {
         let mut m = SMatrix::<f64, { NREL + 1 }, { NREL + 1 }>::zeros();
         m.fixed_view_mut::<NREL, NREL>(0, 0).copy_from(a);
         m.fixed_view_mut::<NREL, 1>(0, NREL).copy_from(&self.beta);
@@ -183,26 +195,5 @@ impl Border {
         let mut rhs = SVector::<f64, { NREL + 1 }>::zeros();
         rhs[NREL] = 1.0;
         m.lu().solve(&rhs).map(|s| s[NREL])
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// g vanishes exactly where A is singular and changes sign through it, for a diagonal A
-    /// whose smallest entry d crosses 0: with β = γ = ±e₃ (the SVD at d > 0), A v + β g = 0
-    /// and γᵀv = 1 give v = γ, g = −d.
-    #[test]
-    fn the_bordered_g_of_a_diagonal_matrix_is_minus_its_smallest_entry() {
-        let diag = |d: f64| {
-            RelMatrix::from_fn(|i, j| if i == j { 1.0 + i as f64 } else { 0.0 })
-                - RelMatrix::from_fn(|i, j| if i == 3 && j == 3 { 4.0 - d } else { 0.0 })
-        };
-        let border = Border::of(&diag(0.01)).expect("svd");
-        for d in [0.01, 1e-6, -0.02] {
-            let g = border.g(&diag(d)).expect("nonsingular bordered matrix");
-            assert!((g + d).abs() <= 1e-14, "d = {d}: g = {g}");
-        }
     }
 }

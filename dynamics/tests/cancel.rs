@@ -1,6 +1,7 @@
 //! A sweep stopped through its [`Cancel`] flag: it stops between values, the values it ran
 //! are those of the uncancelled sweep bit for bit, and the count it returns is what it handed
-//! over (what the Python binding relies on for Ctrl-C).
+//! over (what the Python binding relies on for Ctrl-C). The flag itself: a request made on
+//! another thread is seen, and stays.
 
 use crate::common;
 
@@ -107,4 +108,16 @@ fn an_independent_sweep_starts_no_value_after_the_request() {
     )
     .expect("sweep runs");
     assert_eq!((n, out.into_inner().expect("lock")), (12, 12));
+}
+
+#[test]
+fn a_request_is_seen_from_another_thread_and_stays() {
+    let c = Cancel::new();
+    assert!(!c.is_requested());
+    std::thread::scope(|s| {
+        s.spawn(|| c.request());
+    });
+    assert!(c.is_requested());
+    c.request();
+    assert!(c.is_requested());
 }
