@@ -68,7 +68,7 @@ pub struct NoProgress;
 impl Observer for NoProgress {}
 
 /// One stage's count, shared by the threads that do its work.
-pub(crate) struct StageCounter<'a> {
+pub struct StageCounter<'a> {
     observer: &'a dyn Observer,
     stage: Stage,
     done: AtomicU64,
@@ -78,7 +78,7 @@ pub(crate) struct StageCounter<'a> {
 impl<'a> StageCounter<'a> {
     /// A stage of `total` units (0 when the units are registered as they are known); reports
     /// its start.
-    pub(crate) fn new(observer: &'a dyn Observer, stage: Stage, total: u64) -> Self {
+    pub fn new(observer: &'a dyn Observer, stage: Stage, total: u64) -> Self {
         observer.progress(stage, 0, total);
         Self {
             observer,
@@ -89,48 +89,16 @@ impl<'a> StageCounter<'a> {
     }
 
     /// `n` more units to do.
-    pub(crate) fn add_total(&self, n: u64) {
+    pub fn add_total(&self, n: u64) {
         let total = self.total.fetch_add(n, Ordering::Relaxed) + n;
         self.observer
             .progress(self.stage, self.done.load(Ordering::Relaxed), total);
     }
 
     /// `n` more units done.
-    pub(crate) fn advance(&self, n: u64) {
+    pub fn advance(&self, n: u64) {
         let done = self.done.fetch_add(n, Ordering::Relaxed) + n;
         self.observer
             .progress(self.stage, done, self.total.load(Ordering::Relaxed));
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use std::sync::Mutex;
-
-    struct Log(Mutex<Vec<(Stage, u64, u64)>>);
-    impl Observer for Log {
-        fn progress(&self, stage: Stage, done: u64, total: u64) {
-            if let Ok(mut v) = self.0.lock() {
-                v.push((stage, done, total));
-            }
-        }
-    }
-
-    #[test]
-    fn a_stage_counts_from_threads_to_its_total() {
-        let log = Log(Mutex::new(Vec::new()));
-        let c = StageCounter::new(&log, Stage::Positions, 0);
-        c.add_total(40);
-        std::thread::scope(|s| {
-            for _ in 0..4 {
-                s.spawn(|| (0..10).for_each(|_| c.advance(1)));
-            }
-        });
-        let v = log.0.lock().expect("not poisoned").clone();
-        assert_eq!(v.first(), Some(&(Stage::Positions, 0, 0)));
-        assert_eq!(v.len(), 2 + 40, "one report per unit done");
-        assert!(v.iter().any(|&(_, d, t)| d == 40 && t == 40), "{v:?}");
-        assert!(v.iter().all(|&(_, d, t)| d <= t));
     }
 }

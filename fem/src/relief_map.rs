@@ -576,15 +576,3 @@ pub fn relief_map_csv_row(p: &ReliefPoint) -> String {
         r.max_contact_pressure_pa
     )
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn grid_values_include_both_ends() {
-        assert_eq!(grid_values(0.0, 1.0, 3), vec![0.0, 0.5, 1.0]);
-        assert_eq!(grid_values(2.0, 5.0, 1), vec![2.0]);
-        assert!(grid_values(0.0, 1.0, 0).is_empty());
-    }
-}

@@ -41,7 +41,7 @@ fn dot(x: &[f64], y: &[f64]) -> f64 {
 
 /// L with C_AA = L·Lᵀ for the active points `active` (in that order) of a compliance C.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct ActiveFactor {
+pub struct ActiveFactor {
     /// The active points, in the factor's order.
     pub(crate) active: Vec<usize>,
     /// Row i of L: its entries in columns 0..=i.
@@ -49,9 +49,19 @@ pub(crate) struct ActiveFactor {
 }
 
 impl ActiveFactor {
+    /// The active points, in the factor's order (row i of L belongs to point `active()[i]`).
+    pub fn active(&self) -> &[usize] {
+        &self.active
+    }
+
+    /// The rows of L: row i holds its entries in columns 0..=i (C_AA = L·Lᵀ).
+    pub fn rows(&self) -> &[Vec<f64>] {
+        &self.rows
+    }
+
     /// Adds point `j` of `c` last. Returns `false` (and leaves the factor as it was) when the
     /// enlarged block is not positive definite (d² ≤ 0 or not finite).
-    pub(crate) fn join(&mut self, c: &DMatrix<f64>, j: usize) -> bool {
+    pub fn join(&mut self, c: &DMatrix<f64>, j: usize) -> bool {
         let m = self.active.len();
         let mut row = Vec::with_capacity(m + 1);
         for (i, li) in self.rows.iter().enumerate() {
@@ -73,7 +83,7 @@ impl ActiveFactor {
     /// factor of S = C_BB − XᵀX), whose inner loops run over B and the active points rather
     /// than one dependent substitution per point. Returns `false` (and leaves the factor as it
     /// was) when the enlarged block is not positive definite.
-    pub(crate) fn join_many(&mut self, c: &DMatrix<f64>, js: &[usize]) -> bool {
+    pub fn join_many(&mut self, c: &DMatrix<f64>, js: &[usize]) -> bool {
         let (m, nb) = (self.active.len(), js.len());
         // X row by row (row i over the B new points): X_i = (C_{A_i,B} − Σ_{k<i} L_ik X_k) / L_ii.
         let mut x = vec![0.0; m * nb];
@@ -120,7 +130,7 @@ impl ActiveFactor {
     }
 
     /// Removes the active point at position `k` of the factor's order.
-    pub(crate) fn leave(&mut self, k: usize) {
+    pub fn leave(&mut self, k: usize) {
         self.active.remove(k);
         self.rows.remove(k);
         // Rows k.. now hold columns 0..=i+1; rotate columns (c, c+1) to zero row c's entry c+1.
@@ -139,7 +149,7 @@ impl ActiveFactor {
     }
 
     /// x = C_AA⁻¹·b for `b` in the factor's order (L·y = b, then Lᵀ·x = y).
-    pub(crate) fn solve(&self, b: &[f64]) -> Vec<f64> {
+    pub fn solve(&self, b: &[f64]) -> Vec<f64> {
         let mut y = Vec::with_capacity(b.len());
         for (i, li) in self.rows.iter().enumerate() {
             let d = dot(&li[..i], &y);
@@ -154,65 +164,5 @@ impl ActiveFactor {
             }
         }
         y
-    }
-}
-
-#[cfg(test)]
-#[allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
-mod tests {
-    use super::*;
-    use nalgebra::DVector;
-
-    /// Joins and leaves in an arbitrary order give the factor of the remaining block: its
-    /// solves equal nalgebra's Cholesky of that block to 1e-12 relative.
-    #[test]
-    fn joins_and_leaves_keep_the_factor_of_the_active_block() {
-        let n = 12;
-        let c = DMatrix::from_fn(n, n, |i, j| {
-            let d = i as f64 - j as f64;
-            1.0 / (1.0 + d * d) + if i == j { 0.5 } else { 0.0 }
-        });
-        let mut f = ActiveFactor::default();
-        for j in [3, 0, 7, 11, 5, 9, 1] {
-            assert!(f.join(&c, j));
-        }
-        f.leave(0);
-        // A block join gives the factor of joining one by one.
-        let mut g = f.clone();
-        assert!(f.join_many(&c, &[10, 4, 6]));
-        for j in [10, 4, 6] {
-            assert!(g.join(&c, j));
-        }
-        assert_eq!(f.active, g.active);
-        for (a, b) in f.rows.iter().zip(&g.rows) {
-            for (x, y) in a.iter().zip(b) {
-                assert!((x - y).abs() <= 1e-13 * y.abs().max(1.0));
-            }
-        }
-        f.leave(3);
-        f.leave(5);
-        assert!(f.join(&c, 2));
-        f.leave(f.active.len() - 1);
-        assert!(f.join(&c, 8));
-        f.leave(1);
-        let a = f.active.clone();
-        let m = a.len();
-        let block = DMatrix::from_fn(m, m, |i, j| c[(a[i], a[j])]);
-        let b: Vec<f64> = (0..m).map(|i| 1.0 + i as f64).collect();
-        let want = block
-            .cholesky()
-            .unwrap()
-            .solve(&DVector::from_vec(b.clone()));
-        let got = f.solve(&b);
-        for i in 0..m {
-            assert!((got[i] - want[i]).abs() <= 1e-12 * want.amax(), "{i}");
-        }
-        // A block that is not positive definite is refused and the factor left as it was.
-        let indefinite = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
-        let mut g = ActiveFactor::default();
-        assert!(g.join(&indefinite, 0));
-        assert!(!g.join(&indefinite, 1));
-        assert_eq!(g.active, vec![0]);
-        assert_eq!(g.solve(&[3.0]), vec![3.0]);
     }
 }

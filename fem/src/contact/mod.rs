@@ -16,7 +16,7 @@
 //! Conventions: forces in N along the contact normal, positive in compression; gaps in m,
 //! positive open; the approach δ moves the bodies together (δ > 0 closes every gap with a > 0).
 
-mod active_factor;
+pub mod active_factor;
 mod active_set;
 mod candidate_compliance;
 pub mod candidate_window;
@@ -36,8 +36,3 @@ pub(crate) use flank::linear_weights;
 pub use flank::FlankCompliance;
 pub use hertz::HertzLineContact;
 pub use problem::{ContactProblem, ContactResiduals, ContactSolution};
-
-#[cfg(test)]
-mod tests;
-#[cfg(test)]
-mod tests_fe;

@@ -8,6 +8,7 @@
 //! | [`face_gear`] | the face-gear drive's cycle: axial strips through the TCA point, the pinion's tip edge and the face gear's top edge, gaps from `geometry` |
 //! | [`table`] | the stiffness table of a solved cycle (`docs/dynamics-model.md`) |
 //! | [`grid_forces`] | a solved position's contact forces on a body's compliance-grid loads (for the stresses and the fields) |
+//! | [`spur_gaps`] | the spur pair's frames at a position and its closed-form initial gaps, with tooth modifications and manufacturing errors |
 //! | [`settings`] | [`CycleSettings`]: the position loop's settings, the same type for both cycles, each with its defaults |
 //! | [`PositionResult`] | one solved position, the same for both cycles |
 //!
@@ -38,7 +39,7 @@ pub mod grid_forces;
 mod modified_gaps;
 pub mod settings;
 pub mod spur;
-mod spur_gaps;
+pub mod spur_gaps;
 pub mod table;
 
 pub use settings::CycleSettings;

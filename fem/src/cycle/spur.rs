@@ -416,7 +416,3 @@ fn solve_position(
         },
     )
 }
-
-#[cfg(test)]
-#[path = "spur_tests.rs"]
-mod tests;

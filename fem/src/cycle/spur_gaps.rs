@@ -52,9 +52,10 @@ pub(crate) struct PairFrames {
     gear_inv: Isometry3<f64>,
 }
 
-/// A spur pair with its pitch angles, for the position loop.
+/// A spur pair with its pitch angles 2π/N₁, 2π/N₂ (rad), for the position loop: the closed-form
+/// initial gaps of the spur cycle (module doc).
 #[derive(Clone)]
-pub(crate) struct Spur<'a> {
+pub struct Spur<'a> {
     pub(crate) pair: &'a SpurPair,
     pub(crate) pinion_pitch: f64,
     pub(crate) gear_pitch: f64,
@@ -64,7 +65,7 @@ pub(crate) struct Spur<'a> {
 
 impl<'a> Spur<'a> {
     /// The pair with its pitch angles 2π/N.
-    pub(crate) fn new(pair: &'a SpurPair) -> Self {
+    pub fn new(pair: &'a SpurPair) -> Self {
         Self {
             pair,
             pinion_pitch: 2.0 * std::f64::consts::PI / f64::from(pair.pinion.teeth),
@@ -180,7 +181,14 @@ impl<'a> Spur<'a> {
 
     /// Gap of the modified pinion point (k, t, z) against gear tooth j, with the gear foot roll,
     /// at angles φ = (φ₁, φ₂).
-    pub(crate) fn pinion_gap(
+    ///
+    /// `phi` = (φ₁, φ₂) the pinion and gear angles (rad), `k` the pinion tooth, `t` the pinion's
+    /// roll (rad), `axial_m` the axial position from the middle of the face width (m), `j` the
+    /// gear tooth. Returns `Some((h, t₂))`: the normal distance h (m, positive open) of the
+    /// pinion's point, moved by its modification −δ(t, z)·n, to gear tooth j's loaded involute,
+    /// and the gear roll t₂ (rad) of the foot of that normal; `None` when the normal's foot is
+    /// off the gear's involute.
+    pub fn pinion_gap(
         &self,
         phi: [f64; 2],
         k: i32,

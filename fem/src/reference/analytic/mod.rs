@@ -22,7 +22,7 @@
 //! - Ma, H., Song, R., Pang, X., Wen, B., Eng. Fail. Anal. 44 (2014) 179–194.
 
 pub mod face_gear;
-mod slice_springs;
+pub mod slice_springs;
 pub mod spur;
 pub mod tooth_beam;
 

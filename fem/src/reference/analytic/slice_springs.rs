@@ -56,7 +56,7 @@ pub(super) struct Slice {
 
 /// Where on the pinion a spring touches.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Touch {
+pub enum Touch {
     /// The flanks (or the pinion's tip edge against the face-gear flank).
     Flank,
     /// The face gear's top edge against the pinion flank.
@@ -65,19 +65,19 @@ pub(super) enum Touch {
 
 /// One slice of one tooth pair.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Spring {
+pub struct Spring {
     /// Unloaded gap g ≥ 0, m.
-    pub(super) gap_m: f64,
+    pub gap_m: f64,
     /// k′ = 1/(Σ compliances), N/m.
-    pub(super) stiffness_n_per_m: f64,
+    pub stiffness_n_per_m: f64,
     /// The pair: pinion tooth k at φ₁ + k·2π/N₁.
-    pub(super) pair: i32,
+    pub pair: i32,
     /// The slice index.
-    pub(super) slice: usize,
+    pub slice: usize,
     /// Pinion roll t of the contact point, rad.
-    pub(super) roll_rad: f64,
+    pub roll_rad: f64,
     /// Flank or edge.
-    pub(super) touch: Touch,
+    pub touch: Touch,
 }
 
 /// What every spring of a cycle shares.
@@ -179,7 +179,7 @@ impl SliceModel<'_> {
 ///
 /// # Errors
 /// [`FemError::Minimum`] when t_lo < t_hi are not finite.
-pub(super) fn minimise(
+pub fn minimise(
     f: impl Fn(f64) -> Option<f64>,
     t_lo: f64,
     t_hi: f64,
@@ -190,7 +190,7 @@ pub(super) fn minimise(
 
 /// The approach δ with Σ k_j·max(0, δ − g_j) = F, exact for the piecewise-linear springs
 /// (gaps sorted; on each interval the sum is linear in δ). Sorts `springs` by gap.
-pub(super) fn solve_approach(springs: &mut [Spring], force_n: f64) -> f64 {
+pub fn solve_approach(springs: &mut [Spring], force_n: f64) -> f64 {
     springs.sort_by(|a, b| a.gap_m.total_cmp(&b.gap_m));
     let (mut ksum, mut kg) = (0.0, 0.0);
     for i in 0..springs.len() {
@@ -203,54 +203,4 @@ pub(super) fn solve_approach(springs: &mut [Spring], force_n: f64) -> f64 {
         }
     }
     (force_n + kg) / ksum
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use approx::assert_relative_eq;
-
-    fn spring(gap_m: f64, stiffness_n_per_m: f64) -> Spring {
-        Spring {
-            gap_m,
-            stiffness_n_per_m,
-            pair: 0,
-            slice: 0,
-            roll_rad: 0.0,
-            touch: Touch::Flank,
-        }
-    }
-
-    /// The exact spring solve: two springs k = 1 and 3 with gaps 0 and 1. Under F = 0.5 only the
-    /// first engages (δ = 0.5 < 1); under F = 2 both: 1·δ + 3(δ − 1) = 2 → δ = 1.25.
-    #[test]
-    fn approach_of_piecewise_linear_springs() {
-        let mut s = vec![spring(1.0, 3.0), spring(0.0, 1.0)];
-        assert_relative_eq!(solve_approach(&mut s, 0.5), 0.5, max_relative = 1e-15);
-        assert_relative_eq!(solve_approach(&mut s, 2.0), 1.25, max_relative = 1e-15);
-        // Equal gaps: a parallel spring, δ = F/Σk.
-        let mut e = vec![spring(0.0, 2.0), spring(0.0, 2.0)];
-        assert_relative_eq!(solve_approach(&mut e, 8.0), 2.0, max_relative = 1e-15);
-    }
-
-    /// The minimiser finds an interior minimum of a parabola and an end-point minimum of a
-    /// monotone gap (the pinion's tip edge), and skips where the gap is undefined.
-    #[test]
-    fn minimum_inside_and_at_the_tip_edge() {
-        let (t, g) = minimise(|t| Some((t - 0.3).powi(2) + 1e-6), 0.0, 1.0)
-            .expect("a bracket")
-            .expect("defined");
-        assert!((t - 0.3).abs() < 1e-6, "t = {t}");
-        assert_relative_eq!(g, 1e-6, max_relative = 1e-6);
-        let (t, g) = minimise(|t| Some(1.0 - t), 0.0, 1.0)
-            .expect("a bracket")
-            .expect("defined");
-        assert_relative_eq!(t, 1.0, max_relative = 1e-12);
-        assert!(g.abs() < 1e-12);
-        let (t, _) = minimise(|t| (t < 0.5).then_some(t), 0.0, 1.0)
-            .expect("a bracket")
-            .expect("defined on half");
-        assert!(t < 1e-9);
-        assert!(minimise(|_| None, 0.0, 1.0).expect("a bracket").is_none());
-    }
 }

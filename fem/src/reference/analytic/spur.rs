@@ -94,6 +94,16 @@ pub struct SpurTooth {
 }
 
 impl SpurTooth {
+    /// The tooth's cantilever: its stations x (m, from the root) and half thicknesses h (m).
+    pub fn beam(&self) -> &ToothBeam {
+        &self.beam
+    }
+
+    /// The tooth's cantilever, to rebuild it (e.g. with more stations along the involute).
+    pub fn beam_mut(&mut self) -> &mut ToothBeam {
+        &mut self.beam
+    }
+
     /// Builds the cantilever of a spur gear's tooth (see the module doc) with the bore radius
     /// `bore_ratio`·r_f.
     ///
@@ -202,7 +212,11 @@ impl SpurTooth {
 
 /// Centre-line station and half thickness of the involute point at roll angle t:
 /// r = r_b √(1 + t²), θ = ψ_b − (t − atan t), x = r cos θ, h = r sin θ.
-fn involute_station(rb: f64, psi_b: f64, t: f64) -> (f64, f64) {
+///
+/// `rb` the base radius r_b (m), `psi_b` the half-thickness angle ψ_b at the base circle (rad),
+/// `t` the roll angle (rad); returns (x, h) in m, x along the tooth's centre line from the gear
+/// axis.
+pub fn involute_station(rb: f64, psi_b: f64, t: f64) -> (f64, f64) {
     let r = rb * (1.0 + t * t).sqrt();
     let theta = psi_b - (t - t.atan());
     (r * theta.cos(), r * theta.sin())
@@ -278,6 +292,11 @@ pub struct SpurMeshStiffness {
 }
 
 impl SpurMeshModel {
+    /// The pinion's and the gear's teeth (in that order), to rebuild their cantilevers.
+    pub fn teeth_mut(&mut self) -> [&mut SpurTooth; 2] {
+        [&mut self.pinion, &mut self.gear]
+    }
+
     /// Prepares a pair.
     ///
     /// # Errors
@@ -443,7 +462,3 @@ pub fn spur_mesh_stiffness(
     let model = SpurMeshModel::new(pair, options)?;
     Ok(model.mesh_stiffness(options.positions, options.pinion_torque_n_m))
 }
-
-#[cfg(test)]
-#[path = "spur_tests.rs"]
-mod tests;

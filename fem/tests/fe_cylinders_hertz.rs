@@ -3,8 +3,8 @@
 
 use approx::assert_relative_eq;
 
-use super::cylinders::{fe_hertz_cylinders, CylinderCase};
-use crate::element::Formulation;
+use fem::contact::cylinders::{fe_hertz_cylinders, CylinderCase};
+use fem::element::Formulation;
 
 fn case(h_over_b: f64) -> CylinderCase {
     CylinderCase {

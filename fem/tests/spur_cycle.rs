@@ -1,9 +1,14 @@
-//! Tests of the spur mesh cycle ([`super`]): the pitch-point contact, the half-space cycle and
+//! Tests of the spur mesh cycle (`fem::cycle::spur`): the pitch-point contact, the half-space cycle and
 //! the FE cycle against ISO 6336-1.
 
-use super::*;
-use crate::cycle::table::cycle_table;
-use crate::fe_bodies::spur_fe_compliance;
+use fem::contact::FlankCompliance;
+use fem::cycle::spur_gaps::Spur;
+use fem::cycle::CycleSettings;
+use geometry::spur::SpurPair;
+
+use fem::cycle::spur::*;
+use fem::cycle::table::cycle_table;
+use fem::fe_bodies::spur_fe_compliance;
 use geometry::spur::SpurGearDesign;
 use geometry::Material;
 
@@ -142,8 +147,8 @@ fn half_space_spur_cycle() {
 #[test]
 fn fe_spur_cycle_against_iso() {
     let pair = validation_pair();
-    let text = include_str!("../../../examples/spur-validation.toml");
-    let mesh = match crate::mesh::settings::MeshSettings::from_toml_str(text) {
+    let text = include_str!("../../examples/spur-validation.toml");
+    let mesh = match fem::mesh::settings::MeshSettings::from_toml_str(text) {
         Ok(m) => m,
         Err(e) => panic!("{e}"),
     };

@@ -4,8 +4,8 @@ use approx::assert_relative_eq;
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 
-use super::half_space::plane_strain_strip_compliance;
-use super::*;
+use fem::contact::half_space::plane_strain_strip_compliance;
+use fem::contact::*;
 
 fn solve(problem: &ContactProblem) -> ContactSolution {
     match solve_contact(problem, &ContactSettings::default(), 0) {
@@ -68,7 +68,7 @@ fn invalid_problems_are_errors() {
     p.load = -1.0;
     assert!(matches!(
         solve_contact(&p, &ContactSettings::default(), 7),
-        Err(crate::error::FemError::InvalidContactProblem { position: 7, .. })
+        Err(fem::error::FemError::InvalidContactProblem { position: 7, .. })
     ));
     let mut p = good.clone();
     p.initial_gap_m[1] = f64::NAN;
@@ -82,7 +82,7 @@ fn invalid_problems_are_errors() {
     p.load = 10.0;
     assert!(matches!(
         solve_contact(&p, &ContactSettings::default(), 3),
-        Err(crate::error::FemError::ContactNotPositiveDefinite { position: 3, .. })
+        Err(fem::error::FemError::ContactNotPositiveDefinite { position: 3, .. })
     ));
 }
 

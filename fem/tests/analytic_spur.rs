@@ -1,8 +1,11 @@
-//! Tests of the potential-energy spur model ([`super`]): Tian's closed integrals, the
+//! Tests of the potential-energy spur model (`fem::reference::analytic::spur`): Tian's closed integrals, the
 //! validation case's cycle, convergence in the stations and the plane-strain modulus.
 
-use super::*;
+use fem::reference::analytic::tooth_beam::{BeamLoad, Elastic, ToothBeam};
+use geometry::{SpurGearDesign, SpurPair};
+
 use approx::assert_relative_eq;
+use fem::reference::analytic::spur::*;
 use geometry::Material;
 
 pub(crate) fn validation_pair() -> SpurPair {
@@ -46,8 +49,8 @@ fn involute_cantilever_matches_tians_integrals() {
     let tooth = SpurTooth::new(g, 0.5).expect("tooth");
     let skip = 1; // the first station is the root, the second the base circle
     let beam = ToothBeam {
-        x_m: tooth.beam.x_m[skip..].to_vec(),
-        half_thickness_m: tooth.beam.half_thickness_m[skip..].to_vec(),
+        x_m: tooth.beam().x_m[skip..].to_vec(),
+        half_thickness_m: tooth.beam().half_thickness_m[skip..].to_vec(),
     };
     let t = 0.5; // roll angle of the contact point
     let (xc, hc) = involute_station(rb, a2, t);
@@ -152,22 +155,20 @@ fn mean_is_converged_in_the_stations() {
     // Refined: rebuild the beams with every station split (linear h is refined by
     // inserting the exact involute midpoints).
     let mut fine = model.clone();
-    for (tooth, g) in [
-        (&mut fine.pinion, &pair.pinion),
-        (&mut fine.gear, &pair.gear),
-    ] {
+    let [fine_pinion, fine_gear] = fine.teeth_mut();
+    for (tooth, g) in [(fine_pinion, &pair.pinion), (fine_gear, &pair.gear)] {
         let rb = g.base_radius_m();
         let psi = g.half_thickness_angle_base_rad();
         let t_tip = g.tip_roll_rad();
-        let mut x = vec![tooth.beam.x_m[0]];
-        let mut h = vec![tooth.beam.half_thickness_m[0]];
+        let mut x = vec![tooth.beam().x_m[0]];
+        let mut h = vec![tooth.beam().half_thickness_m[0]];
         let n = 2 * INVOLUTE_STATIONS;
         for i in 0..=n {
             let (xi, hi) = involute_station(rb, psi, t_tip * i as f64 / n as f64);
             x.push(xi);
             h.push(hi);
         }
-        tooth.beam = ToothBeam {
+        *tooth.beam_mut() = ToothBeam {
             x_m: x,
             half_thickness_m: h,
         };

@@ -1,0 +1,10 @@
+//! The tests of `fem::relief_map` (moved from `fem/src/relief_map.rs`).
+
+use fem::relief_map::*;
+
+#[test]
+fn grid_values_include_both_ends() {
+    assert_eq!(grid_values(0.0, 1.0, 3), vec![0.0, 0.5, 1.0]);
+    assert_eq!(grid_values(2.0, 5.0, 1), vec![2.0]);
+    assert!(grid_values(0.0, 1.0, 0).is_empty());
+}
