@@ -1,4 +1,5 @@
-//! The tests of `fem::contact::active_factor` (moved from `fem/src/contact/active_factor.rs`).
+//! The Cholesky factor of the contact solver's active block ([`fem::contact::active_factor`]):
+//! joins and leaves keep it the factor of the remaining block.
 
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 

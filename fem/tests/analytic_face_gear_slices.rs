@@ -1,4 +1,5 @@
-//! The tests of `fem::reference::analytic::face_gear` (moved from `fem/src/reference/analytic/face_gear.rs`).
+//! The sliced analytic face-gear model ([`fem::reference::analytic::face_gear`]): the load
+//! centre follows the float, and the mean stiffness converges with the slices.
 
 use geometry::FaceGearDrive;
 

@@ -1,4 +1,5 @@
-//! The tests of `fem::mesh::blank` (moved from `fem/src/mesh/blank.rs`).
+//! The gear blanks' settings ([`fem::mesh::blank`]): the default is valid, each key is checked
+//! by name, and the keys are those of a serialized default.
 
 use geometry::FaceGearDrive;
 

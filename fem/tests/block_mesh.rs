@@ -1,4 +1,5 @@
-//! The tests of `fem::mesh::block` (moved from `fem/src/mesh/block.rs`).
+//! The structured box mesh ([`fem::mesh::block`]): element and node counts, volume and
+//! boundary sets.
 
 use approx::assert_relative_eq;
 use fem::mesh::block::*;

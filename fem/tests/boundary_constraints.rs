@@ -1,4 +1,5 @@
-//! The tests of `fem::boundary` (moved from `fem/src/boundary.rs`).
+//! The held dofs ([`fem::boundary`]): the rigid rotation of the hub and the dof map that
+//! skips held dofs.
 
 use nalgebra::Vector3;
 

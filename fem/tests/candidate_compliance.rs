@@ -1,4 +1,6 @@
-//! The tests of `fem::contact::candidate_compliance` (moved from `fem/src/contact/candidate_compliance.rs`).
+//! The compliance of a position's candidates from both bodies' grids
+//! ([`fem::contact::candidate_compliance`]): the gathered products against the entrywise sum,
+//! and the profile rows' near field against direct evaluation.
 
 use fem::contact::half_space::love_rectangle_displacement;
 use nalgebra::DMatrix;

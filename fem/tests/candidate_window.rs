@@ -1,4 +1,5 @@
-//! The tests of `fem::contact::candidate_window` (moved from `fem/src/contact/candidate_window.rs`).
+//! The candidate window of the contact solve ([`fem::contact::candidate_window`]): it widens
+//! until nothing outside it can touch.
 
 use fem::error::FemError;
 

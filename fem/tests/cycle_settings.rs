@@ -1,4 +1,4 @@
-//! The tests of `fem::cycle::settings` (moved from `fem/src/cycle/settings.rs`).
+//! The mesh-cycle settings ([`fem::cycle::settings`]): each check names its key.
 
 use fem::error::FemError;
 

@@ -1,4 +1,5 @@
-//! The tests of `fem::assembly` (moved from `fem/src/assembly.rs`).
+//! The direct assembly of K_ff into the upper triangle ([`fem::assembly`]) against a
+//! triplet assembly.
 
 use faer::sparse::SparseColMat;
 use fem::element::Formulation;

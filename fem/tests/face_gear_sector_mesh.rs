@@ -1,4 +1,5 @@
-//! The tests of `fem::mesh::face_gear` (moved from `fem/src/mesh/face_gear.rs`).
+//! The face-gear sector mesh ([`fem::mesh::face_gear`]): valid elements on the generated
+//! flank.
 
 use fem::mesh::settings::MeshSettings;
 use geometry::{FaceGearDrive, ToothSide};

@@ -1,4 +1,5 @@
-//! The tests of `fem::solve` (moved from `fem/src/solve.rs`).
+//! The factorized FE body ([`fem::solve`]): its compliance is symmetric, positive and equal to
+//! single solves, and an unheld body is reported.
 
 use fem::boundary::Constraints;
 use fem::element::Formulation;

@@ -1,4 +1,5 @@
-//! The tests of `fem::cycle::face_gear` (moved from `fem/src/cycle/face_gear.rs`).
+//! The face-gear mesh cycle on FE compliances ([`fem::cycle::face_gear`]), standard and
+//! floated.
 
 use fem::cycle::CycleSettings;
 use geometry::FaceGearDrive;

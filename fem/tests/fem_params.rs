@@ -1,4 +1,5 @@
-//! The tests of `fem::params` (moved from `fem/src/params.rs`).
+//! The `[fem]` section's parameters ([`fem::params`]): its keys, their defaults and the
+//! refusal of unknown ones.
 
 use fem::mesh::settings::MeshSettings;
 use serde::Deserialize;

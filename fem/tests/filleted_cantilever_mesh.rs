@@ -1,4 +1,5 @@
-//! The tests of `fem::stress::samples` (moved from `fem/src/stress/samples.rs`).
+//! The filleted cantilever of the root-stress checks ([`fem::stress::samples`]): its mesh is
+//! valid.
 
 use std::f64::consts::PI;
 

@@ -1,4 +1,5 @@
-//! The tests of `fem::job::float_study` (moved from `fem/src/job/float_study.rs`).
+//! The float study's summary ([`fem::job::float_study`]): rows weighted by their phase
+//! interval.
 
 use table::StiffnessTable;
 

@@ -1,4 +1,5 @@
-//! The tests of `fem::quadrature` (moved from `fem/src/quadrature.rs`).
+//! Gauss–Legendre quadrature ([`fem::quadrature`]): exact to degree 2n − 1, and the cube rule
+//! integrates the volume.
 
 use approx::assert_relative_eq;
 use fem::quadrature::*;

@@ -1,4 +1,5 @@
-//! The tests of `fem::contact::half_space` (moved from `fem/src/contact/half_space.rs`).
+//! The half-space influence coefficients ([`fem::contact::half_space`]) against their closed
+//! forms: Love's rectangle (shared roots, centre, far field) and Boussinesq's surface limit.
 
 use approx::assert_relative_eq;
 use fem::contact::half_space::*;

@@ -1,4 +1,5 @@
-//! The tests of `fem::element::hex8` (moved from `fem/src/element/hex8.rs`).
+//! The 8-node brick ([`fem::element::hex8`]): a symmetric stiffness with six rigid modes, the
+//! exact volume of a box, outward face normals.
 
 use nalgebra::{SMatrix, Vector3};
 

@@ -1,4 +1,6 @@
-//! The tests of `fem::reference::iso6336` (moved from `fem/src/reference/iso6336.rs`).
+//! ISO 6336-1 Method B ([`fem::reference::iso6336`]): the published spur case, ISO/TR 6336-30
+//! example 1, scaling laws, the shifted pair's centre distance, input errors and the bundled
+//! reference file.
 
 use fem::error::FemError;
 

@@ -1,4 +1,5 @@
-//! The tests of `fem::reference::iso6336_strength` (moved from `fem/src/reference/iso6336_strength.rs`).
+//! ISO 6336-3/-2 nominal stresses ([`fem::reference::iso6336_strength`]): the Method B
+//! construction on the generated fillet and the contact factors of a steel pair.
 
 use geometry::SpurPair;
 use std::f64::consts::PI;

@@ -1,4 +1,5 @@
-//! The tests of `fem::reference::iso_comparison` (moved from `fem/src/reference/iso_comparison.rs`).
+//! The comparison of FE results with ISO 6336 ([`fem::reference::iso_comparison`]): the ISO
+//! values against themselves pass at zero tolerance.
 
 use fem::reference::iso6336::Iso6336Pair;
 

@@ -1,4 +1,5 @@
-//! The tests of `fem::loaded_te` (moved from `fem/src/loaded_te.rs`).
+//! The loaded-TE summary's measures ([`fem::loaded_te`]): the harmonic amplitude and the
+//! peak-to-peak of a sampled cosine.
 
 use std::f64::consts::PI;
 

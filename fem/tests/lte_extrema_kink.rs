@@ -1,4 +1,5 @@
-//! The tests of `fem::lte_extrema` (moved from `fem/src/lte_extrema.rs`).
+//! The refined loaded-TE extremes ([`fem::lte_extrema`]): a kink between positions is found
+//! within the stated bound.
 
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 

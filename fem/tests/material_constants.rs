@@ -1,4 +1,5 @@
-//! The tests of `fem::material` (moved from `fem/src/material.rs`).
+//! Isotropic linear elasticity ([`fem::material`]): uniaxial stress recovers E, and unphysical
+//! constants are refused.
 
 use approx::assert_relative_eq;
 use fem::material::*;

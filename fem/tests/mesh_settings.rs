@@ -1,4 +1,5 @@
-//! The tests of `fem::mesh::settings` (moved from `fem/src/mesh/settings.rs`).
+//! The `[fem]` mesh settings ([`fem::mesh::settings`]): defaults, unknown keys, refinement and
+//! the coarse-teeth count.
 
 use fem::mesh::settings::*;
 

@@ -1,4 +1,5 @@
-//! The tests of `fem::samples` (moved from `fem/src/samples.rs`).
+//! The element checks of [`fem::samples`]: pure bending, the patch test on a distorted mesh,
+//! and the cantilever against Timoshenko (accuracy and monotone convergence).
 
 use fem::element::Formulation;
 

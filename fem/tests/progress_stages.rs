@@ -1,4 +1,4 @@
-//! The tests of `fem::progress` (moved from `fem/src/progress.rs`).
+//! The progress stages ([`fem::progress`]): a stage counts from its threads to its total.
 
 use fem::progress::*;
 use std::sync::Mutex;

@@ -1,4 +1,5 @@
-//! The tests of `fem::reference::validate` (moved from `fem/src/reference/validate.rs`).
+//! Published reference curves and their comparison ([`fem::reference::validate`]): parsing
+//! (fuzzed, BOM and CRLF, malformed files), phase abscissae and the fitted error.
 
 use table::PeriodicLinear;
 

@@ -1,4 +1,4 @@
-//! The tests of `fem::relief_map` (moved from `fem/src/relief_map.rs`).
+//! The tip-relief sizing map ([`fem::relief_map`]): its grid values include both ends.
 
 use fem::relief_map::*;
 

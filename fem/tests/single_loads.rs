@@ -1,4 +1,5 @@
-//! The tests of `fem::single_loads` (moved from `fem/src/single_loads.rs`).
+//! Single flank loads ([`fem::single_loads`]): the mid-flank load sums to the force, and the
+//! face-gear sector factorizes with its base held.
 
 use geometry::{FaceGearDrive, ToothSide};
 

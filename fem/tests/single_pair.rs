@@ -1,4 +1,5 @@
-//! The tests of `fem::single_pair` (moved from `fem/src/single_pair.rs`).
+//! The single-pair measures ([`fem::single_pair`]): where one pair carries, and the CSV's
+//! metadata and percentiles.
 
 use table::StiffnessTable;
 

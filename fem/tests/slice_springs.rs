@@ -1,4 +1,5 @@
-//! The tests of `fem::reference::analytic::slice_springs` (moved from `fem/src/reference/analytic/slice_springs.rs`).
+//! The springs of the sliced face-gear model ([`fem::reference::analytic::slice_springs`]): the
+//! exact approach of piecewise-linear springs and the gap minimiser.
 
 use approx::assert_relative_eq;
 use fem::reference::analytic::slice_springs::*;

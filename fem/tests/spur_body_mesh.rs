@@ -1,4 +1,4 @@
-//! The tests of `fem::mesh::spur` (moved from `fem/src/mesh/spur.rs`).
+//! The spur body mesh ([`fem::mesh::spur`]): whole and sector meshes, valid and on the profile.
 
 use fem::mesh::settings::{BodyModel, MeshSettings};
 use std::f64::consts::PI;

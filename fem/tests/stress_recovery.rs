@@ -1,4 +1,5 @@
-//! The tests of `fem::stress::recovery` (moved from `fem/src/stress/recovery.rs`).
+//! Stress recovery ([`fem::stress::recovery`]): the patch test, principal and von Mises stresses
+//! of known tensors, and the extrapolation of a linear field.
 
 use fem::element::hex8::CORNERS;
 use fem::element::Formulation;

@@ -1,4 +1,5 @@
-//! The tests of `fem::reference::analytic::tooth_beam` (moved from `fem/src/reference/analytic/tooth_beam.rs`).
+//! The tooth cantilever and Hertz terms of the analytic model
+//! ([`fem::reference::analytic::tooth_beam`]) against their closed forms and hand values.
 
 use approx::assert_relative_eq;
 use fem::reference::analytic::tooth_beam::*;

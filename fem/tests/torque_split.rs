@@ -1,4 +1,5 @@
-//! The tests of `fem::reference::torque_split` (moved from `fem/src/reference/torque_split.rs`).
+//! The torque split of the split-path drive ([`fem::reference::torque_split`]): the float that
+//! balances the two meshes, against hand calculation, and the named input errors.
 
 use approx::assert_relative_eq;
 use fem::reference::torque_split::*;

@@ -1,4 +1,5 @@
-//! The tests of `fem::export` (moved from `fem/src/export.rs`).
+//! The VTK and Abaqus/CalculiX `.inp` writers ([`fem::export`]): counts, NaN refusal, sets and
+//! faces.
 
 use fem::element::Formulation;
 use fem::material::Material;

@@ -5,6 +5,7 @@
 //! |---|---|
 //! | [`ContactProblem`] | C (summed normal compliance), h (initial gaps), a (approach per unit δ), load L |
 //! | [`solve_contact`] | the exact active-set solution, with its residuals as proof |
+//! | [`active_factor`] | the Cholesky factor of the active block, updated as points join and leave |
 //! | [`ContactSolution`], [`ContactResiduals`] | forces, approach, gaps after deformation, residuals |
 //! | [`half_space`] | analytic near-field influence coefficients (plane-strain strips, Love rectangles, Boussinesq) |
 //! | [`HertzLineContact`] | the Hertz reference for two cylinders |

@@ -6,6 +6,7 @@
 //! | [`tooth_beam`] | bending, shear, compression of a tooth (non-uniform cantilever), Hertz (Yang & Lin), fillet foundation (Sainsot et al.) |
 //! | [`spur::spur_mesh_stiffness`] | k_m(φ) of a spur pair over one mesh cycle |
 //! | [`face_gear::face_gear_mesh_stiffness`] | k_m(φ) of a face-gear drive, sliced into pinion–rack pairs on the geometry's gap field |
+//! | [`slice_springs`] | the slices' piecewise-linear springs, their exact approach and the gap minimiser |
 //!
 //! # Conventions
 //!
