@@ -19,7 +19,7 @@
 //!
 //! with its rate from the central difference of h_0 + δ(t₁(φ₁), z). The removal splits into a
 //! profile part and a lead part, δ(t, z) = δ_profile(t) + δ_lead(z), so the axial strip where a
-//! unit's gap is smallest is the same at every roll ([`Spur::closest_strip_axial_m`]).
+//! unit's gap is smallest is the same at every roll (`Spur::closest_strip_axial_m`).
 //!
 //! An unmodified pinion (every δ exactly 0) takes the nominal path unchanged, so its tables are
 //! bit for bit those of the nominal flanks.
