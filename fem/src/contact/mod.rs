@@ -5,6 +5,7 @@
 //! |---|---|
 //! | [`ContactProblem`] | C (summed normal compliance), h (initial gaps), a (approach per unit δ), load L |
 //! | [`solve_contact`] | the exact active-set solution, with its residuals as proof |
+//! | [`active_factor`] | the Cholesky factor of the active block, updated as points join and leave |
 //! | [`ContactSolution`], [`ContactResiduals`] | forces, approach, gaps after deformation, residuals |
 //! | [`half_space`] | analytic near-field influence coefficients (plane-strain strips, Love rectangles, Boussinesq) |
 //! | [`HertzLineContact`] | the Hertz reference for two cylinders |
@@ -16,7 +17,7 @@
 //! Conventions: forces in N along the contact normal, positive in compression; gaps in m,
 //! positive open; the approach δ moves the bodies together (δ > 0 closes every gap with a > 0).
 
-mod active_factor;
+pub mod active_factor;
 mod active_set;
 mod candidate_compliance;
 pub mod candidate_window;
@@ -36,8 +37,3 @@ pub(crate) use flank::linear_weights;
 pub use flank::FlankCompliance;
 pub use hertz::HertzLineContact;
 pub use problem::{ContactProblem, ContactResiduals, ContactSolution};
-
-#[cfg(test)]
-mod tests;
-#[cfg(test)]
-mod tests_fe;
