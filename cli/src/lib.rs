@@ -36,8 +36,8 @@ use ::config;
 #[derive(Parser, Debug)]
 #[command(name = "facegear", version, about, long_about = None)]
 pub struct Cli {
-    #[command(subcommand)]
     /// The subcommand and its arguments.
+    #[command(subcommand)]
     pub command: Command,
 }
 
