@@ -2,34 +2,11 @@
 //! validation case's cycle, convergence in the stations and the plane-strain modulus.
 
 use fem::reference::analytic::tooth_beam::{BeamLoad, Elastic, ToothBeam};
-use geometry::{SpurGearDesign, SpurPair};
 
 use approx::assert_relative_eq;
 use fem::reference::analytic::spur::*;
-use geometry::Material;
 
-pub(crate) fn validation_pair() -> SpurPair {
-    let gear = |teeth| SpurGearDesign {
-        teeth,
-        module_m: 0.004,
-        pressure_angle_rad: 20f64.to_radians(),
-        face_width_m: 0.020,
-        addendum_coefficient: 1.0,
-        dedendum_coefficient: 1.25,
-        rack_tip_radius_coefficient: 0.38,
-        profile_shift_coefficient: 0.0,
-    };
-    SpurPair::new(
-        gear(25),
-        gear(40),
-        Material {
-            youngs_modulus_pa: 206e9,
-            poisson_ratio: 0.3,
-            density_kg_m3: 7850.0,
-        },
-    )
-    .expect("valid pair")
-}
+use crate::example_designs::spur_validation_pair as validation_pair;
 
 /// Tian's (2004) closed integrals over the involute angle α from −α₁ to α₂ (r_b cancels):
 /// the tooth of the module doc without its root segment must give the same numbers. This

@@ -1,18 +1,9 @@
 //! The gear blanks' settings ([`fem::mesh::blank`]): the default is valid, each key is checked
 //! by name, and the keys are those of a serialized default.
 
-use geometry::FaceGearDrive;
-
 use fem::mesh::blank::*;
-use geometry::Design;
 
-fn drive() -> FaceGearDrive {
-    let text = include_str!("../../examples/seed-helicopter.toml");
-    match Design::from_toml_str(text, "seed-helicopter.toml") {
-        Ok(Design::FaceGear(d)) => d,
-        other => panic!("seed-helicopter.toml is not a face-gear drive: {other:?}"),
-    }
-}
+use crate::example_designs::seed_drive as drive;
 
 #[test]
 fn the_default_blank_is_valid_and_each_key_is_checked_by_name() {

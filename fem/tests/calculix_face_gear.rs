@@ -11,15 +11,8 @@ use fem::export_contact_face_gear::{face_gear_contact_deck, loaded_sense, FacePl
 use fem::export_crosscheck::{face_crosscheck_reference, FACE_CENTRE_TOOTH};
 use fem::material::Material;
 use fem::mesh::settings::{BodyModel, MeshSettings};
-use geometry::{Design, FaceGearDrive};
 
-fn seed() -> FaceGearDrive {
-    let text = include_str!("../../examples/seed-helicopter.toml");
-    let Ok(Design::FaceGear(drive)) = Design::from_toml_str(text, "seed-helicopter.toml") else {
-        panic!("seed-helicopter.toml is a face-gear drive");
-    };
-    drive
-}
+use crate::example_designs::seed_drive as seed;
 
 /// The reduced mesh of the CalculiX run (CI time): a 5-tooth pinion sector (the pairs −1..3
 /// that come within the candidate window), the face gear's 5-tooth sector, both at the library's

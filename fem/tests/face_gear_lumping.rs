@@ -9,16 +9,9 @@ use fem::fe_bodies::face_gear_fe_compliance;
 use fem::mesh::blank::FaceGearBlank;
 use fem::mesh::face_gear_whole::{face_gear_whole, FaceGearWholeMesh};
 use fem::mesh::settings::{CoarseTeeth, MeshSettings};
-use geometry::{Design, FaceGearDrive};
 use std::collections::HashMap;
 
-fn drive() -> FaceGearDrive {
-    let text = include_str!("../../examples/seed-helicopter.toml");
-    match Design::from_toml_str(text, "seed-helicopter.toml") {
-        Ok(Design::FaceGear(d)) => d,
-        other => panic!("seed-helicopter.toml is not a face-gear drive: {other:?}"),
-    }
-}
+use crate::example_designs::seed_drive as drive;
 
 fn mesh(s: &MeshSettings) -> FaceGearWholeMesh {
     face_gear_whole(&drive(), s, &FaceGearBlank::default(), 0).expect("the whole face gear meshes")

@@ -2,18 +2,11 @@
 //! flank.
 
 use fem::mesh::settings::MeshSettings;
-use geometry::{FaceGearDrive, ToothSide};
+use geometry::ToothSide;
 
 use fem::mesh::face_gear::*;
-use geometry::Design;
 
-fn drive() -> FaceGearDrive {
-    let text = include_str!("../../examples/seed-helicopter.toml");
-    match Design::from_toml_str(text, "seed-helicopter.toml") {
-        Ok(Design::FaceGear(d)) => d,
-        other => panic!("seed-helicopter.toml is not a face-gear drive: {other:?}"),
-    }
-}
+use crate::example_designs::seed_drive as drive;
 
 #[test]
 fn face_gear_sector_is_valid_and_on_the_generated_flank() {

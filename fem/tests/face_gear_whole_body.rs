@@ -22,16 +22,9 @@ use fem::mesh::face_gear_whole::face_gear_whole;
 use fem::mesh::settings::{BodyModel, CoarseTeeth, MeshSettings};
 use fem::mesh::HexMesh;
 use fem::solve::FactorizedBody;
-use geometry::{Design, FaceGearDrive};
 use nalgebra::DMatrix;
 
-fn drive() -> FaceGearDrive {
-    let text = include_str!("../../examples/seed-helicopter.toml");
-    match Design::from_toml_str(text, "seed-helicopter.toml") {
-        Ok(Design::FaceGear(d)) => d,
-        other => panic!("seed-helicopter.toml is not a face-gear drive: {other:?}"),
-    }
-}
+use crate::example_designs::seed_drive as drive;
 
 fn factorize(mesh: &HexMesh, held: &str) -> FactorizedBody {
     let mut cons = Constraints::free(mesh.n_nodes());

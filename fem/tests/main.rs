@@ -18,6 +18,7 @@ mod candidate_window;
 mod contact_solver;
 mod cycle_settings;
 mod direct_assembly;
+mod example_designs;
 mod face_gear_contact_window;
 mod face_gear_fine_teeth_load;
 mod face_gear_lumping;

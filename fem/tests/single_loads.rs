@@ -1,7 +1,7 @@
 //! Single flank loads ([`fem::single_loads`]): the mid-flank load sums to the force, and the
 //! face-gear sector factorizes with its base held.
 
-use geometry::{FaceGearDrive, ToothSide};
+use geometry::ToothSide;
 
 use fem::boundary::Constraints;
 use fem::mesh::face_gear::face_gear_sector;
@@ -9,13 +9,7 @@ use fem::mesh::settings::MeshSettings;
 use fem::single_loads::*;
 use fem::solve::{FactorizedBody, Par};
 
-fn drive() -> FaceGearDrive {
-    let text = include_str!("../../examples/seed-helicopter.toml");
-    match geometry::Design::from_toml_str(text, "seed-helicopter.toml") {
-        Ok(geometry::Design::FaceGear(d)) => d,
-        other => panic!("seed-helicopter.toml is not a face-gear drive: {other:?}"),
-    }
-}
+use crate::example_designs::seed_drive as drive;
 
 #[test]
 fn the_mid_flank_load_sums_to_the_force() {

@@ -4,35 +4,13 @@
 use fem::contact::FlankCompliance;
 use fem::cycle::spur_gaps::Spur;
 use fem::cycle::CycleSettings;
-use geometry::spur::SpurPair;
 
 use fem::cycle::spur::*;
 use fem::cycle::table::cycle_table;
 use fem::fe_bodies::spur_fe_compliance;
 use geometry::spur::SpurGearDesign;
-use geometry::Material;
 
-fn validation_pair() -> SpurPair {
-    let gear = |teeth| SpurGearDesign {
-        teeth,
-        module_m: 0.004,
-        pressure_angle_rad: 20f64.to_radians(),
-        face_width_m: 0.020,
-        addendum_coefficient: 1.0,
-        dedendum_coefficient: 1.25,
-        rack_tip_radius_coefficient: 0.38,
-        profile_shift_coefficient: 0.0,
-    };
-    let material = Material {
-        youngs_modulus_pa: 206e9,
-        poisson_ratio: 0.3,
-        density_kg_m3: 7850.0,
-    };
-    match SpurPair::new(gear(25), gear(40), material) {
-        Ok(p) => p,
-        Err(e) => panic!("validation pair: {e}"),
-    }
-}
+use crate::example_designs::spur_validation_pair as validation_pair;
 
 fn half_space_flank(g: &SpurGearDesign, teeth: std::ops::RangeInclusive<i32>) -> FlankCompliance {
     let (tf, ta) = (g.form_roll_rad(), g.tip_roll_rad());
