@@ -1,7 +1,11 @@
 //! Detection and location of the bifurcation points of a continued branch: a sign change of
 //! a test function between two consecutive branch points, then the Illinois (modified
-//! regula falsi) iteration on the arclength σ from the first point, each iterate corrected
-//! onto the branch on the hyperplane t_aᵀ(z − z_a) = σ.
+//! regula falsi) iteration on the distance σ along the chord d = (z_b − z_a)/|z_b − z_a|
+//! between them, each iterate corrected onto the branch on the hyperplane dᵀ(z − z_a) = σ.
+//! The chord, not the first point's tangent t_a: where the branch turns between the two
+//! points (a fold beside a grazing), the hyperplanes normal to t_a beyond the turn meet the
+//! arc twice or not at all, and the corrector fails there; those normal to the chord cut a
+//! short arc once each, on either side of the turn.
 //!
 //! ```text
 //! fold              ψ = t_s                     (the tangent's parameter component)
@@ -17,7 +21,8 @@
 //! not a Neimark–Sacker point and is not reported (the located pair must be complex). The
 //! iteration stops when the σ-bracket is below `location_tolerance` (|Δp|/P ≤ |Δσ|, so the
 //! parameter is located to that relative accuracy) or ψ = 0 exactly; if a corrector fails
-//! inside the bracket the point is reported with the bracket reached, in its `bracket` field.
+//! inside the bracket the point is reported with the bracket reached. The `bracket` field is
+//! the parameter distance |p₁ − p₀| between the branch points that bound the root.
 //!
 //! References: Yu. A. Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd ed., Springer
 //! 2004, §10.2–10.3 (test functions, the bialternate product); M. Dowell, P. Jarratt, "A
@@ -153,8 +158,8 @@ pub(crate) fn locate_events(
     Ok(out.into_iter().map(|(_, f)| f).collect())
 }
 
-/// The Illinois iteration on σ for test function `k` (stopped early, with its wider bracket,
-/// if a corrector fails inside the bracket).
+/// The Illinois iteration on σ along the chord from `a` to `b` for test function `k`
+/// (stopped early, with its wider bracket, if a corrector fails inside the bracket).
 fn locate(
     tr: &Tracer<'_>,
     a: &BranchPoint,
@@ -164,9 +169,13 @@ fn locate(
     fb: f64,
     half_b: f64,
 ) -> Result<BifurcationPoint> {
-    let t = a.tangent;
-    let sigma_b = t.dot(&(b.z - a.z));
-    let (mut s0, mut f0, mut s1, mut f1) = (0.0, fa, sigma_b, fb);
+    let chord = b.z - a.z;
+    let length = chord.norm();
+    let d = chord / length;
+    let origin = d.dot(&a.z);
+    // The bracket [s0, s1] in σ, its test values and the parameter values at its ends.
+    let (mut s0, mut f0, mut p0) = (0.0, fa, a.param_value);
+    let (mut s1, mut f1, mut p1) = (length, fb, b.param_value);
     let mut side = 0i8;
     let mut best = (b.clone(), fb);
     let tol = tr.settings.location_tolerance;
@@ -179,29 +188,27 @@ fn locate(
         if !(s > l && s < h) {
             s = 0.5 * (s0 + s1);
         }
-        let guess = a.z + (b.z - a.z) * (s / sigma_b);
-        let Some((pt, _)) = tr.correct(&guess, &t, t.dot(&a.z) + s, &t)? else {
+        let guess = a.z + d * s;
+        let Some((pt, _)) = tr.correct(&guess, &d, origin + s, &a.tangent)? else {
             // The corrector failed inside the bracket: the point is reported with the
             // bracket reached so far (the `bracket` field says how well it is located).
             break;
         };
         let f = tests(&pt, half_b)[k];
+        let p = pt.param_value;
         best = (pt, f);
         if f == 0.0 {
-            s0 = s;
-            s1 = s;
+            (p0, p1) = (p, p);
             break;
         }
         if f * f1 > 0.0 {
-            s1 = s;
-            f1 = f;
+            (s1, f1, p1) = (s, f, p);
             if side == -1 {
                 f0 *= 0.5;
             }
             side = -1;
         } else {
-            s0 = s;
-            f0 = f;
+            (s0, f0, p0) = (s, f, p);
             if side == 1 {
                 f1 *= 0.5;
             }
@@ -215,7 +222,7 @@ fn locate(
         detail,
         param_value: point.param_value,
         test_value,
-        bracket: (s1 - s0).abs() * tr.p_scale,
+        bracket: (p1 - p0).abs(),
         point,
     })
 }

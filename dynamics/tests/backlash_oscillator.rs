@@ -92,11 +92,13 @@
 //! Reduction: the mesh mode 5.9e-6 below √(k/m); the first harmonic of u at 10700 rpm 2.7e-5
 //! above the 1-DOF amplitude (7.6769 µm), its mean minus b on F₀/k to 5e-14. Continuation (31 points,
 //! 10800 → 11350 rpm): folds at 11017.922 and 11226.845 rpm (brackets ≤ 2.4e-8 rpm), and a
-//! grazing λ_min = +b at 11223.9911 rpm on the way up, 0.0073 rpm above the speed 11223.9838 rpm
+//! grazing λ_min = +b at 11223.9893 rpm on the way up, 0.0055 rpm above the speed 11223.9838 rpm
 //! where the linear 1-DOF amplitude reaches λ_s (asserted within 0.60 rpm: the reduction's 1e-3
-//! in amplitude over d ln A/d ln ω = 18.6 there; the location reports a 202 rpm bracket, its
-//! iteration stalled on the far side of the fold, but λ_min − b = −5e-11 m at the point
-//! returned). Sweeps, every value a checked P1: up 17.32 → 21.50
+//! in amplitude over d ln A/d ln ω = 18.6 there), located to a bracket of 2.6e-7 rpm
+//! (asserted ≤ 1e-6 relative) with λ_min − b = 6e-19 m at the point: the grazing and the upper
+//! fold lie between the same two branch points, and the location runs along their chord (on
+//! the first point's tangent its corrector failed beyond the fold and left a 202 rpm bracket).
+//! Sweeps, every value a checked P1: up 17.32 → 21.50
 //! µm between 11220 and 11230 rpm, down 22.47 → 12.08 µm between 11020 and 11010 rpm, so each
 //! fold lies inside its jump's step (amplitudes of λ). HB: 10899.51 and 11226.48 rpm, the continuation 118.4 rpm
 //! (1.09 %) and 0.37 rpm (0.003 %) above, within the 5.4 % and 0.14 % of ε/2. One harmonic
@@ -432,6 +434,12 @@ fn continuation_folds_lie_between_the_sweep_jumps_and_near_the_harmonic_balance_
     );
     assert_eq!(g.detail, "lambda_min = +b");
     assert!(g.param_value < fold_up);
+    // Located, not only detected: the bracket of the root in the parameter.
+    assert!(
+        g.bracket <= 1e-6 * g.param_value,
+        "grazing bracket {:.3e} rpm",
+        g.bracket
+    );
     assert!((g.param_value - linear_grazing).abs() <= grazing_tol);
 
     // Every value of both sweeps is a checked P1.
