@@ -52,11 +52,11 @@ pub(crate) fn trace(
             let frac = (end / tracer.p_scale - z[NREL]) / (pred[NREL] - z[NREL]);
             let guess = z + (pred - z) * frac;
             tracer
-                .correct(&guess, &e_s, end / tracer.p_scale, &t)?
+                .correct_near(&guess, &e_s, end / tracer.p_scale, &t, Some(&last.jacobian))?
                 .map(|(pt, it)| (pt, it, true))
         } else {
             tracer
-                .correct(&pred, &t, t.dot(&pred), &t)?
+                .correct_near(&pred, &t, t.dot(&pred), &t, Some(&last.jacobian))?
                 .map(|(pt, it)| (pt, it, false))
         };
         let accepted = match step {

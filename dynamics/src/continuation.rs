@@ -10,7 +10,8 @@
 //!           h = 10⁻⁵ max(|p|, P/100)  (one-sided at the end of the parameter's range)
 //! tangent   [D(Φ − I)D⁻¹ | D ∂G/∂p · P/U] t = 0,  tᵀ t_prev > 0,  ‖t‖ = 1
 //! predictor z̃ = z_k + Δσ t_k
-//! corrector Newton on  G(z) = 0,  t_kᵀ (z − z̃) = 0           (Keller's arclength)
+//! corrector Newton on  G(z) = 0,  t_kᵀ (z − z̃) = 0           (Keller's arclength), after
+//!           chord iterations with the previous point's Jacobian (Tracer::correct_near)
 //! step      Δσ × 1.5 after ≤ 2 corrector iterations, × ½ after ≥ 5, on a failure, or when
 //!           t_{k+1}ᵀ t_k < 0.95 (the branch turns within the step); Δσ_min ≤ Δσ ≤ Δσ_max
 //! ```
@@ -62,6 +63,10 @@ pub struct ContinuationSettings {
     pub tolerance: f64,
     /// Corrector iterations allowed per step.
     pub max_corrector_iterations: usize,
+    /// Chord iterations tried per step before Newton (0: Newton only): each solves with the
+    /// previous point's Jacobian and costs one map of the state, where a Newton iteration
+    /// integrates the monodromy and two maps more.
+    pub chord_iterations: usize,
     /// First arclength step Δσ (normalized units: 0.01 moves p by ≲ 1 %).
     pub initial_step: f64,
     /// Smallest Δσ before the run gives up.
@@ -90,6 +95,7 @@ impl Default for ContinuationSettings {
             transient_periods: 300,
             tolerance: 1e-10,
             max_corrector_iterations: 8,
+            chord_iterations: 6,
             initial_step: 0.005,
             min_step: 1e-6,
             max_step: 0.02,
@@ -129,6 +135,10 @@ pub struct BranchPoint {
     pub(crate) z: ExtVector,
     #[serde(skip)]
     pub(crate) tangent: ExtVector,
+    /// [D(Φ − I)D⁻¹ | D ∂G/∂p · P/U] at the point (its last row unused): the next step's
+    /// chord iterations solve with it.
+    #[serde(skip)]
+    pub(crate) jacobian: ExtMatrix,
 }
 
 /// A continued branch.
@@ -265,13 +275,15 @@ impl Tracer<'_> {
         let u = self.u_of(z);
         let model = self.model_at(p)?;
         let map = PoincareMap::new(&model, self.settings.map);
-        // The monodromy on one core, the two maps of the parameter difference on the other.
+        // The monodromy's columns shared between the two cores, the two maps of the parameter
+        // difference beside the smaller share.
         let h = self.step_h(p);
-        let (with_jacobian, (plus, minus)) = rayon::join(
-            || map.map_with_jacobian(&u, self.period),
-            || rayon::join(|| self.map_at(&u, p + h), || self.map_at(&u, p - h)),
-        );
-        let (pu, phi) = with_jacobian?;
+        let ((pu, phi), (plus, minus)) =
+            map.map_with_jacobian_on_two_cores(&u, self.period, || {
+                let (plus, minus) =
+                    rayon::join(|| self.map_at(&u, p + h), || self.map_at(&u, p - h));
+                Ok((plus, minus))
+            })?;
         let dg_dp = self.map_derivative(&u, p, &pu, (plus?, minus?))?;
         let d = |i: usize| self.coords.weight(i) / self.u_scale;
         let f = SVector::<f64, NREL>::from_fn(|i, _| (pu[i] - u[i]) * d(i));
@@ -286,8 +298,27 @@ impl Tracer<'_> {
         Ok((f, jac, phi))
     }
 
+    /// The scaled residual D(Pⁿ(u; p) − u)/U at z alone (one map), or `None` where p leaves
+    /// the parameter's range or the map fails (the caller falls back to Newton).
+    fn residual(&self, z: &ExtVector) -> Result<Option<SVector<f64, NREL>>> {
+        let p = self.param_of(z);
+        let u = self.u_of(z);
+        let pu = match self.map_at(&u, p) {
+            Ok(Some(pu)) => pu,
+            Ok(None)
+            | Err(DynamicsError::NonFiniteState { .. })
+            | Err(DynamicsError::StepSizeTooSmall { .. }) => return Ok(None),
+            Err(e) => return Err(e),
+        };
+        let d = |i: usize| self.coords.weight(i) / self.u_scale;
+        Ok(Some(SVector::<f64, NREL>::from_fn(|i, _| {
+            (pu[i] - u[i]) * d(i)
+        })))
+    }
+
     /// Newton on G = 0 with the linear constraint cᵀ z = target from `guess`; the point with
-    /// its tangent (oriented along `orient`), or `None` if it does not converge.
+    /// its tangent (oriented along `orient`) and the iterations it took, or `None` if it does
+    /// not converge.
     pub(crate) fn correct(
         &self,
         guess: &ExtVector,
@@ -295,7 +326,77 @@ impl Tracer<'_> {
         target: f64,
         orient: &ExtVector,
     ) -> Result<Option<(BranchPoint, usize)>> {
+        self.correct_near(guess, c, target, orient, None)
+    }
+
+    /// [`Tracer::correct`] that first tries chord iterations with `near`, a branch point's
+    /// Jacobian close to the solution (the previous point's): z ← z − [J_near; cᵀ]⁻¹ (G(z);
+    /// cᵀz − target), each with one map Pⁿ(u; p) and no monodromy, while the residual falls
+    /// at least by half per iteration (a chord step contracts linearly, by about the change
+    /// of J over the step). Newton then starts where they stop: at a converged chord point
+    /// its first evaluation is the monodromy and tangent the point needs, so a step costs one
+    /// monodromy instead of one per Newton iteration. The iterations reported are the chord
+    /// ones halved (rounded up) plus Newton's: what the step-size control reads.
+    /// (The Newton–chord method: Seydel 2010, §4.4; AUTO's and MATCONT's correctors offer it.)
+    pub(crate) fn correct_near(
+        &self,
+        guess: &ExtVector,
+        c: &ExtVector,
+        target: f64,
+        orient: &ExtVector,
+        near: Option<&ExtMatrix>,
+    ) -> Result<Option<(BranchPoint, usize)>> {
         let mut z = *guess;
+        let mut chord_steps: usize = 0;
+        if let Some(j_near) = near {
+            let mut a = *j_near;
+            a.set_row(NREL, &c.transpose());
+            // The last iterate, its residual F = (G; cᵀz − target) and its norm: Newton
+            // starts from the better of it and the current one.
+            let mut last: Option<(ExtVector, ExtVector, f64)> = None;
+            for _ in 0..=self.settings.chord_iterations {
+                let Some(f) = self.residual(&z)? else {
+                    break;
+                };
+                let rel = f.norm() / z.rows(0, NREL).norm();
+                let mut big_f = ExtVector::zeros();
+                big_f.rows_mut(0, NREL).copy_from(&f);
+                big_f[NREL] = c.dot(&z) - target;
+                if !rel.is_finite() {
+                    break;
+                }
+                if let Some((z_prev, f_prev, rel_prev)) = &last {
+                    if rel > 0.5 * rel_prev {
+                        if rel >= *rel_prev {
+                            z = *z_prev;
+                        }
+                        break;
+                    }
+                    // Broyden's update: A s = y for the step s just taken (the constraint
+                    // row is exact and stays).
+                    let s_step = z - z_prev;
+                    let y = big_f - f_prev;
+                    let ss = s_step.dot(&s_step);
+                    if ss > 0.0 {
+                        let mut du = (y - a * s_step) / ss;
+                        du[NREL] = 0.0;
+                        a += du * s_step.transpose();
+                    }
+                }
+                if rel <= self.settings.tolerance && big_f[NREL].abs() <= 1e-12
+                    || chord_steps == self.settings.chord_iterations
+                {
+                    break;
+                }
+                let Some(dz) = a.lu().solve(&(-big_f)) else {
+                    break;
+                };
+                last = Some((z, big_f, rel));
+                z += dz;
+                chord_steps += 1;
+            }
+        }
+        let chord_effort = chord_steps.div_ceil(2);
         for it in 0..=self.settings.max_corrector_iterations {
             let (f, mut jac, phi) = match self.evaluate(&z) {
                 Ok(v) => v,
@@ -317,7 +418,7 @@ impl Tracer<'_> {
             let g_c = c.dot(&z) - target;
             if rel <= self.settings.tolerance && g_c.abs() <= 1e-12 {
                 let point = self.finish(&z, &jac, &phi, orient, rel)?;
-                return Ok(Some((point, it)));
+                return Ok(Some((point, chord_effort + it)));
             }
             if it == self.settings.max_corrector_iterations {
                 break;
@@ -382,6 +483,7 @@ impl Tracer<'_> {
             statistics,
             z: *z,
             tangent: t,
+            jacobian: *jac,
         })
     }
 

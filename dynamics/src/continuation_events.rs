@@ -5,7 +5,11 @@
 //! The chord, not the first point's tangent t_a: where the branch turns between the two
 //! points (a fold beside a grazing), the hyperplanes normal to t_a beyond the turn meet the
 //! arc twice or not at all, and the corrector fails there; those normal to the chord cut a
-//! short arc once each, on either side of the turn.
+//! short arc once each, on either side of the turn. An iterate's guess is interpolated between
+//! the corrected points that bound the bracket, and it is corrected by Newton alone (no chord
+//! iterations: the test functions need the orbit solved well past the step tolerance), allowed
+//! four times a step's iterations: on an orbit that grazes |λ| = b the map is not smooth and
+//! Newton converges only linearly.
 //!
 //! ```text
 //! fold              ψ = t_s                     (the tangent's parameter component)
@@ -174,11 +178,15 @@ fn locate(
     let d = chord / length;
     let origin = d.dot(&a.z);
     // The bracket [s0, s1] in σ, its test values and the parameter values at its ends.
-    let (mut s0, mut f0, mut p0) = (0.0, fa, a.param_value);
-    let (mut s1, mut f1, mut p1) = (length, fb, b.param_value);
+    let (mut s0, mut f0, mut p0, mut z0) = (0.0, fa, a.param_value, a.z);
+    let (mut s1, mut f1, mut p1, mut z1) = (length, fb, b.param_value, b.z);
     let mut side = 0i8;
     let mut best = (b.clone(), fb);
     let tol = tr.settings.location_tolerance;
+    // Newton converges only linearly on an orbit that grazes (its map is not smooth there):
+    // the location allows it more iterations than a continuation step.
+    let mut patient = *tr;
+    patient.settings.max_corrector_iterations = 4 * tr.settings.max_corrector_iterations;
     for _ in 0..80 {
         if (s1 - s0).abs() <= tol {
             break;
@@ -188,8 +196,12 @@ fn locate(
         if !(s > l && s < h) {
             s = 0.5 * (s0 + s1);
         }
-        let guess = a.z + d * s;
-        let Some((pt, _)) = tr.correct(&guess, &d, origin + s, &a.tangent)? else {
+        // The guess between the corrected points that bound the bracket (closer to the
+        // branch than the chord as the bracket shrinks); Newton alone, no chord iterations:
+        // the test functions need the orbit solved past the tolerance the chord iterations
+        // stop at, or the iteration stalls on the noise of ψ.
+        let guess = z0 + (z1 - z0) * ((s - s0) / (s1 - s0));
+        let Some((pt, _)) = patient.correct(&guess, &d, origin + s, &a.tangent)? else {
             // The corrector failed inside the bracket: the point is reported with the
             // bracket reached so far (the `bracket` field says how well it is located).
             break;
@@ -201,14 +213,15 @@ fn locate(
             (p0, p1) = (p, p);
             break;
         }
+        let z = best.0.z;
         if f * f1 > 0.0 {
-            (s1, f1, p1) = (s, f, p);
+            (s1, f1, p1, z1) = (s, f, p, z);
             if side == -1 {
                 f0 *= 0.5;
             }
             side = -1;
         } else {
-            (s0, f0, p0) = (s, f, p);
+            (s0, f0, p0, z0) = (s, f, p, z);
             if side == 1 {
                 f1 *= 0.5;
             }

@@ -195,9 +195,11 @@ impl Model {
     /// The excitation at mesh phase φ (k_m, e, e' with e' = f_m·de/dφ).
     #[inline]
     pub fn excitation_at_phase(&self, phase: f64) -> Excitation {
-        let k = self.k_mesh.value(phase);
+        // The table's columns share their phases: one segment search serves both.
+        let seg = self.k_mesh.segment(phase);
+        let k = self.k_mesh.value_in(&seg);
         let (mut e, mut de_dphi) = match &self.static_te {
-            Some(te) => te.value_and_slope(phase),
+            Some(te) => te.value_and_slope_near(&seg, phase),
             None => (0.0, 0.0),
         };
         if self.static_te_amplitude_m != 0.0 {

@@ -34,6 +34,9 @@ use crate::simulation_dopri5::GearSwitched;
 
 /// The number of values the variational integration carries: the state and 10 columns.
 const NVAR: usize = NSTATE * (1 + NREL);
+/// The columns of the first half of [`PoincareMap::map_with_jacobian_on_two_cores`]: 6 with
+/// the state (84 values) on one core, 4 with it (60) and two plain maps (12 each) on the other.
+const FIRST_HALF: usize = 8;
 
 /// How the map is integrated.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -81,45 +84,46 @@ pub struct PoincareMap<'a> {
     kinks: Vec<f64>,
 }
 
-/// The model with 10 tangent columns, as a switched system.
+/// The model with N/12 − 1 tangent columns (10: the whole monodromy; fewer: a share of its
+/// columns), as a switched system.
 struct GearVariational<'a> {
     model: &'a Model,
     saltation: bool,
 }
 
-fn head(z: &[f64; NVAR]) -> State {
+fn head<const N: usize>(z: &[f64; N]) -> State {
     let mut x = [0.0; NSTATE];
     x.copy_from_slice(&z[..NSTATE]);
     x
 }
 
-impl SwitchedSystem<NVAR> for GearVariational<'_> {
+impl<const N: usize> SwitchedSystem<N> for GearVariational<'_> {
     type Mode = ContactMode;
-    fn mode_at(&self, t: f64, z: &[f64; NVAR]) -> ContactMode {
+    fn mode_at(&self, t: f64, z: &[f64; N]) -> ContactMode {
         GearSwitched(self.model).mode_at(t, &head(z))
     }
-    fn rhs(&self, t: f64, z: &[f64; NVAR], mode: ContactMode, dz: &mut [f64; NVAR]) {
+    fn rhs(&self, t: f64, z: &[f64; N], mode: ContactMode, dz: &mut [f64; N]) {
         let ex = self.model.excitation_at(t);
         let x = head(z);
         let mut dx = [0.0; NSTATE];
         self.model.rhs_in_mode(&x, &ex, mode, &mut dx);
         dz[..NSTATE].copy_from_slice(&dx);
         let mut d = [0.0; NSTATE];
-        for c in 1..=NREL {
+        for c in 1..N / NSTATE {
             let col = c * NSTATE..(c + 1) * NSTATE;
             d.copy_from_slice(&z[col.clone()]);
             self.model.tangent_rhs(&d, ex.k_mesh_n_per_m, mode, &mut dx);
             dz[col].copy_from_slice(&dx);
         }
     }
-    fn guard(&self, t: f64, z: &[f64; NVAR], mode: ContactMode) -> f64 {
+    fn guard(&self, t: f64, z: &[f64; N], mode: ContactMode) -> f64 {
         GearSwitched(self.model).guard(t, &head(z), mode)
     }
-    fn switch(&self, t: f64, z: &mut [f64; NVAR], old: ContactMode) -> ContactMode {
+    fn switch(&self, t: f64, z: &mut [f64; N], old: ContactMode) -> ContactMode {
         let new = GearSwitched(self.model).switch(t, &mut head(z), old);
         if new != old && self.saltation {
             let mut d = [0.0; NSTATE];
-            for c in 1..=NREL {
+            for c in 1..N / NSTATE {
                 let col = c * NSTATE..(c + 1) * NSTATE;
                 d.copy_from_slice(&z[col.clone()]);
                 self.model.apply_saltation(new != ContactMode::Free, &mut d);
@@ -156,7 +160,9 @@ impl<'a> PoincareMap<'a> {
     /// velocities), i.e. rtol on the O(1) entries of the weighted Φ. Without the columns in the
     /// error control the step would follow the state alone, whose error scale rtol·|x| is set
     /// by the static deflection and not by the vibration: the multipliers came out to ~1e-8.
-    fn dopri_settings<const N: usize>(&self) -> Dopri5Settings<N> {
+    /// `first_column` is the monodromy column that the system's first tangent column is (0
+    /// unless the columns are shared between cores).
+    fn dopri_settings<const N: usize>(&self, first_column: usize) -> Dopri5Settings<N> {
         let tm = self.model.mesh_period_s();
         let omega = std::f64::consts::TAU * self.model.mesh_frequency_hz;
         let mut atol = [f64::INFINITY; N];
@@ -168,7 +174,7 @@ impl<'a> PoincareMap<'a> {
         for c in 0..(N / NSTATE).saturating_sub(1) {
             for j in 0..NSTATE {
                 atol[(c + 1) * NSTATE + j] =
-                    self.settings.rtol * self.coords.weight(c) / row_weight(j);
+                    self.settings.rtol * self.coords.weight(first_column + c) / row_weight(j);
             }
         }
         Dopri5Settings {
@@ -183,10 +189,12 @@ impl<'a> PoincareMap<'a> {
     /// Integrates `sys` over `periods` periods T = C·T_m from t = 0 (the model is T-periodic,
     /// [`Model::period_s`]),
     /// stopping at the table's kinks, calling `on_sample` at the increasing times `samples`.
+    #[allow(clippy::too_many_arguments)]
     fn integrate<S, const N: usize, F>(
         &self,
         sys: &S,
         z0: [f64; N],
+        first_column: usize,
         periods: usize,
         samples: &[f64],
         mut on_sample: F,
@@ -195,7 +203,7 @@ impl<'a> PoincareMap<'a> {
         S: SwitchedSystem<N, Mode = ContactMode>,
         F: FnMut(f64, &[f64; N], ContactMode),
     {
-        let settings = self.dopri_settings::<N>();
+        let settings = self.dopri_settings::<N>(first_column);
         let tm = self.model.period_s();
         let label = ("speed-rpm", self.model.params.pinion_speed_rpm);
         let mut z = z0;
@@ -232,7 +240,14 @@ impl<'a> PoincareMap<'a> {
     /// # Errors
     /// dopri5's step-size or non-finite-state failure.
     pub fn advance(&self, x0: &State, periods: usize) -> Result<State> {
-        self.integrate(&GearSwitched(self.model), *x0, periods, &[], |_, _, _| {})
+        self.integrate(
+            &GearSwitched(self.model),
+            *x0,
+            0,
+            periods,
+            &[],
+            |_, _, _| {},
+        )
     }
 
     /// P(u): the map in relative coordinates over `periods` mesh periods.
@@ -253,11 +268,51 @@ impl<'a> PoincareMap<'a> {
         u0: &RelState,
         periods: usize,
     ) -> Result<(RelState, RelMatrix)> {
-        let mut z = [0.0; NVAR];
+        let (u, cols) = self.columns::<NVAR>(u0, periods, 0)?;
+        Ok((u, RelMatrix::from_columns(&cols)))
+    }
+
+    /// [`PoincareMap::map_with_jacobian`] on two cores, beside the maps `also` computes: the
+    /// state with monodromy columns 0–5 on one, the state with columns 6–9 and `also` on the
+    /// other (when `also` is two plain maps, 84 integrated values against 60 + 2·12). Each half
+    /// chooses its own steps, so each column is as accurate as in one integration; P(u) is
+    /// the first half's. For a caller that has no other parallel work (a continuation's
+    /// corrector): inside a parallel loop, [`PoincareMap::map_with_jacobian`] costs 12
+    /// integrated values less.
+    ///
+    /// # Errors
+    /// As [`PoincareMap::advance`], and `also`'s.
+    pub fn map_with_jacobian_on_two_cores<T: Send>(
+        &self,
+        u0: &RelState,
+        periods: usize,
+        also: impl FnOnce() -> Result<T> + Send,
+    ) -> Result<((RelState, RelMatrix), T)> {
+        const FIRST: usize = NSTATE * (1 + FIRST_HALF);
+        const SECOND: usize = NSTATE * (1 + NREL - FIRST_HALF);
+        let (first, (second, other)) = rayon::join(
+            || self.columns::<FIRST>(u0, periods, 0),
+            || rayon::join(|| self.columns::<SECOND>(u0, periods, FIRST_HALF), also),
+        );
+        let ((u, mut cols), (_, rest)) = (first?, second?);
+        cols.extend(rest);
+        Ok(((u, RelMatrix::from_columns(&cols)), other?))
+    }
+
+    /// P(u) and the monodromy columns `first`, …, `first` + N/12 − 2, integrated with the
+    /// state as one system of N values.
+    fn columns<const N: usize>(
+        &self,
+        u0: &RelState,
+        periods: usize,
+        first: usize,
+    ) -> Result<(RelState, Vec<RelState>)> {
+        let count = N / NSTATE - 1;
+        let mut z = [0.0; N];
         z[..NSTATE].copy_from_slice(&self.coords.embed(u0));
-        for c in 0..NREL {
+        for c in 0..count {
             let mut e = RelState::zeros();
-            e[c] = 1.0;
+            e[first + c] = 1.0;
             let col = self.coords.embed(&e);
             z[(c + 1) * NSTATE..(c + 2) * NSTATE].copy_from_slice(&col);
         }
@@ -265,15 +320,16 @@ impl<'a> PoincareMap<'a> {
             model: self.model,
             saltation: self.settings.saltation,
         };
-        let z = self.integrate(&sys, z, periods, &[], |_, _, _| {})?;
+        let z = self.integrate(&sys, z, first, periods, &[], |_, _, _| {})?;
         let u = self.coords.reduce(&head(&z));
-        let mut phi = RelMatrix::zeros();
         let mut d = [0.0; NSTATE];
-        for c in 0..NREL {
-            d.copy_from_slice(&z[(c + 1) * NSTATE..(c + 2) * NSTATE]);
-            phi.set_column(c, &self.coords.reduce(&d));
-        }
-        Ok((u, phi))
+        let cols = (0..count)
+            .map(|c| {
+                d.copy_from_slice(&z[(c + 1) * NSTATE..(c + 2) * NSTATE]);
+                self.coords.reduce(&d)
+            })
+            .collect();
+        Ok((u, cols))
     }
 
     /// `samples_per_period` uniform samples per mesh period over `periods` periods from
@@ -306,7 +362,7 @@ impl<'a> PoincareMap<'a> {
         };
         let mode0 = GearSwitched(m).mode_at(0.0, x0);
         push(0.0, x0, mode0);
-        self.integrate(&GearSwitched(m), *x0, periods, &times, push)?;
+        self.integrate(&GearSwitched(m), *x0, 0, periods, &times, push)?;
         Ok(out)
     }
 }

@@ -94,8 +94,8 @@
 //! 10800 → 11350 rpm): folds at 11017.922 and 11226.845 rpm (brackets ≤ 2.4e-8 rpm), and a
 //! grazing λ_min = +b at 11223.9893 rpm on the way up, 0.0055 rpm above the speed 11223.9838 rpm
 //! where the linear 1-DOF amplitude reaches λ_s (asserted within 0.60 rpm: the reduction's 1e-3
-//! in amplitude over d ln A/d ln ω = 18.6 there), located to a bracket of 2.6e-7 rpm
-//! (asserted ≤ 1e-6 relative) with λ_min − b = 6e-19 m at the point: the grazing and the upper
+//! in amplitude over d ln A/d ln ω = 18.6 there), located to a bracket of 2.2e-6 rpm
+//! (asserted ≤ 1e-6 relative) with λ_min − b = 3e-19 m at the point: the grazing and the upper
 //! fold lie between the same two branch points, and the location runs along their chord (on
 //! the first point's tangent its corrector failed beyond the fold and left a 202 rpm bracket).
 //! Sweeps, every value a checked P1: up 17.32 → 21.50

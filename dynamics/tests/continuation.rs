@@ -170,7 +170,13 @@ fn grazing_touches_the_backlash_and_neimark_sacker_pairs_sit_on_the_unit_circle(
         assert!(ns.bracket <= 1e-6 * ns.param_value);
     }
     let gr = &branch.bifurcations[2];
-    assert!(gr.bracket <= 1e-6 * gr.param_value);
+    assert!(
+        gr.bracket <= 1e-6 * gr.param_value,
+        "grazing at {} rpm: bracket {:.3e} rpm, ψ = {:.3e}",
+        gr.param_value,
+        gr.bracket,
+        gr.test_value
+    );
     // Independently: Newton shooting at the located speed from the located point, then
     // 8192 samples of the orbit (the bare minimum sample is within ~1e-12 m of the true one).
     let params = seed_params()

@@ -29,6 +29,6 @@ pub use error::{Result, RowLocation, TableError};
 pub use meta::{
     ColumnUnit, DesignSummary, MeshSize, TableMeta, TableMethod, MAX_CYCLES, SCHEMA_VERSION,
 };
-pub use periodic_linear::PeriodicLinear;
+pub use periodic_linear::{PeriodicLinear, Segment};
 pub use reference_curve::{ReferenceAxis, ReferenceCurve};
 pub use stiffness_table::{StiffnessTable, IN_MEMORY};

@@ -10,7 +10,12 @@
 //!
 //! The segment of a phase is found in O(1): a uniform grid of buckets over one period, built
 //! once, gives each bucket's first segment, and a short forward scan finishes the search (one
-//! step on a uniform table, a few on any other).
+//! step on a uniform table, a few on any other). The lookup runs in the integrators' right-hand
+//! sides, several times per step, so it multiplies by 1/P and B/P (kept beside the nodes)
+//! instead of dividing, and takes ⌊·⌋ by an integer conversion (exact below 2⁵²) instead of
+//! libm's floor. Columns of one table share their nodes: the segment that
+//! [`PeriodicLinear::segment`] finds for one serves the others
+//! ([`PeriodicLinear::value_and_slope_near`], which checks that it does).
 
 use serde::{Deserialize, Serialize};
 
@@ -20,6 +25,7 @@ fn one() -> f64 {
 
 /// A periodic piecewise-linear function of the mesh phase (period P, 1 by default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(from = "Stored", into = "Stored")]
 pub struct PeriodicLinear {
     /// The period P in mesh phase (1: one mesh cycle).
     #[serde(default = "one")]
@@ -32,6 +38,87 @@ pub struct PeriodicLinear {
     slopes: Vec<f64>,
     /// Bucket b covers u − φ_0 ∈ [b/B, (b+1)/B); holds the segment containing its start.
     buckets: Vec<u32>,
+    /// 1/P.
+    inv_period: f64,
+    /// B/P.
+    bucket_scale: f64,
+}
+
+/// Where a phase falls on an interpolant's nodes ([`PeriodicLinear::segment`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment {
+    /// The segment i: φ_i ≤ u < φ_{i+1}.
+    pub index: usize,
+    /// The phase wrapped into [φ_0, φ_0 + P), u.
+    pub wrapped_phase: f64,
+    /// The period P it was wrapped with.
+    pub period: f64,
+}
+
+impl PeriodicLinear {
+    /// The value y(φ) in the segment `seg` this interpolant found.
+    ///
+    /// # Panics
+    /// If `seg` is not one of this interpolant's segments.
+    #[inline]
+    pub fn value_in(&self, seg: &Segment) -> f64 {
+        let i = seg.index;
+        self.values[i] + self.slopes[i] * (seg.wrapped_phase - self.nodes[i])
+    }
+}
+
+/// What is written of a [`PeriodicLinear`]: everything but the two reciprocals, which are
+/// derived again when it is read.
+#[derive(Clone, Serialize, Deserialize)]
+struct Stored {
+    #[serde(default = "one")]
+    period: f64,
+    nodes: Vec<f64>,
+    values: Vec<f64>,
+    slopes: Vec<f64>,
+    buckets: Vec<u32>,
+}
+
+impl From<Stored> for PeriodicLinear {
+    fn from(s: Stored) -> Self {
+        Self {
+            inv_period: 1.0 / s.period,
+            bucket_scale: s.buckets.len() as f64 / s.period,
+            period: s.period,
+            nodes: s.nodes,
+            values: s.values,
+            slopes: s.slopes,
+            buckets: s.buckets,
+        }
+    }
+}
+
+impl From<PeriodicLinear> for Stored {
+    fn from(p: PeriodicLinear) -> Self {
+        Self {
+            period: p.period,
+            nodes: p.nodes,
+            values: p.values,
+            slopes: p.slopes,
+            buckets: p.buckets,
+        }
+    }
+}
+
+/// ⌊q⌋ by conversion to an integer (exact for |q| < 2⁵², where every f64 of that size is
+/// already an integer or its truncation is exact); libm's floor beyond.
+#[inline(always)]
+fn fast_floor(q: f64) -> f64 {
+    if q.abs() < 4.503_599_627_370_496e15 {
+        let t = q as i64 as f64;
+        if t > q {
+            t - 1.0
+        } else {
+            t
+        }
+    } else {
+        q.floor()
+    }
 }
 
 impl PeriodicLinear {
@@ -87,6 +174,8 @@ impl PeriodicLinear {
             buckets.push(seg as u32);
         }
         Self {
+            inv_period: 1.0 / period,
+            bucket_scale: buckets.len() as f64 / period,
             period,
             nodes,
             values: vals,
@@ -110,20 +199,22 @@ impl PeriodicLinear {
         self.slopes.is_empty()
     }
 
-    /// The segment index i and the local coordinate u − φ_i of phase `phase` (any real number;
-    /// it is wrapped into one period).
+    /// The segment of phase `phase` (any real number; it is wrapped into one period).
     #[inline]
-    fn locate(&self, phase: f64) -> (usize, f64) {
+    pub fn segment(&self, phase: f64) -> Segment {
         let n = self.slopes.len();
         let p = self.period;
         let mut r = phase - self.nodes[0];
-        r -= p * (r / p).floor();
-        // r ∈ [0, P]; r == P can result from rounding of a tiny negative number.
-        if r >= p {
-            r = 0.0;
+        r -= p * fast_floor(r * self.inv_period);
+        // r ∈ [0, P) up to rounding: r == P, or a hair below 0, can result from it.
+        if !(0.0..p).contains(&r) {
+            r = if r < 0.0 && r > -p { r + p } else { 0.0 };
+            if r >= p {
+                r = 0.0;
+            }
         }
         let nb = self.buckets.len();
-        let b = ((r / p * nb as f64) as usize).min(nb - 1);
+        let b = ((r * self.bucket_scale) as usize).min(nb - 1);
         let mut i = self.buckets[b] as usize;
         let u = self.nodes[0] + r;
         while i + 1 < n && u >= self.nodes[i + 1] {
@@ -132,7 +223,18 @@ impl PeriodicLinear {
         while i > 0 && u < self.nodes[i] {
             i -= 1;
         }
-        (i, u - self.nodes[i])
+        Segment {
+            index: i,
+            wrapped_phase: u,
+            period: p,
+        }
+    }
+
+    /// The segment index i and the local coordinate u − φ_i of phase `phase`.
+    #[inline]
+    fn locate(&self, phase: f64) -> (usize, f64) {
+        let s = self.segment(phase);
+        (s.index, s.wrapped_phase - self.nodes[s.index])
     }
 
     /// The interpolant's value y(φ).
@@ -147,6 +249,29 @@ impl PeriodicLinear {
     pub fn value_and_slope(&self, phase: f64) -> (f64, f64) {
         let (i, du) = self.locate(phase);
         (self.values[i] + self.slopes[i] * du, self.slopes[i])
+    }
+
+    /// The value y(φ) and slope of `phase`, whose segment `seg` another interpolant found
+    /// (another column of the same table): used as is when it is this one's segment too (same
+    /// period, the wrapped phase between this one's nodes i and i + 1: two comparisons),
+    /// otherwise searched for as [`PeriodicLinear::value_and_slope`] does, so the result is
+    /// this interpolant's whatever `seg` is.
+    #[inline]
+    pub fn value_and_slope_near(&self, seg: &Segment, phase: f64) -> (f64, f64) {
+        let i = seg.index;
+        let u = seg.wrapped_phase;
+        if seg.period == self.period
+            && i < self.slopes.len()
+            && self.nodes[i] <= u
+            && u < self.nodes[i + 1]
+        {
+            (
+                self.values[i] + self.slopes[i] * (u - self.nodes[i]),
+                self.slopes[i],
+            )
+        } else {
+            self.value_and_slope(phase)
+        }
     }
 
     /// The mean over one period, (1/P)·∫₀ᴾ y dφ (exact trapezoidal sum of the interpolant).

@@ -61,6 +61,96 @@ fn nonuniform_interpolant_matches_binary_search() {
     }
 }
 
+/// The segment search multiplies by 1/P and takes ⌊·⌋ by integer conversion: against
+/// `rem_euclid` and a linear search at phases far from 0 (many periods of a long run, negative
+/// ones, past 2⁵² where the conversion gives way to floor) and at nodes ± one ulp, on a
+/// three-cycle interpolant.
+#[test]
+fn segment_search_wraps_far_phases_like_rem_euclid() {
+    let period = 3.0;
+    let phases: Vec<f64> = (0..23)
+        .map(|i| period * ((i as f64) / 23.0).powf(1.3))
+        .collect();
+    let values: Vec<f64> = (0..23).map(|i| 2.0 + (i as f64 * 1.1).cos()).collect();
+    let p = PeriodicLinear::with_period(&phases, &values, period);
+    let mut xs = vec![
+        -1e6 - 0.3,
+        -7.77,
+        -1e-300,
+        0.0,
+        1e5 + 0.4,
+        12345.678,
+        1e16 + 2.0,
+    ];
+    for &node in &phases {
+        for k in [-4.0, 0.0, 1.0, 1000.0] {
+            let x: f64 = node + k * period;
+            xs.extend([x, x.next_up(), x.next_down()]);
+        }
+    }
+    for &x in &xs {
+        // rem_euclid of a hair below 0 rounds to P itself: the same phase as 0.
+        let u = match x.rem_euclid(period) {
+            u if u >= period => 0.0,
+            u => u,
+        };
+        let i = phases
+            .iter()
+            .rposition(|&q| q <= u)
+            .unwrap_or(phases.len() - 1);
+        let s = p.segment(x);
+        let wrapped = s.wrapped_phase;
+        assert!(
+            (0.0..period).contains(&wrapped),
+            "phase {x}: wrapped to {wrapped}"
+        );
+        // rem_euclid is exact; the search's wrap rounds r − P·⌊r/P⌋ (a few ulps of x).
+        let tol = 4.0 * f64::EPSILON * x.abs().max(1.0);
+        let dist = (wrapped - u).abs().min(period - (wrapped - u).abs());
+        assert!(dist <= tol, "phase {x}: wrapped {wrapped}, rem_euclid {u}");
+        if dist == 0.0 {
+            assert_eq!(s.index, i, "phase {x}");
+        }
+        assert_eq!(p.value_in(&s), p.value(x), "phase {x}");
+    }
+}
+
+/// A segment found on one interpolant serves another with the same nodes bit for bit, and
+/// is not trusted by one with other nodes or another period.
+#[test]
+fn a_shared_segment_serves_only_interpolants_with_its_nodes() {
+    let phases = [0.0, 0.2, 0.45, 0.8];
+    let k = PeriodicLinear::new(&phases, &[1.0, 3.0, 2.0, 5.0]);
+    let te = PeriodicLinear::new(&phases, &[0.0, -1e-6, 2e-6, 1e-6]);
+    let other = PeriodicLinear::new(&[0.0, 0.5], &[1e-6, -1e-6]);
+    let longer = PeriodicLinear::with_period(&[0.0, 0.2, 0.45, 0.8], &[0.0, 1.0, 2.0, 3.0], 2.0);
+    for j in 0..2000 {
+        let x = -3.0 + j as f64 * 0.003_7;
+        let s = k.segment(x);
+        assert_eq!(te.value_and_slope_near(&s, x), te.value_and_slope(x));
+        assert_eq!(other.value_and_slope_near(&s, x), other.value_and_slope(x));
+        assert_eq!(
+            longer.value_and_slope_near(&s, x),
+            longer.value_and_slope(x)
+        );
+    }
+}
+
+/// What serde writes of an interpolant reads back into one that evaluates the same (the two
+/// reciprocals are derived again, not read).
+#[test]
+fn an_interpolant_survives_serde() {
+    let p = PeriodicLinear::with_period(&[0.0, 0.7, 1.9], &[4.0, 1.0, 2.5], 2.5);
+    let text = serde_json::to_string(&p).expect("serializes");
+    assert!(!text.contains("inv_period"), "{text}");
+    let back: PeriodicLinear = serde_json::from_str(&text).expect("reads back");
+    assert_eq!(back, p);
+    for j in 0..100 {
+        let x = -4.0 + j as f64 * 0.11;
+        assert_eq!(back.value_and_slope(x), p.value_and_slope(x));
+    }
+}
+
 fn err(text: &str) -> String {
     match StiffnessTable::from_csv_str(text, "bad.csv") {
         Ok(_) => panic!("expected an error for {text:?}"),
