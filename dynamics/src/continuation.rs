@@ -11,9 +11,10 @@
 //! tangent   [D(Φ − I)D⁻¹ | D ∂G/∂p · P/U] t = 0,  tᵀ t_prev > 0,  ‖t‖ = 1
 //! predictor z̃ = z_k + Δσ t_k
 //! corrector Newton on  G(z) = 0,  t_kᵀ (z − z̃) = 0           (Keller's arclength), after
-//!           chord iterations with the previous point's Jacobian (Tracer::correct_near)
-//! step      Δσ × 1.5 after ≤ 2 corrector iterations, × ½ after ≥ 5, on a failure, or when
-//!           t_{k+1}ᵀ t_k < 0.95 (the branch turns within the step); Δσ_min ≤ Δσ ≤ Δσ_max
+//!           chord–Broyden iterations from the previous point's Jacobian (Tracer::correct_near)
+//! step      Δσ × 1.5 after ≤ 2 corrector iterations (chord ones counted half), × ½
+//!           after ≥ 5, on a failure, or when t_{k+1}ᵀ t_k < 0.95 (the branch turns
+//!           within the step); Δσ_min ≤ Δσ ≤ Δσ_max
 //! ```
 //!
 //! Φ is the monodromy matrix of the variational equation with saltation
@@ -64,8 +65,8 @@ pub struct ContinuationSettings {
     /// Corrector iterations allowed per step.
     pub max_corrector_iterations: usize,
     /// Chord iterations tried per step before Newton (0: Newton only): each solves with the
-    /// previous point's Jacobian and costs one map of the state, where a Newton iteration
-    /// integrates the monodromy and two maps more.
+    /// previous point's Jacobian, updated by Broyden's formula, and costs one map of the state,
+    /// where a Newton iteration integrates the monodromy and two maps more.
     pub chord_iterations: usize,
     /// First arclength step Δσ (normalized units: 0.01 moves p by ≲ 1 %).
     pub initial_step: f64,
@@ -329,11 +330,13 @@ impl Tracer<'_> {
         self.correct_near(guess, c, target, orient, None)
     }
 
-    /// [`Tracer::correct`] that first tries chord iterations with `near`, a branch point's
-    /// Jacobian close to the solution (the previous point's): z ← z − [J_near; cᵀ]⁻¹ (G(z);
-    /// cᵀz − target), each with one map Pⁿ(u; p) and no monodromy, while the residual falls
-    /// at least by half per iteration (a chord step contracts linearly, by about the change
-    /// of J over the step). Newton then starts where they stop: at a converged chord point
+    /// [`Tracer::correct`] that first tries chord iterations from `near`, a branch point's
+    /// Jacobian close to the solution (the previous point's): z ← z − A⁻¹ F(z), F = (G(z);
+    /// cᵀz − target), A = [J_near; cᵀ] at first and then updated by Broyden's rank-one
+    /// formula A ← A + (y − A s) sᵀ/(sᵀs) after each step s (y the change of F; the
+    /// constraint row is exact and is not updated). Each costs one map Pⁿ(u; p) and no
+    /// monodromy; they go on while the residual falls at least by half per iteration.
+    /// Newton then starts where they stop: at a converged chord point
     /// its first evaluation is the monodromy and tangent the point needs, so a step costs one
     /// monodromy instead of one per Newton iteration. The iterations reported are the chord
     /// ones halved (rounded up) plus Newton's: what the step-size control reads.

@@ -34,8 +34,11 @@ use crate::simulation_dopri5::GearSwitched;
 
 /// The number of values the variational integration carries: the state and 10 columns.
 const NVAR: usize = NSTATE * (1 + NREL);
-/// The columns of the first half of [`PoincareMap::map_with_jacobian_on_two_cores`]: 6 with
-/// the state (84 values) on one core, 4 with it (60) and two plain maps (12 each) on the other.
+/// The columns of the first half of [`PoincareMap::map_with_jacobian_on_two_cores`]: 8 with
+/// the state (108 values) on one core, 2 with it (36) and two plain maps (12 each) on the
+/// other. An integration costs about a + b·N for N values, with the fixed part a (the
+/// excitation, the guards, the step control) about 24 b (measured with `perf` on the seed FE
+/// table), so 8/2 balances the two: 24 + 108 against 3·24 + 36 + 24.
 const FIRST_HALF: usize = 8;
 
 /// How the map is integrated.
@@ -272,13 +275,12 @@ impl<'a> PoincareMap<'a> {
         Ok((u, RelMatrix::from_columns(&cols)))
     }
 
-    /// [`PoincareMap::map_with_jacobian`] on two cores, beside the maps `also` computes: the
-    /// state with monodromy columns 0–5 on one, the state with columns 6–9 and `also` on the
-    /// other (when `also` is two plain maps, 84 integrated values against 60 + 2·12). Each half
-    /// chooses its own steps, so each column is as accurate as in one integration; P(u) is
-    /// the first half's. For a caller that has no other parallel work (a continuation's
-    /// corrector): inside a parallel loop, [`PoincareMap::map_with_jacobian`] costs 12
-    /// integrated values less.
+    /// [`PoincareMap::map_with_jacobian`] on two cores, beside the work `also` does (a
+    /// continuation's two maps of ∂P/∂p): the state with monodromy columns 0–7 on one, the
+    /// state with columns 8–9 and `also` on the other (the split balances the two). Each
+    /// half chooses its own steps, so each column is as accurate as in one integration;
+    /// P(u) is the first half's. For a caller that has no other parallel work: inside a
+    /// parallel loop, [`PoincareMap::map_with_jacobian`] integrates the state once, not twice.
     ///
     /// # Errors
     /// As [`PoincareMap::advance`], and `also`'s.

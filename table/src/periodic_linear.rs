@@ -206,8 +206,9 @@ impl PeriodicLinear {
         let p = self.period;
         let mut r = phase - self.nodes[0];
         r -= p * fast_floor(r * self.inv_period);
-        // r ∈ [0, P) up to rounding: r == P, or a hair below 0, can result from it.
-        if !(0.0..p).contains(&r) {
+        // r ∈ [0, P) up to rounding: r == P, or a hair below 0, can result from it. A NaN
+        // phase stays NaN (and so does the value read there), as a broken time must.
+        if !(0.0..p).contains(&r) && !r.is_nan() {
             r = if r < 0.0 && r > -p { r + p } else { 0.0 };
             if r >= p {
                 r = 0.0;

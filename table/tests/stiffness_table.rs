@@ -115,6 +115,15 @@ fn segment_search_wraps_far_phases_like_rem_euclid() {
     }
 }
 
+/// A NaN phase gives a NaN value, not a finite one read at the first node.
+#[test]
+fn a_nan_phase_reads_nan() {
+    let p = PeriodicLinear::new(&[0.0, 0.5], &[1.0, 2.0]);
+    assert!(p.value(f64::NAN).is_nan());
+    assert!(p.value_and_slope(f64::NAN).0.is_nan());
+    assert!(p.value_in(&p.segment(f64::NAN)).is_nan());
+}
+
 /// A segment found on one interpolant serves another with the same nodes bit for bit, and
 /// is not trusted by one with other nodes or another period.
 #[test]
