@@ -287,7 +287,7 @@ impl Tracer<'_> {
             })?;
         let dg_dp = self.map_derivative(&u, p, &pu, (plus?, minus?))?;
         let d = |i: usize| self.coords.weight(i) / self.u_scale;
-        let f = SVector::<f64, NREL>::from_fn(|i, _| (pu[i] - u[i]) * d(i));
+        let f = self.scaled_residual(&u, &pu);
         let mut jac = ExtMatrix::zeros();
         for i in 0..NREL {
             for j in 0..NREL {
@@ -311,15 +311,20 @@ impl Tracer<'_> {
             | Err(DynamicsError::StepSizeTooSmall { .. }) => return Ok(None),
             Err(e) => return Err(e),
         };
-        let d = |i: usize| self.coords.weight(i) / self.u_scale;
-        Ok(Some(SVector::<f64, NREL>::from_fn(|i, _| {
-            (pu[i] - u[i]) * d(i)
-        })))
+        Ok(Some(self.scaled_residual(&u, &pu)))
     }
 
-    /// Newton on G = 0 with the linear constraint cᵀ z = target from `guess`; the point with
-    /// its tangent (oriented along `orient`) and the iterations it took, or `None` if it does
-    /// not converge.
+    /// G = D(Pⁿ(u) − u)/U, the residual in the scaled unknowns, from u and its image.
+    fn scaled_residual(&self, u: &RelState, pu: &RelState) -> SVector<f64, NREL> {
+        SVector::<f64, NREL>::from_fn(|i, _| {
+            (pu[i] - u[i]) * (self.coords.weight(i) / self.u_scale)
+        })
+    }
+
+    /// Newton on G = 0 with the linear constraint cᵀ z = target from `guess`, each step halved
+    /// (to 1/64 at most) while it does not lower the residual by Armijo's 1 − α/4; the point
+    /// with its tangent (oriented along `orient`) and the iterations it took (halvings
+    /// included), or `None` if it does not converge.
     pub(crate) fn correct(
         &self,
         guess: &ExtVector,
@@ -400,6 +405,12 @@ impl Tracer<'_> {
             }
         }
         let chord_effort = chord_steps.div_ceil(2);
+        // The last Newton step (from, step, residual there, fraction taken): a step that does
+        // not lower the residual by Armijo's 1 − α/4 is halved, up to 1/64 (as the shooting
+        // does). Near a grazing the map is not smooth, and full steps cycle between the two
+        // sides of its kink. The check costs nothing on a step that is accepted: the residual
+        // is the next iteration's own evaluation.
+        let mut last_step: Option<(ExtVector, ExtVector, f64, f64)> = None;
         for it in 0..=self.settings.max_corrector_iterations {
             let (f, mut jac, phi) = match self.evaluate(&z) {
                 Ok(v) => v,
@@ -426,6 +437,14 @@ impl Tracer<'_> {
             if it == self.settings.max_corrector_iterations {
                 break;
             }
+            if let Some((from, dz, rel_from, alpha)) = last_step {
+                if rel > (1.0 - 0.25 * alpha) * rel_from && alpha > 1.0 / 64.0 {
+                    let alpha = 0.5 * alpha;
+                    z = from + dz * alpha;
+                    last_step = Some((from, dz, rel_from, alpha));
+                    continue;
+                }
+            }
             let mut rhs = ExtVector::zeros();
             rhs.rows_mut(0, NREL).copy_from(&(-f));
             rhs[NREL] = -g_c;
@@ -433,6 +452,7 @@ impl Tracer<'_> {
             let Some(dz) = jac.lu().solve(&rhs) else {
                 return Ok(None);
             };
+            last_step = Some((z, dz, rel, 1.0));
             z += dz;
         }
         Ok(None)

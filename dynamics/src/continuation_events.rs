@@ -8,8 +8,9 @@
 //! short arc once each, on either side of the turn. An iterate's guess is interpolated between
 //! the corrected points that bound the bracket, and it is corrected by Newton alone (no chord
 //! iterations: the test functions need the orbit solved well past the step tolerance), allowed
-//! four times a step's iterations: on an orbit that grazes |λ| = b the map is not smooth and
-//! Newton converges only linearly.
+//! four times a step's iterations: near an orbit that grazes |λ| = b the computed map is not
+//! smooth, and Newton, its steps halved where they do not lower the residual
+//! (`Tracer::correct`), converges there only after many iterations.
 //!
 //! ```text
 //! fold              ψ = t_s                     (the tangent's parameter component)
@@ -183,8 +184,8 @@ fn locate(
     let mut side = 0i8;
     let mut best = (b.clone(), fb);
     let tol = tr.settings.location_tolerance;
-    // Newton converges only linearly on an orbit that grazes (its map is not smooth there):
-    // the location allows it more iterations than a continuation step.
+    // Near an orbit that grazes, the computed map is not smooth and Newton needs many (halved)
+    // steps: the location allows it more iterations than a continuation step.
     let mut patient = *tr;
     patient.settings.max_corrector_iterations = 4 * tr.settings.max_corrector_iterations;
     for _ in 0..80 {
