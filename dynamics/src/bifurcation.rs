@@ -1,4 +1,5 @@
-//! Parameter sweeps: the values, shards, resume and the parallel (rayon) or continuation runs.
+//! Parameter sweeps: the values, shards, resume and the parallel ([`crate::lane_pool`]) or
+//! continuation runs.
 //!
 //! - Values: `steps` values from `from` to `to` inclusive, v_i = from + i·(to − from)/(steps − 1).
 //! - Shard `I/N` (0 ≤ I < N): the values with i ≡ I (mod N), so N machines split one sweep and
@@ -20,7 +21,6 @@
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::attractors::{group_attractors, random_start, start_kind, StartKind};
@@ -216,7 +216,9 @@ fn failed_point(index: usize, value: f64, found_from: Vec<StartKind>, error: Str
 }
 
 /// Runs one value from the given starts (and, for K > starts given, the random ones), groups the
-/// outcomes into attractors and checks each P-n label by shooting.
+/// outcomes into attractors and checks each P-n label by shooting. The starts run one after the
+/// other on the calling thread: the parallel sweeps run the values on the lane pool's item
+/// threads ([`crate::lane_pool`]), whose plain RK4 runs share the SIMD lanes.
 fn run_value(
     cx: &SweepContext<'_>,
     index: usize,
@@ -246,7 +248,7 @@ fn run_value(
         run_regime(&model, &settings, cx.regime, x, &label).map_err(|e| e.to_string())
     };
     let mut outcomes: Vec<std::result::Result<RegimeRun, String>> =
-        given.par_iter().map(|(_, x)| run_one(x)).collect();
+        given.iter().map(|(_, x)| run_one(x)).collect();
     let mut kinds = kinds_given;
     let k_total = cx.spec.starts.max(given.len());
     if k_total > given.len() {
@@ -263,7 +265,6 @@ fn run_value(
             .and_then(|r| r.output.poincare.states.last().copied())
             .unwrap_or([0.0; NSTATE]);
         let random: Vec<_> = (given.len()..k_total)
-            .into_par_iter()
             .map(|k| run_one(&random_start(&model, &center, scale, index, k)))
             .collect();
         outcomes.extend(random);
@@ -272,7 +273,7 @@ fn run_value(
     let groups = group_attractors(&model, &outcomes);
     let m = groups.len();
     groups
-        .par_iter()
+        .iter()
         .enumerate()
         .map(|(a, g)| {
             let found_from: Vec<StartKind> = g.starts.iter().map(|&k| kinds[k]).collect();
@@ -464,7 +465,7 @@ where
             ran.fetch_add(1, Ordering::Relaxed);
         }
     } else if spec.starts == 1 {
-        todo.par_iter().with_max_len(1).for_each(|&i| {
+        crate::lane_pool::for_each(&todo, |&i| {
             if cancel.is_requested() {
                 return;
             }
@@ -487,7 +488,7 @@ where
                 }
             },
         );
-        todo.par_iter().with_max_len(1).for_each(|&i| {
+        crate::lane_pool::for_each(&todo, |&i| {
             if cancel.is_requested() {
                 return;
             }

@@ -104,6 +104,7 @@ pub mod floquet;
 pub mod floquet_check;
 pub mod gear_radius;
 pub mod integrate;
+pub mod lane_pool;
 pub mod lyapunov;
 pub mod map_store;
 pub mod model;

@@ -1,5 +1,6 @@
-//! Two-parameter regime maps: a grid of labelled runs over (x, y), in parallel, each cell from
-//! rest, each label backed by its numbers ([`crate::regime::run_regime`]).
+//! Two-parameter regime maps: a grid of labelled runs over (x, y), in parallel (each cell on an
+//! item thread of [`crate::lane_pool`], its plain RK4 runs in SIMD lanes), each cell from rest,
+//! each label backed by its numbers ([`crate::regime::run_regime`]).
 //!
 //! - Axes: `steps` values from `from` to `to` inclusive, v_i = from + i·(to − from)/(steps − 1)
 //!   (as [`crate::bifurcation::SweepSpec`]); the y axis is a model parameter or a list of
@@ -18,7 +19,6 @@
 
 use std::collections::BTreeSet;
 
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::bifurcation::dynamic_stress_of;
@@ -255,7 +255,8 @@ where
         .collect();
     let zero = [0.0; NSTATE];
     let ran = std::sync::atomic::AtomicUsize::new(0);
-    todo.par_iter().with_max_len(1).for_each(|&c| {
+    // Each cell on an item thread of the lane pool: its plain RK4 runs share SIMD lanes.
+    crate::lane_pool::for_each(&todo, |&c| {
         if cancel.is_requested() {
             return;
         }

@@ -19,6 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{DynamicsError, Result};
 use crate::integrate::rk4::GearRk4;
+use crate::integrate::rk4_lanes::LaneStatistics;
 use crate::integrate::Integrator;
 use crate::model::{Model, State, NDOF, NSTATE};
 use crate::poincare::PoincareSection;
@@ -221,8 +222,18 @@ impl Accumulator {
     #[inline(always)]
     pub(crate) fn add(&mut self, lam: f64, dlam: f64, f: f64) {
         self.n += 1;
-        self.lam_range = [self.lam_range[0].min(lam), self.lam_range[1].max(lam)];
-        self.rate_range = [self.rate_range[0].min(dlam), self.rate_range[1].max(dlam)];
+        // Selects rather than f64::min/max, as the lanes (`integrate::rk4_lanes`) compute them:
+        // the same ranges to the bit (a NaN λ ends the run before it is summed).
+        let [lo, hi] = self.lam_range;
+        self.lam_range = [
+            if lam < lo { lam } else { lo },
+            if lam > hi { lam } else { hi },
+        ];
+        let [lo, hi] = self.rate_range;
+        self.rate_range = [
+            if dlam < lo { dlam } else { lo },
+            if dlam > hi { dlam } else { hi },
+        ];
         self.sum += lam;
         self.sum2 += lam * lam;
         if lam.abs() <= self.b {
@@ -235,6 +246,21 @@ impl Accumulator {
             self.max_f = f;
         }
     }
+    /// The sums of lane `l` (`integrate::rk4_lanes`) over `n` recorded steps.
+    pub(crate) fn from_lane(s: &LaneStatistics, l: usize, n: u64, b: f64) -> Self {
+        Self {
+            n,
+            sum: s.sum[l],
+            sum2: s.sum2[l],
+            loss: s.loss[l] as u64,
+            back: s.back[l] as u64,
+            max_f: s.max_f[l],
+            lam_range: [s.lam_min[l], s.lam_max[l]],
+            rate_range: [s.rate_min[l], s.rate_max[l]],
+            b,
+        }
+    }
+
     pub(crate) fn finish(&self, model: &Model) -> RunStatistics {
         let n = self.n.max(1) as f64;
         let fs = model.static_mesh_force_n();
@@ -287,6 +313,11 @@ pub fn simulate(
     label: &RunLabel,
 ) -> Result<RunOutput> {
     settings.validate()?;
+    // On an item thread of `lane_pool::for_each`, a state-only RK4 run goes to the SIMD lanes
+    // (the same output to the bit).
+    if let Some(out) = crate::lane_pool::simulate_in_lanes(model, settings, initial, label) {
+        return out;
+    }
     match settings.integrator {
         Integrator::Rk4 => simulate_rk4(model, settings, initial, label),
         Integrator::Dopri5 => {

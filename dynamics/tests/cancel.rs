@@ -35,7 +35,9 @@ fn spec(continuation: bool) -> SweepSpec {
         param: ModelParam::SpeedRpm,
         from: 5000.0,
         to: 11000.0,
-        steps: 12,
+        // An independent sweep runs up to `lane_pool::item_threads` values at once: enough
+        // values that most of them have not started when the first one finishes.
+        steps: if continuation { 12 } else { 240 },
         continuation,
         shard: None,
         starts: 1,
@@ -86,13 +88,13 @@ fn a_continuation_sweep_stops_after_the_value_that_requested_it() {
 fn an_independent_sweep_starts_no_value_after_the_request() {
     let (ran, part, stopped) = sweep(&spec(false), Some(1));
     assert!(stopped);
-    // Values already running when the first one finished may still finish (one per worker
-    // thread), none starts after: far fewer than the 12.
-    let workers = rayon::current_num_threads();
+    // Values already running when the first one finished may still finish (one per item
+    // thread of the lane pool), none starts after: far fewer than the 240.
+    let threads = dynamics::lane_pool::item_threads(240);
     assert_eq!(ran, part.len());
     assert!(
-        (1..=workers.max(1)).contains(&ran) && ran < 12,
-        "{ran} values ran with {workers} workers"
+        (1..=threads).contains(&ran) && ran < 240,
+        "{ran} values ran on {threads} item threads"
     );
     // And the uncancelled entry point still runs everything.
     let out = Mutex::new(0usize);
@@ -107,7 +109,7 @@ fn an_independent_sweep_starts_no_value_after_the_request() {
         |_| *out.lock().expect("lock") += 1,
     )
     .expect("sweep runs");
-    assert_eq!((n, out.into_inner().expect("lock")), (12, 12));
+    assert_eq!((n, out.into_inner().expect("lock")), (240, 240));
 }
 
 #[test]

@@ -202,6 +202,7 @@ pub fn run(args: BenchArgs) -> Result<()> {
             params.pinion_speed_rpm
         );
     }
+    bench_lanes(&args, &params, &model)?;
     let spec = SweepSpec {
         param: ModelParam::SpeedRpm,
         from: args.from_rpm,
@@ -236,6 +237,51 @@ pub fn run(args: BenchArgs) -> Result<()> {
     if args.map_x_steps > 0 && args.map_y_steps > 0 {
         bench_map(&args, &params, &table, &settings, threads)?;
     }
+    Ok(())
+}
+
+/// Times the lane RK4 (`dynamics::integrate::rk4_lanes`): eight runs of the model at once, one
+/// per SIMD lane, from the static equilibrium, state only; prints lane-steps per second.
+fn bench_lanes(args: &BenchArgs, params: &dynamics::DynamicsParams, model: &Model) -> Result<()> {
+    use dynamics::integrate::rk4_lanes::{LaneStatistics, Rk4Lanes, LANES};
+    let start = model.static_equilibrium().unwrap_or([0.0; NSTATE]);
+    let periods = 40_000 / LANES;
+    let mut best = f64::INFINITY;
+    let mut best_cpu = f64::INFINITY;
+    let mut steps = 0;
+    for _ in 0..3 {
+        let mut lanes = Rk4Lanes::new(model, args.steps_per_period, &start);
+        let mut stats = LaneStatistics::new();
+        let t = Instant::now();
+        let c = thread_cpu_s();
+        for _ in 0..periods {
+            lanes.period(&mut stats);
+        }
+        best = best.min(t.elapsed().as_secs_f64());
+        if let (Some(a), Some(b)) = (c, thread_cpu_s()) {
+            best_cpu = best_cpu.min(b - a);
+        }
+        if lanes.state(0).iter().any(|v| !v.is_finite()) {
+            return Err(anyhow::anyhow!("the lane bench's state is not finite"));
+        }
+        steps = (periods * LANES * lanes.steps_per_period()) as u64;
+    }
+    let per_cpu = if best_cpu.is_finite() && best_cpu > 0.0 {
+        format!(
+            "; {:.2} million per CPU-second of the thread",
+            steps as f64 / best_cpu / 1e6
+        )
+    } else {
+        String::new()
+    };
+    println!(
+        "RK4 steps, state only, {LANES} runs at once in SIMD lanes: {:.2} million steps/s on one core ({} lane-steps in {:.3} s, best of 3, {} steps/period, {} rpm){per_cpu}",
+        steps as f64 / best / 1e6,
+        steps,
+        best,
+        args.steps_per_period,
+        params.pinion_speed_rpm
+    );
     Ok(())
 }
 

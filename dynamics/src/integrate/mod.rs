@@ -4,6 +4,7 @@
 
 pub mod dopri5;
 pub mod rk4;
+pub mod rk4_lanes;
 
 use serde::{Deserialize, Serialize};
 

@@ -43,6 +43,11 @@ impl<'a> GearRk4<'a> {
         }
     }
 
+    /// The excitation at the stage phases j/(2S), j = 0..2·C·S.
+    pub(crate) fn stage_excitation(&self) -> &[Excitation] {
+        &self.stage_excitation
+    }
+
     /// The step h, s.
     pub fn step_s(&self) -> f64 {
         self.h_s
