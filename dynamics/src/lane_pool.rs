@@ -23,6 +23,7 @@
 
 use std::cell::RefCell;
 use std::collections::VecDeque;
+use std::panic::AssertUnwindSafe;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{sync_channel, SyncSender};
 use std::sync::{Arc, Condvar, Mutex};
@@ -67,6 +68,8 @@ struct Pool {
     queue: Mutex<VecDeque<Job>>,
     wake: Condvar,
     done: AtomicBool,
+    /// A worker panicked: no run is handed over any more, and the waiting ones are returned.
+    broken: AtomicBool,
 }
 
 /// Whether `settings` are a plain RK4 run the lanes can do (state only).
@@ -100,12 +103,17 @@ pub(crate) fn simulate_in_lanes(
         reply,
         queued: Instant::now(),
     };
-    pool.queue
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .push_back(job);
+    {
+        // `broken` is set and read under the queue's lock: no run is queued after the clear.
+        let mut queue = pool.queue.lock().unwrap_or_else(|e| e.into_inner());
+        if pool.broken.load(Ordering::Acquire) {
+            return None;
+        }
+        queue.push_back(job);
+    }
     pool.wake.notify_one();
-    // A worker that failed drops the job's sender: the caller then integrates the run itself.
+    // A worker that failed drops the job's sender (with its lanes, or from the queue when the
+    // pool breaks): the caller then integrates the run itself.
     answer.recv().ok()
 }
 
@@ -132,12 +140,23 @@ where
         queue: Mutex::new(VecDeque::new()),
         wake: Condvar::new(),
         done: AtomicBool::new(false),
+        broken: AtomicBool::new(false),
     });
     let next = AtomicUsize::new(0);
     std::thread::scope(|s| {
         for _ in 0..workers {
             let pool = Arc::clone(&pool);
-            s.spawn(move || work(&pool));
+            s.spawn(move || {
+                let worked = std::panic::catch_unwind(AssertUnwindSafe(|| work(&pool)));
+                if let Err(e) = worked {
+                    // Return every waiting run to its thread, then report the panic.
+                    let mut queue = pool.queue.lock().unwrap_or_else(|e| e.into_inner());
+                    pool.broken.store(true, Ordering::Release);
+                    queue.clear();
+                    drop(queue);
+                    std::panic::resume_unwind(e);
+                }
+            });
         }
         let items_done: Vec<_> = (0..threads)
             .map(|_| {

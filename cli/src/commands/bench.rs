@@ -185,14 +185,7 @@ pub fn run(args: BenchArgs) -> Result<()> {
             }
             steps = out.steps;
         }
-        let per_cpu = if best_cpu.is_finite() && best_cpu > 0.0 {
-            format!(
-                "; {:.2} million per CPU-second of the thread",
-                steps as f64 / best_cpu / 1e6
-            )
-        } else {
-            String::new()
-        };
+        let per_cpu = per_cpu_second(steps, best_cpu);
         println!(
             "{what}: {:.2} million steps/s on one core ({} steps in {:.3} s, best of 3, {} steps/period, {} rpm){per_cpu}",
             steps as f64 / best / 1e6,
@@ -240,6 +233,18 @@ pub fn run(args: BenchArgs) -> Result<()> {
     Ok(())
 }
 
+/// "; N million per CPU-second of the thread", or nothing where the thread's CPU time is unknown.
+fn per_cpu_second(steps: u64, best_cpu_s: f64) -> String {
+    if best_cpu_s.is_finite() && best_cpu_s > 0.0 {
+        format!(
+            "; {:.2} million per CPU-second of the thread",
+            steps as f64 / best_cpu_s / 1e6
+        )
+    } else {
+        String::new()
+    }
+}
+
 /// Times the lane RK4 (`dynamics::integrate::rk4_lanes`): eight runs of the model at once, one
 /// per SIMD lane, from the static equilibrium, state only; prints lane-steps per second.
 fn bench_lanes(args: &BenchArgs, params: &dynamics::DynamicsParams, model: &Model) -> Result<()> {
@@ -266,14 +271,7 @@ fn bench_lanes(args: &BenchArgs, params: &dynamics::DynamicsParams, model: &Mode
         }
         steps = (periods * LANES * lanes.steps_per_period()) as u64;
     }
-    let per_cpu = if best_cpu.is_finite() && best_cpu > 0.0 {
-        format!(
-            "; {:.2} million per CPU-second of the thread",
-            steps as f64 / best_cpu / 1e6
-        )
-    } else {
-        String::new()
-    };
+    let per_cpu = per_cpu_second(steps, best_cpu);
     println!(
         "RK4 steps, state only, {LANES} runs at once in SIMD lanes: {:.2} million steps/s on one core ({} lane-steps in {:.3} s, best of 3, {} steps/period, {} rpm){per_cpu}",
         steps as f64 / best / 1e6,

@@ -34,8 +34,9 @@ struct StageLanes {
     de: Lanes,
 }
 
-/// What the first stage of each lane's step saw, summed over the steps of a period for the lanes
-/// that record ([`crate::simulation::Accumulator::add`], lane by lane, in the same order).
+/// What the first stage of each lane's step saw, summed over the steps in every lane
+/// (`simulation::Accumulator::add`, lane by lane, in the same order); a run resets its lane
+/// when its record begins.
 #[derive(Debug, Clone, Copy)]
 pub struct LaneStatistics {
     /// Σ λ, m.
@@ -74,7 +75,7 @@ impl LaneStatistics {
         }
     }
 
-    /// Adds one step's start in every lane: [`crate::simulation::Accumulator::add`]'s
+    /// Adds one step's start in every lane: `simulation::Accumulator::add`'s
     /// operations, lane by lane (without its count, which is the steps recorded).
     #[inline(always)]
     pub fn add<S: Simd>(&mut self, simd: S, lam: &Lanes, dlam: &Lanes, f: &Lanes, b: &Lanes) {
