@@ -236,7 +236,10 @@ fn work(pool: &Pool) {
                 let Some(k) = found else { break };
                 let job = queue.remove(k).expect("found in the queue");
                 match lanes.as_mut() {
-                    Some(b) => b.set_lane(l, &job.model, job.steps_per_period, &job.initial),
+                    Some(b) => {
+                        let set = b.set_lane(l, &job.model, job.steps_per_period, &job.initial);
+                        debug_assert!(set, "taken because the lanes accept it");
+                    }
                     None => {
                         lanes = Some(Rk4Lanes::new(
                             &job.model,

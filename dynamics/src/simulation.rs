@@ -246,6 +246,7 @@ impl Accumulator {
             self.max_f = f;
         }
     }
+
     /// The sums of lane `l` (`integrate::rk4_lanes`) over `n` recorded steps.
     pub(crate) fn from_lane(s: &LaneStatistics, l: usize, n: u64, b: f64) -> Self {
         Self {

@@ -48,9 +48,10 @@ fn eight_lanes_equal_eight_scalar_runs_to_the_bit() {
         .collect();
     let mut lanes = Rk4Lanes::new(&models[0], steps, &start[0]);
     for (l, m) in models.iter().enumerate() {
-        assert!(lanes.accepts(m, steps));
-        lanes.set_lane(l, m, steps, &start[l]);
+        assert!(lanes.set_lane(l, m, steps, &start[l]));
     }
+    // Another step count is refused, and changes nothing.
+    assert!(!lanes.set_lane(0, &models[0], 2 * steps, &[1.0; NSTATE]));
     let mut stats = LaneStatistics::new();
     for period in 0..periods {
         if period == recorded_from {

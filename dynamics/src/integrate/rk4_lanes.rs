@@ -81,35 +81,68 @@ impl LaneStatistics {
     pub fn add<S: Simd>(&mut self, simd: S, lam: &Lanes, dlam: &Lanes, f: &Lanes, b: &Lanes) {
         let one = simd.splat_f64s(1.0);
         let zero = simd.splat_f64s(0.0);
-        let (lv, l_rest) = S::as_simd_f64s(lam);
+        let (lv, _) = S::as_simd_f64s(lam);
         let (dv, _) = S::as_simd_f64s(dlam);
         let (fv, _) = S::as_simd_f64s(f);
         let (bv, _) = S::as_simd_f64s(b);
-        let (lo, _) = S::as_mut_simd_f64s(&mut self.lam_min);
-        let (hi, _) = S::as_mut_simd_f64s(&mut self.lam_max);
-        let (rlo, _) = S::as_mut_simd_f64s(&mut self.rate_min);
-        let (rhi, _) = S::as_mut_simd_f64s(&mut self.rate_max);
-        let (sum, _) = S::as_mut_simd_f64s(&mut self.sum);
-        let (sum2, _) = S::as_mut_simd_f64s(&mut self.sum2);
-        let (loss, _) = S::as_mut_simd_f64s(&mut self.loss);
-        let (back, _) = S::as_mut_simd_f64s(&mut self.back);
-        let (max_f, _) = S::as_mut_simd_f64s(&mut self.max_f);
-        // LANES is a multiple of every vector width pulp dispatches to (8 of 4 or 1).
-        debug_assert!(l_rest.is_empty());
-        for i in 0..lv.len() {
-            let (v, r) = (lv[i], dv[i]);
-            // Selects: a NaN λ never reaches the sums (it ends the run).
-            lo[i] = simd.select_f64s(simd.less_than_f64s(v, lo[i]), v, lo[i]);
-            hi[i] = simd.select_f64s(simd.greater_than_f64s(v, hi[i]), v, hi[i]);
-            rlo[i] = simd.select_f64s(simd.less_than_f64s(r, rlo[i]), r, rlo[i]);
-            rhi[i] = simd.select_f64s(simd.greater_than_f64s(r, rhi[i]), r, rhi[i]);
-            sum[i] = simd.add_f64s(sum[i], v);
-            sum2[i] = simd.add_f64s(sum2[i], simd.mul_f64s(v, v));
-            let free = simd.less_than_or_equal_f64s(simd.abs_f64s(v), bv[i]);
-            loss[i] = simd.add_f64s(loss[i], simd.select_f64s(free, one, zero));
-            let behind = simd.less_than_f64s(v, simd.neg_f64s(bv[i]));
-            back[i] = simd.add_f64s(back[i], simd.select_f64s(behind, one, zero));
-            max_f[i] = simd.select_f64s(simd.greater_than_f64s(fv[i], max_f[i]), fv[i], max_f[i]);
+        {
+            let (lo, _) = S::as_mut_simd_f64s(&mut self.lam_min);
+            let (hi, _) = S::as_mut_simd_f64s(&mut self.lam_max);
+            let (rlo, _) = S::as_mut_simd_f64s(&mut self.rate_min);
+            let (rhi, _) = S::as_mut_simd_f64s(&mut self.rate_max);
+            let (sum, _) = S::as_mut_simd_f64s(&mut self.sum);
+            let (sum2, _) = S::as_mut_simd_f64s(&mut self.sum2);
+            let (loss, _) = S::as_mut_simd_f64s(&mut self.loss);
+            let (back, _) = S::as_mut_simd_f64s(&mut self.back);
+            let (max_f, _) = S::as_mut_simd_f64s(&mut self.max_f);
+            for i in 0..lv.len() {
+                let (v, r) = (lv[i], dv[i]);
+                // Selects: a NaN λ never reaches the sums (it ends the run).
+                lo[i] = simd.select_f64s(simd.less_than_f64s(v, lo[i]), v, lo[i]);
+                hi[i] = simd.select_f64s(simd.greater_than_f64s(v, hi[i]), v, hi[i]);
+                rlo[i] = simd.select_f64s(simd.less_than_f64s(r, rlo[i]), r, rlo[i]);
+                rhi[i] = simd.select_f64s(simd.greater_than_f64s(r, rhi[i]), r, rhi[i]);
+                sum[i] = simd.add_f64s(sum[i], v);
+                sum2[i] = simd.add_f64s(sum2[i], simd.mul_f64s(v, v));
+                let free = simd.less_than_or_equal_f64s(simd.abs_f64s(v), bv[i]);
+                loss[i] = simd.add_f64s(loss[i], simd.select_f64s(free, one, zero));
+                let behind = simd.less_than_f64s(v, simd.neg_f64s(bv[i]));
+                back[i] = simd.add_f64s(back[i], simd.select_f64s(behind, one, zero));
+                let above = simd.greater_than_f64s(fv[i], max_f[i]);
+                max_f[i] = simd.select_f64s(above, fv[i], max_f[i]);
+            }
+        }
+        // The lanes past the last whole vector, one by one (none for the widths pulp has: 8, 4
+        // and 1 lanes).
+        for l in LANES - S::as_simd_f64s(lam).1.len()..LANES {
+            let (v, r) = (lam[l], dlam[l]);
+            self.lam_min[l] = if v < self.lam_min[l] {
+                v
+            } else {
+                self.lam_min[l]
+            };
+            self.lam_max[l] = if v > self.lam_max[l] {
+                v
+            } else {
+                self.lam_max[l]
+            };
+            self.rate_min[l] = if r < self.rate_min[l] {
+                r
+            } else {
+                self.rate_min[l]
+            };
+            self.rate_max[l] = if r > self.rate_max[l] {
+                r
+            } else {
+                self.rate_max[l]
+            };
+            self.sum[l] += v;
+            self.sum2[l] += v * v;
+            self.loss[l] += if v.abs() <= b[l] { 1.0 } else { 0.0 };
+            self.back[l] += if v < -b[l] { 1.0 } else { 0.0 };
+            if f[l] > self.max_f[l] {
+                self.max_f[l] = f[l];
+            }
         }
     }
 
@@ -193,11 +226,22 @@ impl Rk4Lanes {
         steps_per_period.max(1) * model.cycles.max(1) == self.steps_per_period
     }
 
-    /// Puts `model` in lane `l`, at state `x`. The model must be [`Rk4Lanes::accepts`]ed.
-    pub fn set_lane(&mut self, l: usize, model: &Model, steps_per_period: usize, x: &State) {
+    /// Puts `model` in lane `l`, at state `x`, if the lanes [`Rk4Lanes::accepts`] it; returns
+    /// whether it did (a lane is left as it was otherwise).
+    #[must_use]
+    pub fn set_lane(
+        &mut self,
+        l: usize,
+        model: &Model,
+        steps_per_period: usize,
+        x: &State,
+    ) -> bool {
+        if !self.accepts(model, steps_per_period) {
+            return false;
+        }
         let rk = GearRk4::new(model, steps_per_period);
-        debug_assert_eq!(rk.steps_per_period(), self.steps_per_period);
         self.set_lane_from(l, model, &rk, x);
+        true
     }
 
     fn set_lane_from(&mut self, l: usize, model: &Model, rk: &GearRk4<'_>, x: &State) {
