@@ -20,6 +20,8 @@
 //!
 //! Threads: one lane worker per core (rayon's thread count) and [`ITEM_THREADS_PER_WORKER`] item
 //! threads per worker, enough that the lanes stay full while some items shoot or classify.
+//! A worker that panics hands its runs and the waiting ones back to their threads, which then
+//! integrate them themselves, and the panic is raised when the items are done.
 
 use std::cell::RefCell;
 use std::collections::VecDeque;
