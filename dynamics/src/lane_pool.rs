@@ -36,7 +36,7 @@ use crate::integrate::rk4_lanes::{LaneStatistics, Rk4Lanes, LANES};
 use crate::integrate::Integrator;
 use crate::model::{Model, State};
 use crate::poincare::PoincareSection;
-use crate::simulation::{non_finite, Accumulator, IntegratorSettings, RunLabel, RunOutput};
+use crate::simulation::{close_state, Accumulator, IntegratorSettings, RunLabel, RunOutput};
 
 /// Runs shorter than this many periods are integrated on their own thread.
 pub const MIN_POOLED_PERIODS: usize = 8;
@@ -171,7 +171,6 @@ where
                         let Some(item) = items.get(i) else { break };
                         f(item);
                     }
-                    POOL.with(|p| *p.borrow_mut() = None);
                 })
             })
             .collect();
@@ -273,9 +272,9 @@ fn work(pool: &Pool) {
     }
 }
 
-/// The end of lane `l`'s period ([`crate::simulation`]'s `PeriodEnd::close` for a state-only
-/// run): the state checked, the Poincaré point recorded, the statistics started at the record's
-/// start; the run's output when it is done (or its error).
+/// The end of lane `l`'s period: the state checked and its Poincaré point recorded (as every
+/// run's, `simulation::close_state`), the statistics started at the record's start; the run's
+/// output when it is done (or its error).
 fn close_period(
     batch: &Rk4Lanes,
     stats: &mut LaneStatistics,
@@ -287,14 +286,9 @@ fn close_period(
     let x = batch.state(l);
     let period = s.period;
     s.period += 1;
-    if x.iter().any(|v| !v.is_finite()) {
-        let t_end = (period + 1) as f64 * model.period_s();
-        return Some(Err(non_finite(t_end, period + 1, &job.label)));
-    }
-    if period >= job.transient_periods {
-        let ex = model.excitation_at_phase(0.0);
-        let (lam, dlam) = model.mesh_deflection(&x, &ex);
-        s.section.push(period + 1, x, lam, dlam);
+    let recording = period >= job.transient_periods;
+    if let Err(e) = close_state(model, &job.label, &mut s.section, period, &x, recording) {
+        return Some(Err(e));
     }
     if s.period == job.transient_periods {
         // The record starts with the next period: its sums start there.

@@ -389,17 +389,17 @@ impl<'a> PeriodEnd<'a> {
         tangent: bool,
         recording: bool,
     ) -> Result<()> {
-        let t_end = (period + 1) as f64 * self.tm;
-        if x.iter().any(|v| !v.is_finite()) {
-            return Err(non_finite(t_end, period + 1, self.label));
-        }
+        close_state(
+            self.model,
+            self.label,
+            &mut self.section,
+            period,
+            x,
+            recording,
+        )?;
         if tangent {
+            let t_end = (period + 1) as f64 * self.tm;
             self.renormalize(t_end, period, d, recording)?;
-        }
-        if recording {
-            let ex = self.model.excitation_at_phase(0.0);
-            let (lam, dlam) = self.model.mesh_deflection(x, &ex);
-            self.section.push(period + 1, *x, lam, dlam);
         }
         Ok(())
     }
@@ -429,6 +429,29 @@ impl<'a> PeriodEnd<'a> {
             steps,
         }
     }
+}
+
+/// The end of period `period` (0-based) for the state of any run (the scalar ones'
+/// [`PeriodEnd::close`], the lanes' `lane_pool`): the state checked, and its Poincaré point at
+/// t = (period + 1)·T recorded when `recording`.
+pub(crate) fn close_state(
+    model: &Model,
+    label: &RunLabel,
+    section: &mut PoincareSection,
+    period: usize,
+    x: &State,
+    recording: bool,
+) -> Result<()> {
+    if x.iter().any(|v| !v.is_finite()) {
+        let t_end = (period + 1) as f64 * model.period_s();
+        return Err(non_finite(t_end, period + 1, label));
+    }
+    if recording {
+        let ex = model.excitation_at_phase(0.0);
+        let (lam, dlam) = model.mesh_deflection(x, &ex);
+        section.push(period + 1, *x, lam, dlam);
+    }
+    Ok(())
 }
 
 pub(crate) fn non_finite(t: f64, period: usize, label: &RunLabel) -> DynamicsError {
