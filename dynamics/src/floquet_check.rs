@@ -226,7 +226,7 @@ pub fn check_periodic_label(
 pub fn least_period(points: &[[f64; 2]], tolerance_m: f64) -> usize {
     let n = points.len();
     (1..n)
-        .filter(|m| n % m == 0)
+        .filter(|m| n.is_multiple_of(*m))
         .find(|&m| {
             (0..n).all(|k| {
                 let (p, q) = (points[k], points[(k + m) % n]);

@@ -135,7 +135,7 @@ pub fn refine_peak_to_peak(
 ) -> Result<ConvergedPeakToPeak, FemError> {
     settings.check()?;
     let total = samples.len();
-    if total < 3 || positions_per_cycle == 0 || total % positions_per_cycle != 0 {
+    if total < 3 || positions_per_cycle == 0 || !total.is_multiple_of(positions_per_cycle) {
         return Err(FemError::InvalidSetting {
             key: "fem.positions",
             value: total as f64,

@@ -320,7 +320,7 @@ impl MeshSettings {
         let group = |key: &'static str, patches: usize, elements: usize| {
             if patches == 0 {
                 Ok(1)
-            } else if elements % patches == 0 {
+            } else if elements.is_multiple_of(patches) {
                 Ok(elements / patches)
             } else {
                 Err(FemError::InvalidSetting {
